@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.20)
+project(ctap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CTAP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CTAP_WERROR "Treat warnings as errors" OFF)
+
+# warnings for the project's own targets (third-party headers come in as SYSTEM)
+add_library(ctap_warnings INTERFACE)
+target_compile_options(ctap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                               $<$<BOOL:${CTAP_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fcl REQUIRED)
+
+add_subdirectory(src/model)
+add_subdirectory(src/cli)
+
+if(CTAP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,140 @@
+// ctap check: validate a scenario (or suite) and report its feasibility; ctap suite: write the
+// generated paper suite.
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "model/lower_bound.hpp"
+#include "model/scenario.hpp"
+
+namespace ctap::cli {
+
+namespace {
+
+std::string fmt(const Vec3& v) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return os.str();
+}
+
+nlohmann::json check_scenario(const Scenario& s) {
+  const RobotParams& robot = s.robot;
+  const ConfigurationCheck start =
+      check_configuration(robot, s.obstacles, s.start_configuration(), robot.planning);
+  const auto target = find_placement(robot, s.obstacles, s.target, 1);
+  const PathBound bound =
+      path_length_lower_bound(s.start, s.target, s.obstacles, robot.planning.platform);
+  nlohmann::json j;
+  j["scenario"] = s.name;
+  j["start_feasible"] = start.valid();
+  j["start_reason"] = start.reason(robot);
+  j["start_clearance_m"] = start.clearance.value;
+  const Eigen::VectorXd& t = start.statics.tensions;
+  j["start_tensions_N"] = std::vector<double>(t.data(), t.data() + t.size());
+  j["target_feasible"] = target.has_value();
+  j["target_aerial_example"] = nlohmann::json::array();
+  if (target)
+    for (const Vec3& p : target->aerial)
+      j["target_aerial_example"].push_back({p.x(), p.y(), p.z()});
+  j["path_length_lower_bound_m"] = bound.length;
+  j["straight_line_m"] = (s.target - s.start).norm();
+  return j;
+}
+
+void print_report(const Scenario& s, const nlohmann::json& j) {
+  const RobotParams& robot = s.robot;
+  std::cout << "scenario " << s.name << ": valid (" << robot.n_aerial() << " UAVs, "
+            << robot.n_ground() << " winches, " << s.obstacles.size() << " obstacles)\n";
+  std::cout << "start  " << fmt(s.start) << ": "
+            << (j["start_feasible"].get<bool>() ? "feasible" : "infeasible") << " ("
+            << j["start_reason"].get<std::string>() << "), clearance " << std::fixed
+            << std::setprecision(3) << j["start_clearance_m"].get<double>() << " m\n";
+  const auto tensions = j["start_tensions_N"].get<std::vector<double>>();
+  if (!tensions.empty()) {
+    std::cout << "  tensions [N]:";
+    for (int k = 0; k < robot.n_cables(); ++k)
+      std::cout << " " << (k < robot.n_aerial() ? "aerial" : "ground")
+                << (k < robot.n_aerial() ? k : k - robot.n_aerial()) << "=" << tensions[k];
+    std::cout << "\n";
+  }
+  std::cout << "target " << fmt(s.target) << ": "
+            << (j["target_feasible"].get<bool>() ? "feasible (a valid UAV placement exists)"
+                                                 : "infeasible (no valid UAV placement found)")
+            << "\n";
+  std::cout << "path length lower bound " << j["path_length_lower_bound_m"].get<double>()
+            << " m (straight line " << j["straight_line_m"].get<double>() << " m)\n";
+}
+
+}  // namespace
+
+void add_check(CLI::App& app) {
+  auto* cmd =
+      app.add_subcommand("check",
+                         "Validate a scenario or suite; report start and target feasibility, start "
+                         "tensions and the path-length lower bound");
+  auto path = std::make_shared<std::string>();
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_option("scenario", *path,
+                  "Scenario or suite file (default: the paper's real-world case)");
+  cmd->add_flag("--json", *as_json, "Print the report as JSON");
+  cmd->callback([path, as_json] {
+    bool is_suite_file = false;
+    Suite suite;
+    if (path->empty())
+      suite.scenarios.push_back(realworld_scenario());
+    else
+      suite = load_scenarios(*path, &is_suite_file);
+    nlohmann::json reports = nlohmann::json::array();
+    int feasible = 0;
+    for (const Scenario& s : suite.scenarios) {
+      nlohmann::json j = check_scenario(s);
+      const bool ok = j["start_feasible"].get<bool>() && j["target_feasible"].get<bool>();
+      feasible += ok;
+      if (!*as_json) {
+        if (is_suite_file) {
+          std::cout << std::left << std::setw(14) << s.name << (ok ? "feasible" : "INFEASIBLE")
+                    << std::fixed << std::setprecision(3) << "  lower bound "
+                    << j["path_length_lower_bound_m"].get<double>() << " m\n";
+        } else {
+          print_report(s, j);
+        }
+      }
+      reports.push_back(std::move(j));
+    }
+    if (*as_json) {
+      const nlohmann::json out = is_suite_file ? nlohmann::json{{"suite", suite.name},
+                                                                {"count", suite.scenarios.size()},
+                                                                {"feasible", feasible},
+                                                                {"scenarios", reports}}
+                                               : reports.front();
+      std::cout << out.dump(2) << "\n";
+    } else if (is_suite_file) {
+      std::cout << feasible << " of " << suite.scenarios.size()
+                << " scenarios feasible (start and target)\n";
+    }
+  });
+}
+
+void add_suite(CLI::App& app) {
+  auto* cmd = app.add_subcommand("suite", "Write the generated paper suite as a suite file");
+  auto count = std::make_shared<int>(100);
+  auto seed = std::make_shared<std::uint64_t>(1);
+  auto out = std::make_shared<std::string>();
+  cmd->add_option("--count", *count, "Number of cases (default 100)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", *seed, "Seed (default 1)");
+  cmd->add_option("--out", *out, "Suite file to write")->required();
+  cmd->callback([count, seed, out] {
+    const Suite suite = generate_paper_suite(*count, *seed);
+    std::ofstream f(*out);
+    if (!f) throw InputError(*out + ": cannot open for writing");
+    nlohmann::json j = to_json(suite);
+    j["seed"] = *seed;
+    f << j.dump(1) << "\n";
+    std::cerr << "wrote " << suite.scenarios.size() << " scenarios to " << *out << "\n";
+  });
+}
+
+}  // namespace ctap::cli

@@ -1,0 +1,13 @@
+// The ctap subcommands. Each returns the process exit status (0 done, 2 bad input, 1 internal).
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace ctap::cli {
+
+void add_check(CLI::App& app);
+void add_suite(CLI::App& app);
+
+}  // namespace ctap::cli

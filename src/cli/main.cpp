@@ -1,0 +1,25 @@
+// ctap: plan the motion of cable-towed aerial platforms.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "model/scenario.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"ctap: motion planning for cable-towed aerial platforms"};
+  app.require_subcommand(1);
+  ctap::cli::add_check(app);
+  ctap::cli::add_suite(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  } catch (const ctap::InputError& e) {
+    std::cerr << "ctap: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ctap: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,15 @@
+# ctap_model: the vocabulary every module speaks (robot, scenario, geometry, statics, trajectory).
+add_library(ctap_model
+  geometry.cpp
+  obstacle.cpp
+  robot.cpp
+  statics.cpp
+  configuration.cpp
+  lower_bound.cpp
+  trajectory.cpp
+  scenario.cpp
+  suite.cpp
+)
+add_library(ctap::model ALIAS ctap_model)
+target_include_directories(ctap_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
+target_link_libraries(ctap_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fcl ctap_warnings)

@@ -1,0 +1,53 @@
+// Obstacles: cuboids (buildings) and convex meshes, with exact distance queries.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/geometry.hpp"
+
+namespace ctap {
+
+// Half-space form {y : A y <= b} of a convex obstacle, rows of A of unit length.
+struct Halfspaces {
+  Eigen::Matrix<double, Eigen::Dynamic, 3> A;
+  Eigen::VectorXd b;
+};
+
+class Obstacle {
+ public:
+  // A cuboid from the centre of its bottom face and its extent along x, y, z [m].
+  static Obstacle cuboid(const Vec3& bottom_center, const Vec3& size);
+  // A convex polyhedron from its vertices and triangular faces (any winding). Throws
+  // std::invalid_argument when the faces do not bound a convex solid.
+  static Obstacle convex_mesh(std::vector<Vec3> vertices, std::vector<std::array<int, 3>> faces);
+
+  bool is_cuboid() const { return mesh_ == nullptr; }
+  // cuboid parameters (for a mesh: its bounding box)
+  Vec3 bottom_center() const {
+    return {0.5 * (box_.lo.x() + box_.hi.x()), 0.5 * (box_.lo.y() + box_.hi.y()), box_.lo.z()};
+  }
+  Vec3 size() const { return box_.hi - box_.lo; }
+  const Aabb& bounds() const { return box_; }
+  const Halfspaces& halfspaces() const { return halfspaces_; }
+  const std::vector<Vec3>& mesh_vertices() const;
+  const std::vector<std::array<int, 3>>& mesh_faces() const;
+
+  // Euclidean distance from a point / a segment to the solid (0 when touching or inside).
+  double distance(const Vec3& p) const;
+  double distance(const Vec3& a, const Vec3& b) const;
+
+  // The same obstacle moved by `offset`.
+  Obstacle translated(const Vec3& offset) const;
+
+ private:
+  struct Mesh;
+  Aabb box_;
+  Halfspaces halfspaces_;
+  std::shared_ptr<const Mesh> mesh_;
+};
+
+}  // namespace ctap

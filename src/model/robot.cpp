@@ -1,0 +1,32 @@
+#include "model/robot.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace ctap {
+
+namespace {
+
+void require(bool ok, const std::string& key, const std::string& expected) {
+  if (!ok) throw std::invalid_argument(key + ": expected " + expected);
+}
+
+}  // namespace
+
+void RobotParams::validate() const {
+  require(n_aerial() >= 1, "aerial_cable_lengths", "at least one aerial cable");
+  require(n_ground() >= 1, "ground_anchors", "at least one ground anchor");
+  require(n_cables() <= 12, "robot", "at most 12 cables in all");
+  for (double L : aerial_cable_lengths)
+    require(std::isfinite(L) && L > 0, "aerial_cable_lengths", "positive lengths");
+  for (const Vec3& g : ground_anchors) require(g.allFinite(), "ground_anchors", "finite positions");
+  require(platform_mass > 0, "platform_mass", "a positive mass");
+  require(max_speed_aerial > 0, "max_speed_aerial", "a positive speed");
+  require(max_rate_winch > 0, "max_rate_winch", "a positive rate");
+  require(tension_min >= 0, "tension_min", "a non-negative tension");
+  require(tension_max_aerial > tension_min, "tension_max_aerial", "a value above tension_min");
+  require(tension_max_ground > tension_min, "tension_max_ground", "a value above tension_min");
+}
+
+}  // namespace ctap

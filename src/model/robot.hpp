@@ -1,0 +1,49 @@
+// Robot parameters of a CTAP: actuators, cables, limits, radii. Defaults are model.md section 1.
+#pragma once
+
+#include <vector>
+
+#include "model/geometry.hpp"
+
+namespace ctap {
+
+// Radii of the bodies treated as spheres (platform, UAVs) and capsules (cables) [m].
+struct BodyRadii {
+  double platform;
+  double uav;
+  double cable;
+};
+
+struct RobotParams {
+  std::vector<Vec3> ground_anchors{{1.5, 0.0, 0.0}, {-1.5, 0.0, 0.0}};  // winch anchors [m]
+  std::vector<double> aerial_cable_lengths{1.0, 1.0};                   // L_i [m]
+  double platform_mass = 0.2;                                           // m_p [kg]
+  double max_speed_aerial = 0.2;                                        // UAV speed norm [m/s]
+  double max_rate_winch = 0.2;                                          // |dl_j/dt| [m/s]
+  double tension_min = 0.2;                                             // all cables [N]
+  double tension_max_aerial = 5.0;                                      // [N]
+  double tension_max_ground = 10.0;                                     // [N]
+  BodyRadii physical{0.05, 0.15, 0.005};  // a body collides below this distance (judging)
+  BodyRadii planning{0.08, 0.20, 0.03};   // what planners keep to: physical plus a margin
+  double min_uav_distance = 0.5;          // between any two UAVs [m]
+  double min_height_platform = 0.1;       // [m]
+  double min_height_uav = 0.3;            // [m]
+  Aabb workspace{{-2.5, -2.5, 0.0}, {2.5, 2.5, 3.0}};  // [m]
+  double control_period = 0.1;                         // agents decide every dt [s]
+  double reach_tolerance = 0.05;                       // success radius around the target [m]
+  double gravity = 9.81;                               // [m/s^2]
+
+  int n_aerial() const { return static_cast<int>(aerial_cable_lengths.size()); }
+  int n_ground() const { return static_cast<int>(ground_anchors.size()); }
+  // cables are indexed aerial first (0..n_a-1), then ground (n_a..n_a+n_g-1)
+  int n_cables() const { return n_aerial() + n_ground(); }
+  double weight() const { return platform_mass * gravity; }
+  double tension_max(int cable) const {
+    return cable < n_aerial() ? tension_max_aerial : tension_max_ground;
+  }
+
+  // Throws std::invalid_argument naming the parameter when a value is out of its domain.
+  void validate() const;
+};
+
+}  // namespace ctap

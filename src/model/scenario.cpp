@@ -1,0 +1,435 @@
+#include "model/scenario.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace ctap {
+
+using nlohmann::json;
+
+namespace {
+
+// A strict reader over a JSON value that knows its key path, for messages such as
+// "case.json: obstacles[0].size: expected 3 non-negative numbers, got [-1,0.4,0.8]".
+class Reader {
+ public:
+  Reader(const json& j, std::string source, std::string path)
+      : j_(j), source_(std::move(source)), path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& expected) const {
+    throw InputError(source_ + ": " + (path_.empty() ? "top level" : path_) + ": expected " +
+                     expected + ", got " + shown(j_));
+  }
+  [[noreturn]] void fail_plain(const std::string& what) const {
+    throw InputError(source_ + ": " + (path_.empty() ? "top level" : path_) + ": " + what);
+  }
+
+  void require_object(const std::set<std::string>& allowed) const {
+    if (!j_.is_object()) fail("an object");
+    for (const auto& [key, value] : j_.items())
+      if (!allowed.count(key)) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw InputError(source_ + ": " + child_path(key) + ": unknown key (allowed: " + list +
+                         ")");
+      }
+  }
+  bool has(const std::string& key) const { return j_.contains(key); }
+  Reader operator[](const std::string& key) const {
+    if (!j_.contains(key)) throw InputError(source_ + ": " + child_path(key) + ": missing key");
+    return {j_.at(key), source_, child_path(key)};
+  }
+  Reader at(size_t i) const { return {j_.at(i), source_, path_ + "[" + std::to_string(i) + "]"}; }
+  size_t array_size(const std::string& expected) const {
+    if (!j_.is_array()) fail(expected);
+    return j_.size();
+  }
+
+  double number(const std::string& expected = "a finite number") const {
+    if (!j_.is_number()) fail(expected);
+    const double v = j_.get<double>();
+    if (!std::isfinite(v)) fail(expected);
+    return v;
+  }
+  double positive() const {
+    const double v = number("a positive number");
+    if (!(v > 0)) fail("a positive number");
+    return v;
+  }
+  double non_negative() const {
+    const double v = number("a non-negative number");
+    if (v < 0) fail("a non-negative number");
+    return v;
+  }
+  std::string string() const {
+    if (!j_.is_string()) fail("a string");
+    return j_.get<std::string>();
+  }
+  Vec3 vec3(bool non_negative = false) const {
+    const std::string expected =
+        non_negative ? "3 non-negative numbers [x, y, z]" : "3 finite numbers [x, y, z]";
+    if (!j_.is_array() || j_.size() != 3) fail(expected);
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) {
+      const json& e = j_[k];
+      if (!e.is_number() || !std::isfinite(e.get<double>())) fail(expected);
+      v[k] = e.get<double>();
+      if (non_negative && v[k] < 0) fail(expected);
+    }
+    return v;
+  }
+  std::vector<Vec3> vec3_list() const {
+    const size_t n = array_size("a list of [x, y, z] positions");
+    std::vector<Vec3> out;
+    for (size_t i = 0; i < n; ++i) out.push_back(at(i).vec3());
+    return out;
+  }
+  const std::string& path() const { return path_; }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string child_path(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+  }
+  static std::string shown(const json& j) {
+    std::string s = j.dump();
+    // show marked non-finite tokens as they were written: "<marker>NaN" -> NaN
+    const std::string marker = std::string("\"") + kNonFinite;
+    for (size_t p = s.find(marker); p != std::string::npos; p = s.find(marker, p)) {
+      s.erase(p, marker.size());
+      const size_t close = s.find('"', p);
+      if (close != std::string::npos) s.erase(close, 1);
+    }
+    if (s.size() > 80) s = s.substr(0, 77) + "...";
+    return s;
+  }
+
+ public:
+  static constexpr const char* kNonFinite = "__ctap_non_finite__:";
+
+ private:
+  const json& j_;
+  std::string source_, path_;
+};
+
+// JSON has no NaN or Infinity; files written by other tools still contain them. Quote such bare
+// tokens so the strict reader can name the key that holds one.
+std::string quote_non_finite_tokens(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      out += c;
+      if (c == '\\' && i + 1 < text.size())
+        out += text[++i];
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+      out += c;
+      continue;
+    }
+    // a number too large for a double (1e999) becomes a marked string too
+    if (std::isdigit(static_cast<unsigned char>(c)) ||
+        (c == '-' && i + 1 < text.size() &&
+         std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
+      size_t end = i + 1;
+      while (end < text.size() && (std::isdigit(static_cast<unsigned char>(text[end])) ||
+                                   std::strchr(".eE+-", text[end])))
+        ++end;
+      const std::string token = text.substr(i, end - i);
+      if (!std::isfinite(std::strtod(token.c_str(), nullptr))) {
+        out += '"';
+        out += Reader::kNonFinite;
+        out += token;
+        out += '"';
+      } else {
+        out += token;
+      }
+      i = end - 1;
+      continue;
+    }
+    bool replaced = false;
+    for (const char* tok : {"-Infinity", "Infinity", "-inf", "inf", "NaN", "nan", "-nan"}) {
+      const size_t n = std::char_traits<char>::length(tok);
+      const bool boundary_before = i == 0 || !std::isalnum(static_cast<unsigned char>(text[i - 1]));
+      const bool boundary_after =
+          i + n >= text.size() || !std::isalnum(static_cast<unsigned char>(text[i + n]));
+      if (boundary_before && boundary_after && text.compare(i, n, tok) == 0) {
+        out += '"';
+        out += Reader::kNonFinite;
+        out += tok;
+        out += '"';
+        i += n - 1;
+        replaced = true;
+        break;
+      }
+    }
+    if (!replaced) out += c;
+  }
+  return out;
+}
+
+json parse_json_text(const std::string& text, const std::string& source) {
+  try {
+    return json::parse(quote_non_finite_tokens(text));
+  } catch (const json::parse_error& e) {
+    // e.byte is the position of the error; report it as line and column
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    std::string what = e.what();
+    const size_t p = what.find("syntax error");
+    if (p != std::string::npos) what = what.substr(p);
+    throw InputError(source + ": malformed JSON at line " + std::to_string(line) + ", column " +
+                     std::to_string(col) + ": " + what);
+  }
+}
+
+RobotParams read_robot(const Reader& r) {
+  RobotParams robot;
+  r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
+                    "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground"});
+  if (r.has("ground_anchors")) {
+    robot.ground_anchors = r["ground_anchors"].vec3_list();
+    if (robot.ground_anchors.empty()) r["ground_anchors"].fail("at least one anchor");
+  }
+  if (r.has("aerial_cable_lengths")) {
+    const Reader l = r["aerial_cable_lengths"];
+    const size_t n = l.array_size("a list of positive cable lengths");
+    if (n == 0) l.fail("at least one cable length");
+    robot.aerial_cable_lengths.clear();
+    for (size_t i = 0; i < n; ++i) robot.aerial_cable_lengths.push_back(l.at(i).positive());
+  }
+  if (r.has("platform_mass")) robot.platform_mass = r["platform_mass"].positive();
+  if (r.has("max_speed_aerial")) robot.max_speed_aerial = r["max_speed_aerial"].positive();
+  if (r.has("max_rate_winch")) robot.max_rate_winch = r["max_rate_winch"].positive();
+  if (r.has("tension_min")) robot.tension_min = r["tension_min"].non_negative();
+  if (r.has("tension_max_aerial")) robot.tension_max_aerial = r["tension_max_aerial"].positive();
+  if (r.has("tension_max_ground")) robot.tension_max_ground = r["tension_max_ground"].positive();
+  try {
+    robot.validate();
+  } catch (const std::invalid_argument& e) {
+    r.fail_plain(e.what());
+  }
+  return robot;
+}
+
+Obstacle read_obstacle(const Reader& r) {
+  r.require_object({"center", "size", "vertices", "faces"});
+  if (r.has("vertices") || r.has("faces")) {
+    if (r.has("center") || r.has("size"))
+      r.fail_plain("give either center and size (a cuboid) or vertices and faces (a mesh)");
+    const std::vector<Vec3> vertices = r["vertices"].vec3_list();
+    const Reader f = r["faces"];
+    std::vector<std::array<int, 3>> faces;
+    for (size_t i = 0; i < f.array_size("a list of [i, j, k] vertex indices"); ++i) {
+      const Reader fi = f.at(i);
+      if (fi.array_size("3 vertex indices") != 3) fi.fail("3 vertex indices");
+      std::array<int, 3> tri{};
+      for (size_t k = 0; k < 3; ++k) {
+        const double v = fi.at(k).number("an integer vertex index");
+        if (v != std::floor(v) || v < 0 || v >= static_cast<double>(vertices.size()))
+          fi.at(k).fail("a vertex index in [0, " + std::to_string(vertices.size()) + ")");
+        tri[k] = static_cast<int>(v);
+      }
+      faces.push_back(tri);
+    }
+    try {
+      return Obstacle::convex_mesh(vertices, faces);
+    } catch (const std::invalid_argument& e) {
+      r.fail_plain(std::string("not a convex mesh: ") + e.what());
+    }
+  }
+  const Vec3 center = r["center"].vec3();
+  const Vec3 size = r["size"].vec3(true);
+  if ((size.array() <= 0).any()) r["size"].fail("3 positive extents [sx, sy, sz]");
+  return Obstacle::cuboid(center, size);
+}
+
+json vec(const Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+json vec_list(const std::vector<Vec3>& vs) {
+  json a = json::array();
+  for (const Vec3& v : vs) a.push_back(vec(v));
+  return a;
+}
+
+}  // namespace
+
+Scenario realworld_scenario() {
+  Scenario s;
+  s.name = "realworld";
+  s.obstacles.push_back(Obstacle::cuboid({0.450, -0.498, 0.0}, {0.4, 0.4, 0.8}));
+  s.start = {0.0, 0.0, 0.5};
+  s.start_aerial = default_aerial_placement(s.robot, s.start);
+  s.target = {0.900, -1.096, 0.853};
+  return s;
+}
+
+Scenario scenario_from_json(const json& j, const std::string& source) {
+  const Reader r(j, source, "");
+  r.require_object(
+      {"name", "robot", "obstacles", "start", "start_aerial", "target", "obstacle_velocity"});
+  Scenario s;
+  if (r.has("name")) s.name = r["name"].string();
+  if (r.has("robot")) s.robot = read_robot(r["robot"]);
+  if (r.has("obstacles")) {
+    const Reader o = r["obstacles"];
+    for (size_t i = 0; i < o.array_size("a list of obstacles"); ++i)
+      s.obstacles.push_back(read_obstacle(o.at(i)));
+  }
+  s.start = r["start"].vec3();
+  s.target = r["target"].vec3();
+  if (r.has("start_aerial")) {
+    s.start_aerial = r["start_aerial"].vec3_list();
+    if (static_cast<int>(s.start_aerial.size()) != s.robot.n_aerial())
+      r["start_aerial"].fail(std::to_string(s.robot.n_aerial()) + " UAV positions (one per cable)");
+  } else {
+    s.start_aerial = default_aerial_placement(s.robot, s.start);
+  }
+  if (r.has("obstacle_velocity")) s.obstacle_velocity = r["obstacle_velocity"].vec3();
+  validate_scenario(s, source);
+  return s;
+}
+
+void validate_scenario(const Scenario& s, const std::string& source) {
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(source + ": " + key + ": " + what);
+  };
+  auto where = [](const Vec3& p) {
+    std::ostringstream os;
+    os << "[" << p.x() << ", " << p.y() << ", " << p.z() << "]";
+    return os.str();
+  };
+  const RobotParams& robot = s.robot;
+  for (const auto& [key, p] :
+       {std::pair<std::string, Vec3>{"start", s.start}, {"target", s.target}}) {
+    if (!robot.workspace.contains(p))
+      fail(key, "expected a point inside the workspace [-2.5, 2.5] x [-2.5, 2.5] x [0, 3], got " +
+                    where(p));
+    for (size_t o = 0; o < s.obstacles.size(); ++o)
+      if (s.obstacles[o].distance(p) < robot.physical.platform)
+        fail(key, "expected a point outside every obstacle, but " + where(p) + " is inside (or " +
+                      "within the platform radius of) obstacles[" + std::to_string(o) + "]");
+  }
+  for (size_t j = 0; j < robot.ground_anchors.size(); ++j)
+    for (size_t o = 0; o < s.obstacles.size(); ++o)
+      if (s.obstacles[o].distance(robot.ground_anchors[j]) <= 0.0)
+        fail("robot.ground_anchors[" + std::to_string(j) + "]",
+             "expected an anchor outside every obstacle, but " + where(robot.ground_anchors[j]) +
+                 " is inside obstacles[" + std::to_string(o) + "]");
+  for (size_t i = 0; i < s.start_aerial.size(); ++i) {
+    const double d = (s.start_aerial[i] - s.start).norm();
+    if (std::abs(d - robot.aerial_cable_lengths[i]) > 1e-3)
+      fail("start_aerial[" + std::to_string(i) + "]",
+           "expected a UAV at its cable length " + std::to_string(robot.aerial_cable_lengths[i]) +
+               " m from start, got " + std::to_string(d) + " m");
+  }
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source) {
+  return scenario_from_json(parse_json_text(text, source), source);
+}
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Scenario load_scenario(const std::string& path) {
+  return parse_scenario(read_text_file(path), path);
+}
+
+Suite parse_suite(const std::string& text, const std::string& source) {
+  const json j = parse_json_text(text, source);
+  const Reader r(j, source, "");
+  r.require_object({"name", "seed", "scenarios"});
+  Suite suite;
+  suite.name = r.has("name") ? r["name"].string() : "suite";
+  const Reader list = r["scenarios"];
+  for (size_t i = 0; i < list.array_size("a list of scenarios"); ++i)
+    suite.scenarios.push_back(scenario_from_json(
+        j.at("scenarios").at(i), source + ": scenarios[" + std::to_string(i) + "]"));
+  return suite;
+}
+
+Suite load_suite(const std::string& path) {
+  return parse_suite(read_text_file(path), path);
+}
+
+Suite load_scenarios(const std::string& path, bool* is_suite_file) {
+  const std::string text = read_text_file(path);
+  const json j = parse_json_text(text, path);
+  const bool suite_file = j.is_object() && j.contains("scenarios");
+  if (is_suite_file) *is_suite_file = suite_file;
+  if (suite_file) return parse_suite(text, path);
+  Suite suite;
+  suite.scenarios.push_back(scenario_from_json(j, path));
+  suite.name = suite.scenarios.front().name;
+  return suite;
+}
+
+json to_json(const RobotParams& r) {
+  json j;
+  j["ground_anchors"] = vec_list(r.ground_anchors);
+  j["aerial_cable_lengths"] = r.aerial_cable_lengths;
+  j["platform_mass"] = r.platform_mass;
+  j["max_speed_aerial"] = r.max_speed_aerial;
+  j["max_rate_winch"] = r.max_rate_winch;
+  j["tension_min"] = r.tension_min;
+  j["tension_max_aerial"] = r.tension_max_aerial;
+  j["tension_max_ground"] = r.tension_max_ground;
+  return j;
+}
+
+json to_json(const Scenario& s) {
+  json j;
+  j["name"] = s.name;
+  j["robot"] = to_json(s.robot);
+  j["obstacles"] = json::array();
+  for (const Obstacle& o : s.obstacles) {
+    if (o.is_cuboid()) {
+      j["obstacles"].push_back({{"center", vec(o.bottom_center())}, {"size", vec(o.size())}});
+    } else {
+      json faces = json::array();
+      for (const auto& f : o.mesh_faces()) faces.push_back({f[0], f[1], f[2]});
+      j["obstacles"].push_back({{"vertices", vec_list(o.mesh_vertices())}, {"faces", faces}});
+    }
+  }
+  j["start"] = vec(s.start);
+  j["start_aerial"] = vec_list(s.start_aerial);
+  j["target"] = vec(s.target);
+  j["obstacle_velocity"] = vec(s.obstacle_velocity);
+  return j;
+}
+
+json to_json(const Suite& s) {
+  json j;
+  j["name"] = s.name;
+  j["scenarios"] = json::array();
+  for (const Scenario& sc : s.scenarios) j["scenarios"].push_back(to_json(sc));
+  return j;
+}
+
+}  // namespace ctap

@@ -1,0 +1,69 @@
+// Scenarios and suites: the files users write (interface.md), with strict validation.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "model/configuration.hpp"
+#include "model/obstacle.hpp"
+#include "model/robot.hpp"
+
+namespace ctap {
+
+// Bad input: the message names the file, the key and what was expected.
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  std::string name = "scenario";
+  RobotParams robot;
+  std::vector<Obstacle> obstacles;
+  Vec3 start{0.0, 0.0, 0.5};
+  std::vector<Vec3> start_aerial;  // filled with the default placement when not given
+  Vec3 target{0.0, 0.0, 0.5};
+  Vec3 obstacle_velocity = Vec3::Zero();  // [m/s], constant
+
+  Configuration start_configuration() const { return {start, start_aerial}; }
+};
+
+struct Suite {
+  std::string name;
+  std::vector<Scenario> scenarios;
+};
+
+// The paper's real-world case (model.md section 7), the embedded default scenario.
+Scenario realworld_scenario();
+
+// Parse and validate. `source` (a file name) prefixes every error message.
+Scenario scenario_from_json(const nlohmann::json& j, const std::string& source);
+Scenario parse_scenario(const std::string& text, const std::string& source);
+Scenario load_scenario(const std::string& path);
+Suite parse_suite(const std::string& text, const std::string& source);
+Suite load_suite(const std::string& path);
+// A scenario file or a suite file, told apart by its "scenarios" key; a scenario gives a suite of
+// one.
+Suite load_scenarios(const std::string& path, bool* is_suite_file = nullptr);
+
+// Geometric validation beyond the file's types: start, target and ground anchors outside every
+// obstacle, start and target inside the workspace, start UAVs on their cable spheres.
+void validate_scenario(const Scenario& s, const std::string& source);
+
+// The scenario as understood, defaults filled in.
+nlohmann::json to_json(const Scenario& s);
+nlohmann::json to_json(const Suite& s);
+nlohmann::json to_json(const RobotParams& r);
+
+// Read a whole file; throws InputError naming it when it cannot be read.
+std::string read_text_file(const std::string& path);
+
+// The seeded paper suite of model.md section 7: `count` cases, each one's start and target
+// statically feasible and clear of the obstacle. Deterministic per (count, seed).
+Suite generate_paper_suite(int count, std::uint64_t seed);
+
+}  // namespace ctap

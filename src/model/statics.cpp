@@ -1,0 +1,253 @@
+#include "model/statics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Dense>
+
+namespace ctap {
+
+Matrix3X cable_directions(const RobotParams& robot, const Vec3& platform,
+                          const std::vector<Vec3>& aerial) {
+  const int na = robot.n_aerial(), m = robot.n_cables();
+  Matrix3X W(3, m);
+  for (int i = 0; i < na; ++i) W.col(i) = (aerial[i] - platform).normalized();
+  for (int j = 0; j < robot.n_ground(); ++j)
+    W.col(na + j) = (robot.ground_anchors[j] - platform).normalized();
+  return W;
+}
+
+namespace {
+
+constexpr double kTol = 1e-9;
+
+double slack_of(const Eigen::VectorXd& t, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+  return std::min((t - lo).minCoeff(), (hi - t).minCoeff());
+}
+
+// null vector of a 3 x 4 matrix by cofactors: n_k = (-1)^k det(W without column k)
+Eigen::Vector4d null_vector_3x4(const Eigen::Matrix<double, 3, 4>& W) {
+  Eigen::Vector4d n;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Matrix3d M;
+    for (int c = 0, col = 0; c < 4; ++c)
+      if (c != k) M.col(col++) = W.col(c);
+    n[k] = ((k % 2) ? -1.0 : 1.0) * M.determinant();
+  }
+  return n;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
+                                                       const Eigen::VectorXd& lo,
+                                                       const Eigen::VectorXd& hi) {
+  const int m = static_cast<int>(W.cols());
+  const int r = static_cast<int>(Eigen::FullPivLU<Matrix3X>(W).setThreshold(1e-10).rank());
+  std::vector<Eigen::VectorXd> vertices;
+  if (r == 0) return vertices;
+  // choose r free cables (columns of full rank); the others sit at a bound
+  std::vector<int> pick(m, 0);
+  std::fill(pick.end() - r, pick.end(), 1);
+  do {
+    std::vector<int> free_idx, fixed_idx;
+    for (int k = 0; k < m; ++k) (pick[k] ? free_idx : fixed_idx).push_back(k);
+    Eigen::MatrixXd Wf(3, r);
+    for (int c = 0; c < r; ++c) Wf.col(c) = W.col(free_idx[c]);
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Wf);
+    if (qr.rank() < r) continue;
+    const int nfix = m - r;
+    for (long mask = 0; mask < (1L << nfix); ++mask) {
+      Eigen::VectorXd t(m);
+      Vec3 rhs = f;
+      for (int c = 0; c < nfix; ++c) {
+        const int k = fixed_idx[c];
+        t[k] = (mask >> c) & 1 ? hi[k] : lo[k];
+        rhs -= W.col(k) * t[k];
+      }
+      const Eigen::VectorXd tf = qr.solve(rhs);
+      if ((Wf * tf - rhs).norm() > kTol * (1.0 + rhs.norm())) continue;
+      bool inside = true;
+      for (int c = 0; c < r; ++c) {
+        const int k = free_idx[c];
+        t[k] = tf[c];
+        if (t[k] < lo[k] - kTol || t[k] > hi[k] + kTol) inside = false;
+      }
+      if (!inside) continue;
+      bool seen = false;
+      for (const auto& v : vertices) seen = seen || (v - t).norm() < 1e-9;
+      if (!seen) vertices.push_back(t);
+    }
+  } while (std::next_permutation(pick.begin(), pick.end()));
+  return vertices;
+}
+
+TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::VectorXd& lo,
+                               const Eigen::VectorXd& hi) {
+  TensionSolution s;
+  const Vec3 f(0.0, 0.0, weight);
+  const Eigen::VectorXd mid = 0.5 * (lo + hi);
+  if (W.cols() == 4) {
+    const Eigen::Matrix<double, 3, 4> W4 = W;
+    const Eigen::Matrix3d G = W4 * W4.transpose();
+    if (std::abs(G.determinant()) > 1e-10) {
+      s.closed_form = true;
+      s.t0 = W4.transpose() * G.ldlt().solve(f);
+      s.null_vector = null_vector_3x4(W4).normalized();
+      double lam_lo = -std::numeric_limits<double>::infinity();
+      double lam_hi = std::numeric_limits<double>::infinity();
+      bool ok = true;
+      for (int k = 0; k < 4; ++k) {
+        const double nk = s.null_vector[k], tk = s.t0[k];
+        if (std::abs(nk) < 1e-12) {
+          ok = ok && tk >= lo[k] - kTol && tk <= hi[k] + kTol;
+          continue;
+        }
+        double a = (lo[k] - tk) / nk, b = (hi[k] - tk) / nk;
+        if (a > b) std::swap(a, b);
+        lam_lo = std::max(lam_lo, a);
+        lam_hi = std::min(lam_hi, b);
+      }
+      s.lambda_lo = lam_lo;
+      s.lambda_hi = lam_hi;
+      s.feasible = ok && lam_lo <= lam_hi;
+      if (s.feasible) {
+        // closest to mid-range on the feasible segment (n has unit length)
+        const double lam = std::clamp(s.null_vector.dot(mid - s.t0), lam_lo, lam_hi);
+        s.tensions = s.t0 + lam * s.null_vector;
+        s.slack = slack_of(s.tensions, lo, hi);
+      }
+      return s;
+    }
+  }
+  const auto vertices = tension_polytope_vertices(W, f, lo, hi);
+  if (vertices.empty()) return s;
+  s.feasible = true;
+  // the vertex centroid is feasible (convexity); move it towards mid-range along vertex hull
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(W.cols());
+  for (const auto& v : vertices) c += v;
+  s.tensions = c / static_cast<double>(vertices.size());
+  s.slack = slack_of(s.tensions, lo, hi);
+  return s;
+}
+
+TensionSolution solve_tensions(const RobotParams& robot, const Vec3& platform,
+                               const std::vector<Vec3>& aerial) {
+  const int m = robot.n_cables();
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(m, robot.tension_min), hi(m);
+  for (int k = 0; k < m; ++k) hi[k] = robot.tension_max(k);
+  return solve_tensions(cable_directions(robot, platform, aerial), robot.weight(), lo, hi);
+}
+
+namespace {
+
+struct Sphere {
+  Vec3 c;
+  double r;
+};
+
+void add_lowest_on_circle(const Sphere& s1, const Sphere& s2, std::vector<Vec3>& out) {
+  const Vec3 d = s2.c - s1.c;
+  const double dist = d.norm();
+  if (dist < 1e-12 || dist > s1.r + s2.r || dist < std::abs(s1.r - s2.r)) return;
+  const Vec3 u = d / dist;
+  const double a = (s1.r * s1.r - s2.r * s2.r + dist * dist) / (2.0 * dist);
+  const double h = std::sqrt(std::max(0.0, s1.r * s1.r - a * a));
+  const Vec3 q = s1.c + a * u;
+  Vec3 w = -Vec3::UnitZ() + u.z() * u;  // -e_z projected onto the circle's plane
+  if (w.norm() < 1e-12) w = u.unitOrthogonal();
+  out.push_back(q + h * w.normalized());
+}
+
+void add_three_sphere_points(const Sphere& s1, const Sphere& s2, const Sphere& s3,
+                             std::vector<Vec3>& out) {
+  // trilateration in the frame of the three centres
+  const Vec3 d12 = s2.c - s1.c;
+  const double d = d12.norm();
+  if (d < 1e-12) return;
+  const Vec3 ex = d12 / d;
+  const Vec3 d13 = s3.c - s1.c;
+  const double i = ex.dot(d13);
+  Vec3 ey = d13 - i * ex;
+  const double ey_n = ey.norm();
+  if (ey_n < 1e-10) return;  // collinear centres
+  ey /= ey_n;
+  const Vec3 ez = ex.cross(ey);
+  const double j = ey.dot(d13);
+  const double x = (s1.r * s1.r - s2.r * s2.r + d * d) / (2 * d);
+  const double y = (s1.r * s1.r - s3.r * s3.r + i * i + j * j) / (2 * j) - (i / j) * x;
+  const double z2 = s1.r * s1.r - x * x - y * y;
+  if (z2 < -1e-12) return;
+  const double z = std::sqrt(std::max(0.0, z2));
+  const Vec3 base = s1.c + x * ex + y * ey;
+  out.push_back(base + z * ez);
+  out.push_back(base - z * ez);
+}
+
+}  // namespace
+
+ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
+                               const std::vector<double>& winch_lengths) {
+  const int na = robot.n_aerial(), m = robot.n_cables();
+  std::vector<Sphere> spheres;
+  for (int i = 0; i < na; ++i) spheres.push_back({aerial[i], robot.aerial_cable_lengths[i]});
+  for (int j = 0; j < robot.n_ground(); ++j)
+    spheres.push_back({robot.ground_anchors[j], winch_lengths[j]});
+
+  std::vector<Vec3> candidates;
+  for (int a = 0; a < m; ++a) {
+    candidates.push_back(spheres[a].c - spheres[a].r * Vec3::UnitZ());
+    for (int b = a + 1; b < m; ++b) {
+      add_lowest_on_circle(spheres[a], spheres[b], candidates);
+      for (int c = b + 1; c < m; ++c)
+        add_three_sphere_points(spheres[a], spheres[b], spheres[c], candidates);
+    }
+  }
+  ForwardStatics fs;
+  const double feas_tol = 1e-9;
+  double best_z = std::numeric_limits<double>::infinity();
+  for (const Vec3& p : candidates) {
+    bool ok = true;
+    for (const Sphere& s : spheres) ok = ok && (p - s.c).norm() <= s.r + feas_tol;
+    if (ok && p.z() < best_z) {
+      best_z = p.z();
+      fs.platform = p;
+      fs.feasible = true;
+    }
+  }
+  if (!fs.feasible) return fs;
+
+  // tensions: non-negative multipliers of the active (taut) cables balancing the weight
+  const double active_tol = 1e-7;
+  std::vector<int> active;
+  fs.taut.assign(m, false);
+  for (int k = 0; k < m; ++k)
+    if ((fs.platform - spheres[k].c).norm() >= spheres[k].r - active_tol) {
+      active.push_back(k);
+      fs.taut[k] = true;
+    }
+  fs.tensions = Eigen::VectorXd::Zero(m);
+  const int na_act = static_cast<int>(active.size());
+  Matrix3X Wa(3, na_act);
+  Eigen::VectorXd lo(na_act), hi(na_act);
+  for (int c = 0; c < na_act; ++c) {
+    Wa.col(c) = (spheres[active[c]].c - fs.platform).normalized();
+    lo[c] = 0.0;
+    hi[c] = robot.tension_max(active[c]);
+  }
+  TensionSolution ts = solve_tensions(Wa, robot.weight(), lo, hi);
+  if (!ts.feasible) {
+    // equilibrium exists (KKT) but not within the rated maxima: drop the upper bounds
+    for (int c = 0; c < na_act; ++c) hi[c] = 10.0 * robot.tension_max(active[c]);
+    ts = solve_tensions(Wa, robot.weight(), lo, hi);
+  }
+  if (!ts.feasible) {
+    fs.feasible = false;
+    return fs;
+  }
+  for (int c = 0; c < na_act; ++c) fs.tensions[active[c]] = std::max(0.0, ts.tensions[c]);
+  return fs;
+}
+
+}  // namespace ctap

@@ -1,0 +1,56 @@
+// Quasi-static equilibrium of the platform: tension distribution and forward statics.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/robot.hpp"
+
+namespace ctap {
+
+using Matrix3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
+// Unit vectors from the platform to each cable's anchor (aerial first, then ground): W, 3 x m.
+Matrix3X cable_directions(const RobotParams& robot, const Vec3& platform,
+                          const std::vector<Vec3>& aerial);
+
+struct TensionSolution {
+  bool feasible = false;
+  Eigen::VectorXd tensions;  // chosen distribution [N] (closest to mid-range), empty if infeasible
+  double slack = 0.0;        // least distance of the chosen tensions to their bounds [N]
+  // m = 4, rank 3: feasible tensions are t0 + lambda n, lambda in [lambda_lo, lambda_hi]
+  bool closed_form = false;
+  Eigen::VectorXd t0, null_vector;
+  double lambda_lo = 0.0, lambda_hi = 0.0;
+};
+
+// Tensions t with W t = weight * e_z and lo <= t <= hi. For four cables with rank-3 W the
+// feasible set is a segment found in closed form; otherwise the vertices of the feasible polytope
+// are enumerated (exact, for the small m of a CTAP).
+TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::VectorXd& lo,
+                               const Eigen::VectorXd& hi);
+
+// The same, with the robot's bounds and weight.
+TensionSolution solve_tensions(const RobotParams& robot, const Vec3& platform,
+                               const std::vector<Vec3>& aerial);
+
+// Every vertex of {t : W t = f, lo <= t <= hi} (the general path, also a reference in tests).
+std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
+                                                       const Eigen::VectorXd& lo,
+                                                       const Eigen::VectorXd& hi);
+
+struct ForwardStatics {
+  bool feasible = false;  // false when the cables cannot all reach one point
+  Vec3 platform = Vec3::Zero();
+  Eigen::VectorXd tensions;  // [N], 0 for slack cables
+  std::vector<bool> taut;
+};
+
+// Where the platform settles for given UAV positions and winch lengths: the lowest point that every
+// cable allows, argmin z s.t. |p - a_i| <= L_i, |p - g_j| <= l_j. Solved exactly by enumerating
+// active sets of one, two and three spheres; the KKT multipliers are the tensions.
+ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
+                               const std::vector<double>& winch_lengths);
+
+}  // namespace ctap

@@ -1,0 +1,124 @@
+#include "model/trajectory.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace ctap {
+
+Trajectory Trajectory::for_robot(const RobotParams& robot) {
+  Trajectory tr;
+  tr.aerial.resize(robot.n_aerial());
+  tr.winch_lengths.resize(robot.n_ground());
+  tr.tensions.resize(robot.n_cables());
+  return tr;
+}
+
+void Trajectory::push_back(double time, const Configuration& q, const std::vector<double>& winch,
+                           const std::vector<double>& cable_tensions) {
+  t.push_back(time);
+  platform.push_back(q.platform);
+  for (size_t i = 0; i < aerial.size(); ++i) aerial[i].push_back(q.aerial.at(i));
+  for (size_t j = 0; j < winch_lengths.size(); ++j) winch_lengths[j].push_back(winch.at(j));
+  if (!cable_tensions.empty())
+    for (size_t k = 0; k < tensions.size(); ++k) tensions[k].push_back(cable_tensions.at(k));
+}
+
+Configuration Trajectory::configuration(int k) const {
+  Configuration q{platform.at(k), {}};
+  for (const auto& a : aerial) q.aerial.push_back(a.at(k));
+  return q;
+}
+
+namespace {
+
+// index k and weight w with time between t[k] and t[k+1]
+std::pair<int, double> locate(const std::vector<double>& t, double time) {
+  if (t.size() < 2 || time <= t.front()) return {0, 0.0};
+  if (time >= t.back()) return {static_cast<int>(t.size()) - 2, 1.0};
+  const auto it = std::upper_bound(t.begin(), t.end(), time);
+  const int k = static_cast<int>(it - t.begin()) - 1;
+  return {k, (time - t[k]) / (t[k + 1] - t[k])};
+}
+
+}  // namespace
+
+Configuration Trajectory::configuration_at(double time) const {
+  if (t.size() < 2) return configuration(0);
+  const auto [k, w] = locate(t, time);
+  Configuration q{(1 - w) * platform[k] + w * platform[k + 1], {}};
+  for (const auto& a : aerial) q.aerial.push_back((1 - w) * a[k] + w * a[k + 1]);
+  return q;
+}
+
+std::vector<double> Trajectory::winch_lengths_at(double time) const {
+  std::vector<double> l;
+  if (t.size() < 2) {
+    for (const auto& w : winch_lengths) l.push_back(w.at(0));
+    return l;
+  }
+  const auto [k, w] = locate(t, time);
+  for (const auto& wl : winch_lengths) l.push_back((1 - w) * wl[k] + w * wl[k + 1]);
+  return l;
+}
+
+void Trajectory::validate(const RobotParams& robot) const {
+  const size_t n = t.size();
+  auto fail = [](const std::string& what) { throw std::invalid_argument("trajectory: " + what); };
+  if (platform.size() != n) fail("platform has a different number of samples than t");
+  if (static_cast<int>(aerial.size()) != robot.n_aerial()) fail("expected one list per UAV");
+  if (static_cast<int>(winch_lengths.size()) != robot.n_ground())
+    fail("expected one list per winch");
+  for (const auto& a : aerial)
+    if (a.size() != n) fail("a UAV list has a different number of samples than t");
+  for (const auto& w : winch_lengths)
+    if (w.size() != n) fail("a winch list has a different number of samples than t");
+  for (const auto& c : tensions)
+    if (!c.empty() && c.size() != n) fail("a tension list has a different number of samples");
+  for (size_t k = 1; k < n; ++k)
+    if (!(t[k] > t[k - 1])) fail("times must increase");
+}
+
+double path_length(const std::vector<Vec3>& points) {
+  double len = 0.0;
+  for (size_t k = 1; k < points.size(); ++k) len += (points[k] - points[k - 1]).norm();
+  return len;
+}
+
+std::vector<Obstacle> obstacles_at(const std::vector<Obstacle>& obstacles, const Vec3& velocity,
+                                   double time) {
+  if (velocity.isZero()) return obstacles;
+  std::vector<Obstacle> moved;
+  for (const Obstacle& o : obstacles) moved.push_back(o.translated(velocity * time));
+  return moved;
+}
+
+TrajectoryMetrics measure(const RobotParams& robot, const std::vector<Obstacle>& obstacles,
+                          const Vec3& obstacle_velocity, const Vec3& target, const Trajectory& traj,
+                          const BodyRadii& radii) {
+  TrajectoryMetrics m;
+  if (traj.empty()) return m;
+  m.path_length = path_length(traj.platform);
+  m.final_error = (traj.platform.back() - target).norm();
+  bool any_tension = false;
+  for (int k = 0; k < traj.size(); ++k) {
+    const auto obs = obstacles_at(obstacles, obstacle_velocity, traj.t[k]);
+    const Clearance c = clearance(robot, obs, traj.configuration(k), radii);
+    if (c.value < m.min_clearance.value) m.min_clearance = c;
+    if (k > 0) {
+      const double dt = traj.t[k] - traj.t[k - 1];
+      for (const auto& a : traj.aerial)
+        m.max_uav_speed = std::max(m.max_uav_speed, (a[k] - a[k - 1]).norm() / dt);
+      for (const auto& w : traj.winch_lengths)
+        m.max_winch_rate = std::max(m.max_winch_rate, std::abs(w[k] - w[k - 1]) / dt);
+    }
+  }
+  for (const auto& c : traj.tensions)
+    for (double v : c) {
+      m.tension_min = any_tension ? std::min(m.tension_min, v) : v;
+      m.tension_max = any_tension ? std::max(m.tension_max, v) : v;
+      any_tension = true;
+    }
+  return m;
+}
+
+}  // namespace ctap

@@ -1,0 +1,18 @@
+include(GoogleTest)
+add_executable(ctap_tests
+  model/geometry_test.cpp
+  model/statics_test.cpp
+  model/lower_bound_test.cpp
+  model/scenario_test.cpp
+  model/trajectory_test.cpp
+)
+target_link_libraries(ctap_tests PRIVATE ctap::model fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
+target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
+
+# the command line, end to end (exit codes and messages)
+add_test(NAME cli.check_realworld COMMAND ctap check)
+add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
+add_test(NAME cli.paper_suite_checks COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_check.cmake)

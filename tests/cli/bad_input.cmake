@@ -1,0 +1,43 @@
+# Every bad scenario: exit status 2 and one line on stderr that names the key.
+set(cases
+  "malformed.json|malformed JSON at line 2"
+  "unknown_key.json|targit: unknown key"
+  "wrong_type.json|start: expected 3 finite numbers"
+  "nan.json|got [NaN,-1.096,0.853]"
+  "infinite.json|robot.platform_mass: expected a positive number"
+  "negative_size.json|obstacles[0].size: expected 3 non-negative numbers"
+  "start_inside.json|start: expected a point outside every obstacle"
+  "target_inside.json|target: expected a point outside every obstacle"
+  "target_outside.json|target: expected a point inside the workspace"
+  "anchor_inside.json|robot.ground_anchors[0]: expected an anchor outside every obstacle"
+  "aerial_count.json|start_aerial: expected 2 UAV positions"
+  "cable_type.json|robot.aerial_cable_lengths[1]: expected a positive number"
+)
+foreach(c IN LISTS cases)
+  string(REPLACE "|" ";" parts "${c}")
+  list(GET parts 0 file)
+  list(GET parts 1 expected)
+  execute_process(COMMAND ${CTAP} check ${DATA}/bad/${file} RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${file}: exit status ${rc}, expected 2\nstderr: ${err}")
+  endif()
+  string(STRIP "${err}" err)
+  string(FIND "${err}" "\n" newline)
+  if(NOT newline EQUAL -1)
+    message(FATAL_ERROR "${file}: expected one line on stderr, got:\n${err}")
+  endif()
+  string(FIND "${err}" "${expected}" found)
+  if(found EQUAL -1)
+    message(FATAL_ERROR "${file}: stderr does not contain '${expected}':\n${err}")
+  endif()
+  string(FIND "${err}" "${file}" named)
+  if(named EQUAL -1)
+    message(FATAL_ERROR "${file}: stderr does not name the file:\n${err}")
+  endif()
+  message(STATUS "${file}: ${err}")
+endforeach()
+execute_process(COMMAND ${CTAP} check ${DATA}/does-not-exist.json RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "missing file: exit status ${rc}, expected 2")
+endif()

@@ -1,0 +1,22 @@
+# The generated paper suite: every case passes `ctap check` (start and target feasible), and the
+# generator gives the same file twice for one seed.
+execute_process(COMMAND ${CTAP} suite --count 100 --seed 1 --out ${OUT}/paper-a.json RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ctap suite failed: ${rc}")
+endif()
+execute_process(COMMAND ${CTAP} suite --count 100 --seed 1 --out ${OUT}/paper-b.json RESULT_VARIABLE rc)
+file(READ ${OUT}/paper-a.json a)
+file(READ ${OUT}/paper-b.json b)
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "the paper suite differs between two runs with seed 1")
+endif()
+execute_process(COMMAND ${CTAP} check ${OUT}/paper-a.json --json RESULT_VARIABLE rc
+                OUTPUT_VARIABLE report ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ctap check on the suite: exit ${rc}: ${err}")
+endif()
+string(JSON n GET "${report}" count)
+string(JSON feasible GET "${report}" feasible)
+if(NOT n EQUAL 100 OR NOT feasible EQUAL 100)
+  message(FATAL_ERROR "expected 100 of 100 cases feasible, got ${feasible} of ${n}")
+endif()

@@ -1,0 +1,163 @@
+#include "model/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "model/lower_bound.hpp"
+
+namespace ctap {
+namespace {
+
+const std::string kData = std::string(CTAP_SOURCE_DIR) + "/tests/data/";
+
+std::string error_of(const std::string& file) {
+  try {
+    load_scenario(kData + "bad/" + file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, RealWorldFileEqualsTheEmbeddedDefault) {
+  const Scenario file = load_scenario(kData + "realworld.json");
+  const Scenario embedded = realworld_scenario();
+  EXPECT_EQ(to_json(file).dump(), to_json(embedded).dump());
+}
+
+TEST(Scenario, RoundTripThroughJson) {
+  const Scenario s = realworld_scenario();
+  const Scenario back = scenario_from_json(to_json(s), "round trip");
+  EXPECT_EQ(to_json(back).dump(), to_json(s).dump());
+}
+
+TEST(Scenario, DefaultsFilledIn) {
+  const Scenario s = parse_scenario(R"({"start": [0, 0, 0.5], "target": [0.5, 0.5, 0.8]})", "x");
+  EXPECT_EQ(s.robot.n_aerial(), 2);
+  EXPECT_EQ(s.robot.n_ground(), 2);
+  ASSERT_EQ(s.start_aerial.size(), 2u);
+  EXPECT_NEAR(s.start_aerial[0].y(), 0.5, 1e-12);
+  EXPECT_NEAR(s.start_aerial[1].y(), -0.5, 1e-12);
+  EXPECT_NEAR(s.start_aerial[0].z(), 0.5 + std::sqrt(3.0) / 2, 1e-12);
+}
+
+TEST(Scenario, RealWorldCaseIsFeasible) {
+  const Scenario s = realworld_scenario();
+  const ConfigurationCheck start =
+      check_configuration(s.robot, s.obstacles, s.start_configuration(), s.robot.planning);
+  EXPECT_TRUE(start.valid()) << start.reason(s.robot);
+  EXPECT_TRUE(find_placement(s.robot, s.obstacles, s.target, 1).has_value());
+}
+
+struct BadCase {
+  const char* file;
+  const char* key;
+};
+
+class BadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadInput, ClearErrorNamingFileAndKey) {
+  const std::string msg = error_of(GetParam().file);
+  ASSERT_FALSE(msg.empty()) << GetParam().file << " was accepted";
+  EXPECT_NE(msg.find(GetParam().file), std::string::npos) << msg;
+  EXPECT_NE(msg.find(GetParam().key), std::string::npos) << msg;
+  EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, BadInput,
+    ::testing::Values(BadCase{"malformed.json", "malformed JSON at line 2"},
+                      BadCase{"unknown_key.json", "targit: unknown key"},
+                      BadCase{"wrong_type.json", "start: expected"},
+                      BadCase{"nan.json", "target: expected 3 finite numbers [x, y, z], got [NaN,"},
+                      BadCase{"infinite.json", "robot.platform_mass"},
+                      BadCase{"negative_size.json", "obstacles[0].size"},
+                      BadCase{"start_inside.json", "start: expected a point outside"},
+                      BadCase{"target_inside.json", "target: expected a point outside"},
+                      BadCase{"target_outside.json",
+                              "target: expected a point inside the workspace"},
+                      BadCase{"anchor_inside.json", "robot.ground_anchors[0]"},
+                      BadCase{"aerial_count.json", "start_aerial"},
+                      BadCase{"cable_type.json", "robot.aerial_cable_lengths[1]"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) {
+      const std::string f = info.param.file;
+      return f.substr(0, f.find('.'));
+    });
+
+TEST(Scenario, ConvexMeshObstacleParses) {
+  const Scenario s = parse_scenario(R"({
+    "obstacles": [{"vertices": [[0.5,0.5,0],[0.8,0.5,0],[0.5,0.8,0],[0.5,0.5,0.6]],
+                   "faces": [[0,1,2],[0,1,3],[0,2,3],[1,2,3]]}],
+    "start": [0, 0, 0.5], "target": [-0.5, 0.5, 0.8]})",
+                                    "mesh");
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_FALSE(s.obstacles[0].is_cuboid());
+  EXPECT_EQ(s.obstacles[0].halfspaces().A.rows(), 4);
+  const Scenario back = scenario_from_json(to_json(s), "mesh round trip");
+  EXPECT_EQ(to_json(back).dump(), to_json(s).dump());
+}
+
+TEST(Scenario, BadFaceIndexIsNamed) {
+  try {
+    parse_scenario(
+        R"({"obstacles": [{"vertices": [[0.5,0.5,0],[0.8,0.5,0],[0.5,0.8,0],[0.5,0.5,0.6]],
+                   "faces": [[0,1,2],[0,1,3],[0,2,3],[1,2,9]]}],
+                   "start": [0, 0, 0.5], "target": [-0.5, 0.5, 0.8]})",
+        "mesh.json");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("obstacles[0].faces[3][2]"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PaperSuite, DeterministicPerSeed) {
+  const Suite a = generate_paper_suite(20, 1), b = generate_paper_suite(20, 1);
+  const Suite c = generate_paper_suite(20, 2);
+  EXPECT_EQ(to_json(a).dump(), to_json(b).dump());
+  EXPECT_NE(to_json(a).dump(), to_json(c).dump());
+  // a prefix of a longer suite is the shorter suite
+  const Suite longer = generate_paper_suite(25, 1);
+  for (int k = 0; k < 20; ++k)
+    EXPECT_EQ(to_json(a.scenarios[k]).dump(), to_json(longer.scenarios[k]).dump());
+}
+
+TEST(PaperSuite, CasesFollowTheProtocol) {
+  const Suite suite = generate_paper_suite(100, 1);
+  ASSERT_EQ(suite.scenarios.size(), 100u);
+  int behind = 0;
+  for (const Scenario& s : suite.scenarios) {
+    ASSERT_EQ(s.obstacles.size(), 1u);
+    const Vec3 size = s.obstacles[0].size();
+    EXPECT_GE(size.x(), 0.1);
+    EXPECT_LE(size.x(), 0.5);
+    EXPECT_GE(size.y(), 0.1);
+    EXPECT_LE(size.y(), 0.5);
+    EXPECT_GE(size.z(), 0.2);
+    EXPECT_LE(size.z(), 1.0);
+    EXPECT_LE(s.obstacles[0].bottom_center().norm(), 0.8 + 1e-12);
+    EXPECT_EQ(s.start, Vec3(0, 0, 0.5));
+    // behind: the obstacle blocks the straight line from start to target
+    const PathBound b = path_length_lower_bound(s.start, s.target, s.obstacles, 0.08);
+    behind += b.length > (s.target - s.start).norm() + 1e-6;
+  }
+  EXPECT_GT(behind, 20);  // both sides are represented
+  EXPECT_LT(behind, 90);
+}
+
+TEST(Suite, ParseSuiteNamesTheScenario) {
+  try {
+    parse_suite(R"({"name": "s", "scenarios": [{"start": [0,0,0.5], "target": [0.5,0.5,0.8]},
+                                               {"start": [0,0,0.5]}]})",
+                "suite.json");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("suite.json: scenarios[1]: target: missing key"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace ctap

@@ -1,0 +1,153 @@
+#include "model/statics.hpp"
+
+#include <gtest/gtest.h>
+
+#include "model/configuration.hpp"
+#include "model/random.hpp"
+
+namespace ctap {
+namespace {
+
+Vec3 random_unit_upper(Rng& rng) {
+  const double z = rng.uniform(0.2, 1.0), phi = rng.uniform(0, 2 * M_PI);
+  const double s = std::sqrt(1 - z * z);
+  return {s * std::cos(phi), s * std::sin(phi), z};
+}
+
+struct Bounds {
+  Eigen::VectorXd lo, hi;
+};
+Bounds robot_bounds(const RobotParams& r) {
+  Bounds b{Eigen::VectorXd::Constant(r.n_cables(), r.tension_min), Eigen::VectorXd(r.n_cables())};
+  for (int k = 0; k < r.n_cables(); ++k) b.hi[k] = r.tension_max(k);
+  return b;
+}
+
+TEST(Statics, ClosedFormIntervalMatchesVertexEnumeration) {
+  const RobotParams robot;
+  const Bounds b = robot_bounds(robot);
+  Rng rng(11);
+  int feasible = 0, infeasible = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Vec3 p(rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2), rng.uniform(0.1, 1.5));
+    std::vector<Vec3> a{p + random_unit_upper(rng), p + random_unit_upper(rng)};
+    const Matrix3X W = cable_directions(robot, p, a);
+    const TensionSolution s = solve_tensions(W, robot.weight(), b.lo, b.hi);
+    const auto vertices = tension_polytope_vertices(W, Vec3(0, 0, robot.weight()), b.lo, b.hi);
+    ASSERT_TRUE(s.closed_form);
+    ASSERT_EQ(s.feasible, !vertices.empty()) << "case " << n;
+    if (!s.feasible) {
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    // the feasible set is the segment between the two extreme vertices
+    const Eigen::VectorXd t_lo = s.t0 + s.lambda_lo * s.null_vector;
+    const Eigen::VectorXd t_hi = s.t0 + s.lambda_hi * s.null_vector;
+    for (const auto& v : vertices) {
+      const double lam = s.null_vector.dot(v - s.t0);
+      EXPECT_GE(lam, s.lambda_lo - 1e-9);
+      EXPECT_LE(lam, s.lambda_hi + 1e-9);
+    }
+    double d_lo = 1e9, d_hi = 1e9;
+    for (const auto& v : vertices) {
+      d_lo = std::min(d_lo, (v - t_lo).norm());
+      d_hi = std::min(d_hi, (v - t_hi).norm());
+    }
+    EXPECT_LT(d_lo, 1e-8);
+    EXPECT_LT(d_hi, 1e-8);
+    // chosen tensions balance the weight within bounds
+    EXPECT_LT((W * s.tensions - Vec3(0, 0, robot.weight())).norm(), 1e-10);
+    EXPECT_GE((s.tensions - b.lo).minCoeff(), -1e-12);
+    EXPECT_GE((b.hi - s.tensions).minCoeff(), -1e-12);
+  }
+  EXPECT_GT(feasible, 300);
+  EXPECT_GT(infeasible, 300);
+}
+
+TEST(Statics, GeneralPathForThreePlusThree) {
+  RobotParams robot;
+  robot.aerial_cable_lengths = {1.0, 1.0, 1.0};
+  robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  const Vec3 p(0, 0, 0.6);
+  const Configuration q{p, default_aerial_placement(robot, p)};
+  const TensionSolution s = solve_tensions(robot, q.platform, q.aerial);
+  ASSERT_TRUE(s.feasible);
+  EXPECT_FALSE(s.closed_form);
+  const Matrix3X W = cable_directions(robot, q.platform, q.aerial);
+  EXPECT_LT((W * s.tensions - Vec3(0, 0, robot.weight())).norm(), 1e-9);
+  EXPECT_GT(s.slack, 0.0);
+}
+
+TEST(Statics, NoTensionsWhenAllCablesPullDown) {
+  const RobotParams robot;
+  const Vec3 p(0, 0, 2.0);
+  // UAVs below the platform: nothing can hold it up
+  const std::vector<Vec3> a{p + Vec3(0, 0.6, -0.8), p + Vec3(0, -0.6, -0.8)};
+  EXPECT_FALSE(solve_tensions(robot, p, a).feasible);
+}
+
+TEST(ForwardStatics, EquilibriumAndTautCablesAtLength) {
+  const RobotParams robot;
+  Rng rng(5);
+  int tested = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Vec3 p(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0.2, 1.2));
+    std::vector<Vec3> a{p + random_unit_upper(rng), p + random_unit_upper(rng)};
+    std::vector<double> l = winch_lengths(robot, p);
+    for (double& x : l) x += rng.uniform() < 0.3 ? rng.uniform(0.0, 0.3) : 0.0;  // some slack
+    const ForwardStatics fs = forward_statics(robot, a, l);
+    if (!fs.feasible) continue;
+    ++tested;
+    const Matrix3X W = cable_directions(robot, fs.platform, a);
+    EXPECT_LT((W * fs.tensions - Vec3(0, 0, robot.weight())).norm(), 1e-9) << "case " << n;
+    EXPECT_GE(fs.tensions.minCoeff(), 0.0);
+    for (int k = 0; k < robot.n_cables(); ++k) {
+      const Vec3 anchor = k < 2 ? a[k] : robot.ground_anchors[k - 2];
+      const double len = k < 2 ? robot.aerial_cable_lengths[k] : l[k - 2];
+      const double d = (fs.platform - anchor).norm();
+      EXPECT_LE(d, len + 1e-9);
+      if (fs.taut[k]) {
+        EXPECT_NEAR(d, len, 1e-7);
+      } else {
+        EXPECT_EQ(fs.tensions[k], 0.0);
+      }
+    }
+  }
+  EXPECT_GT(tested, 1500);
+}
+
+TEST(ForwardStatics, RecoversATautConfiguration) {
+  // winch lengths set to the distances of a feasible configuration: the platform stays there
+  const RobotParams robot;
+  const Vec3 p(0, 0, 0.5);
+  const auto a = default_aerial_placement(robot, p);
+  const ForwardStatics fs = forward_statics(robot, a, winch_lengths(robot, p));
+  ASSERT_TRUE(fs.feasible);
+  EXPECT_LT((fs.platform - p).norm(), 1e-9);
+  for (int k = 0; k < 4; ++k) EXPECT_TRUE(fs.taut[k]);
+  EXPECT_GT(fs.tensions.minCoeff(), 0.0);
+}
+
+TEST(ForwardStatics, SlackWinchCarriesNoTension) {
+  const RobotParams robot;
+  const Vec3 p(0, 0, 0.5);
+  const auto a = default_aerial_placement(robot, p);
+  std::vector<double> l = winch_lengths(robot, p);
+  l[0] += 0.3;
+  const ForwardStatics fs = forward_statics(robot, a, l);
+  ASSERT_TRUE(fs.feasible);
+  EXPECT_FALSE(fs.taut[2]);
+  EXPECT_EQ(fs.tensions[2], 0.0);
+  EXPECT_LT(fs.platform.x(), 0.0);  // pulled towards the other winch at -x
+}
+
+TEST(ForwardStatics, UnreachableCablesAreInfeasible) {
+  const RobotParams robot;
+  const std::vector<Vec3> a{{0, 0.5, 2.5}, {0, -0.5, 2.5}};
+  // winches too short to reach anywhere the aerial cables allow
+  EXPECT_FALSE(forward_statics(robot, a, {0.5, 0.5}).feasible);
+}
+
+}  // namespace
+}  // namespace ctap
