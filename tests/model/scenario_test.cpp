@@ -80,8 +80,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"anchor_inside.json", "robot.ground_anchors[0]"},
                       BadCase{"aerial_count.json", "start_aerial"},
                       BadCase{"cable_type.json", "robot.aerial_cable_lengths[1]"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) {
-      const std::string f = info.param.file;
+    [](const ::testing::TestParamInfo<BadCase>& param_info) {
+      const std::string f = param_info.param.file;
       return f.substr(0, f.find('.'));
     });
 
