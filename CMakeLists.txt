@@ -22,6 +22,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fcl REQUIRED)
 
 add_subdirectory(src/model)
+add_subdirectory(src/optim)
 add_subdirectory(src/cli)
 
 if(CTAP_BUILD_TESTS)

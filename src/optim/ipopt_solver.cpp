@@ -1,0 +1,229 @@
+// The Ipopt adapter: the only file that includes Ipopt.
+#include <chrono>
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+
+#include "optim/optimizer.hpp"
+
+namespace ctap::optim {
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kSolved: return "solved";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kTimeLimit: return "time_limit";
+    case SolveStatus::kFailed: return "failed";
+  }
+  return "failed";
+}
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+const char* ipopt_name(Ipopt::SolverReturn s) {
+  switch (s) {
+    case Ipopt::SUCCESS: return "Solve_Succeeded";
+    case Ipopt::MAXITER_EXCEEDED: return "Maximum_Iterations_Exceeded";
+    case Ipopt::CPUTIME_EXCEEDED: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::STOP_AT_TINY_STEP: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "Solved_To_Acceptable_Level";
+    case Ipopt::LOCAL_INFEASIBILITY: return "Infeasible_Problem_Detected";
+    case Ipopt::USER_REQUESTED_STOP: return "User_Requested_Stop";
+    case Ipopt::DIVERGING_ITERATES: return "Diverging_Iterates";
+    case Ipopt::RESTORATION_FAILURE: return "Restoration_Failed";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "Error_In_Step_Computation";
+    case Ipopt::INVALID_NUMBER_DETECTED: return "Invalid_Number_Detected";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::INTERNAL_ERROR: return "Internal_Error";
+    default: return "Unknown_Error";
+  }
+}
+
+class Adapter : public Ipopt::TNLP {
+ public:
+  Adapter(const Nlp& nlp, Eigen::VectorXd x0, const Multipliers* mult)
+      : nlp_(nlp), x0_(std::move(x0)), mult_(mult) {
+    nlp_.bounds(g_lo_, g_hi_);
+    // record the sparsity once, at the start point
+    nlp_.jacobian(x0_.data(), jac_);
+    y_probe_ = Eigen::VectorXd::Ones(nlp_.rows());
+    nlp_.hessian(x0_.data(), 1.0, y_probe_.data(), hess_);
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.n;
+    m = nlp_.rows();
+    nnz_jac = static_cast<Index>(jac_.size());
+    nnz_h = static_cast<Index>(hess_.size());
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = nlp_.x_lo[i];
+      x_u[i] = nlp_.x_hi[i];
+    }
+    for (Index i = 0; i < m; ++i) {
+      g_l[i] = g_lo_[i];
+      g_u[i] = g_hi_[i];
+    }
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_L, Number* z_U,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x)
+      for (Index i = 0; i < n; ++i) x[i] = x0_[i];
+    if (init_z || init_lambda) {
+      if (!mult_ || mult_->z_lower.size() != n || mult_->constraints.size() != m) return false;
+      if (init_z)
+        for (Index i = 0; i < n; ++i) {
+          z_L[i] = mult_->z_lower[i];
+          z_U[i] = mult_->z_upper[i];
+        }
+      if (init_lambda)
+        for (Index i = 0; i < m; ++i) lambda[i] = mult_->constraints[i];
+    }
+    return true;
+  }
+  bool eval_f(Index, const Number* x, bool, Number& obj) override {
+    obj = nlp_.cost(x);
+    return std::isfinite(obj);
+  }
+  bool eval_grad_f(Index, const Number* x, bool, Number* grad) override {
+    nlp_.cost_gradient(x, grad);
+    return true;
+  }
+  bool eval_g(Index, const Number* x, bool, Index, Number* g) override {
+    nlp_.constraints(x, g);
+    return true;
+  }
+  bool eval_jac_g(Index, const Number* x, bool, Index, Index nele, Index* iRow, Index* jCol,
+                  Number* values) override {
+    if (!values) {
+      for (Index e = 0; e < nele; ++e) {
+        iRow[e] = jac_.rows()[e];
+        jCol[e] = jac_.cols()[e];
+      }
+      return true;
+    }
+    jac_.begin_values();
+    nlp_.jacobian(x, jac_);
+    if (jac_.cursor() != jac_.size()) return false;  // structure changed: a bug, stop cleanly
+    std::copy(jac_.values().begin(), jac_.values().end(), values);
+    return true;
+  }
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool,
+              Index nele, Index* iRow, Index* jCol, Number* values) override {
+    if (!values) {
+      for (Index e = 0; e < nele; ++e) {
+        iRow[e] = hess_.rows()[e];
+        jCol[e] = hess_.cols()[e];
+      }
+      return true;
+    }
+    hess_.begin_values();
+    nlp_.hessian(x, obj_factor, lambda, hess_);
+    if (hess_.cursor() != hess_.size()) return false;
+    std::copy(hess_.values().begin(), hess_.values().end(), values);
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number, Number, Number, Number,
+                             Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L,
+                         const Number* z_U, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    status_ = status;
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    result_mult_.z_lower = Eigen::Map<const Eigen::VectorXd>(z_L, n);
+    result_mult_.z_upper = Eigen::Map<const Eigen::VectorXd>(z_U, n);
+    result_mult_.constraints = Eigen::Map<const Eigen::VectorXd>(lambda, m);
+    objective_ = obj;
+  }
+
+  const Nlp& nlp_;
+  Eigen::VectorXd x0_, g_lo_, g_hi_, y_probe_;
+  const Multipliers* mult_;
+  Triplets jac_, hess_;
+  Ipopt::SolverReturn status_ = Ipopt::INTERNAL_ERROR;
+  Eigen::VectorXd x_;
+  Multipliers result_mult_;
+  double objective_ = 0.0;
+  int iterations_ = 0;
+};
+
+}  // namespace
+
+OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
+                         const std::optional<Trajectory>& guess, const std::string& guess_name,
+                         const Multipliers* multipliers) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const Transcription tr(scenario, options.transcription);
+  OptimizerResult result;
+  result.initial_guess = guess ? guess_name : "straight line";
+  result.intervals = tr.layout().intervals;
+  const Eigen::VectorXd x0 = tr.initial_point(guess ? *guess : tr.straight_line_guess());
+
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0, multipliers);
+  result.variables = tr.nlp().n;
+  result.constraints = tr.nlp().rows();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", options.print_level);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  app->Options()->SetNumericValue("tol", options.tolerance);
+  app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
+  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time);
+  app->Options()->SetNumericValue("mu_init", options.mu_init);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetStringValue("hessian_approximation",
+                                 options.exact_hessian ? "exact" : "limited-memory");
+  if (options.warm_start_multipliers && multipliers) {
+    app->Options()->SetStringValue("warm_start_init_point", "yes");
+    app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
+    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+  }
+  if (options.derivative_test) {
+    app->Options()->SetStringValue("derivative_test", "second-order");
+    app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
+  }
+  Ipopt::ApplicationReturnStatus st = app->Initialize();
+  if (st != Ipopt::Solve_Succeeded) {
+    result.ipopt_status = "Initialization_Failed";
+    return result;
+  }
+  st = app->OptimizeTNLP(adapter);
+  result.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  result.ipopt_status = ipopt_name(adapter->status_);
+  result.iterations = adapter->iterations_;
+  switch (adapter->status_) {
+    case Ipopt::SUCCESS: result.status = SolveStatus::kSolved; break;
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT: result.status = SolveStatus::kAcceptable; break;
+    case Ipopt::LOCAL_INFEASIBILITY: result.status = SolveStatus::kInfeasible; break;
+    case Ipopt::MAXITER_EXCEEDED: result.status = SolveStatus::kIterationLimit; break;
+    case Ipopt::CPUTIME_EXCEEDED: result.status = SolveStatus::kTimeLimit; break;
+    default: result.status = SolveStatus::kFailed; break;
+  }
+  if (adapter->x_.size() == tr.nlp().n) {
+    result.x = adapter->x_;
+    result.objective = adapter->objective_;
+    result.constraint_violation = tr.nlp().violation(result.x.data());
+    result.plan = tr.trajectory(result.x);
+    result.multipliers = adapter->result_mult_;
+  }
+  return result;
+}
+
+}  // namespace ctap::optim

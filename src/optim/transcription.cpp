@@ -1,0 +1,193 @@
+#include "optim/transcription.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/lower_bound.hpp"
+#include "model/statics.hpp"
+
+namespace ctap::optim {
+
+namespace {
+constexpr double kInf = 1e20;
+}
+
+Transcription::Transcription(const Scenario& scenario, const TranscriptionOptions& options)
+    : scenario_(scenario), options_(options) {
+  const RobotParams& robot = scenario.robot;
+  layout_.n_aerial = robot.n_aerial();
+  layout_.n_ground = robot.n_ground();
+  layout_.intervals = options.intervals;
+  if (layout_.intervals <= 0) {
+    const double bound = path_length_lower_bound(scenario.start, scenario.target,
+                                                 scenario.obstacles, robot.planning.platform)
+                             .length;
+    layout_.intervals = std::clamp(static_cast<int>(std::ceil(bound / options.knot_spacing)),
+                                   options.min_intervals, options.max_intervals);
+  }
+  const Layout& L = layout_;
+  const int N = L.intervals;
+
+  // swept bodies: every body over every interval against every obstacle
+  int dual = L.duals_begin();
+  for (int o = 0; o < static_cast<int>(scenario.obstacles.size()); ++o) {
+    const int F = static_cast<int>(scenario.obstacles[o].halfspaces().A.rows());
+    for (int k = 0; k < N; ++k) {
+      auto add = [&](int kind, int index, double margin, std::vector<PointRef> pts) {
+        bodies_.push_back({o, k, kind, index, margin, std::move(pts), dual});
+        dual += F;
+      };
+      const PointRef p0{L.p(k)}, p1{L.p(k + 1)};
+      add(0, 0, robot.planning.platform, {p0, p1});
+      for (int i = 0; i < L.n_aerial; ++i) {
+        const PointRef a0{L.a(i, k)}, a1{L.a(i, k + 1)};
+        add(1, i, robot.planning.uav, {a0, a1});
+        add(2, i, robot.planning.cable, {a0, p0, a1, p1});
+      }
+      for (int j = 0; j < L.n_ground; ++j)
+        add(3, j, robot.planning.cable, {PointRef{-1, robot.ground_anchors[j]}, p0, p1});
+    }
+  }
+
+  // variables and their bounds
+  nlp_.n = dual;
+  nlp_.x_lo = Eigen::VectorXd::Constant(nlp_.n, -kInf);
+  nlp_.x_hi = Eigen::VectorXd::Constant(nlp_.n, kInf);
+  const Aabb& ws = robot.workspace;
+  for (int k = 0; k <= N; ++k) {
+    for (int c = 0; c < 3; ++c) {
+      nlp_.x_lo[L.p(k) + c] = ws.lo[c];
+      nlp_.x_hi[L.p(k) + c] = ws.hi[c];
+      for (int i = 0; i < L.n_aerial; ++i) {
+        nlp_.x_lo[L.a(i, k) + c] = ws.lo[c];
+        nlp_.x_hi[L.a(i, k) + c] = ws.hi[c];
+      }
+    }
+    nlp_.x_lo[L.p(k) + 2] = std::max(ws.lo.z(), robot.min_height_platform);
+    for (int i = 0; i < L.n_aerial; ++i)
+      nlp_.x_lo[L.a(i, k) + 2] = std::max(ws.lo.z(), robot.min_height_uav);
+    for (int c = 0; c < robot.n_cables(); ++c) {
+      nlp_.x_lo[L.t(c, k)] = robot.tension_min;
+      nlp_.x_hi[L.t(c, k)] = robot.tension_max(c);
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    nlp_.x_lo[L.p(0) + c] = nlp_.x_hi[L.p(0) + c] = scenario.start[c];
+    nlp_.x_lo[L.p(N) + c] = nlp_.x_hi[L.p(N) + c] = scenario.target[c];
+    for (int i = 0; i < L.n_aerial; ++i)
+      nlp_.x_lo[L.a(i, 0) + c] = nlp_.x_hi[L.a(i, 0) + c] = scenario.start_aerial[i][c];
+  }
+  nlp_.x_lo[L.time()] = 0.5;
+  nlp_.x_hi[L.time()] = options.max_time;
+  for (int v = L.duals_begin(); v < nlp_.n; ++v) nlp_.x_lo[v] = 0.0;
+
+  // constraints and costs
+  const double margin = options.speed_margin;
+  nlp_.blocks.push_back(make_closure(L, robot));
+  nlp_.blocks.push_back(make_equilibrium(L, robot));
+  nlp_.blocks.push_back(make_uav_speed(L, margin * robot.max_speed_aerial));
+  nlp_.blocks.push_back(make_winch_rate(L, robot, margin * robot.max_rate_winch));
+  if (L.n_aerial > 1) nlp_.blocks.push_back(make_uav_separation(L, robot.min_uav_distance));
+  if (!bodies_.empty()) nlp_.blocks.push_back(make_obstacle_avoidance(bodies_, scenario.obstacles));
+  const CostWeights& w = options.weights;
+  nlp_.costs.push_back(make_path_cost(L, w.path));
+  nlp_.costs.push_back(make_aerial_cost(L, w.aerial));
+  nlp_.costs.push_back(make_tension_cost(L, robot, w.tension));
+  nlp_.costs.push_back(make_time_cost(L, w.time));
+}
+
+Trajectory Transcription::straight_line_guess() const {
+  const RobotParams& robot = scenario_.robot;
+  Trajectory tr = Trajectory::for_robot(robot);
+  const int N = layout_.intervals;
+  const double duration =
+      (scenario_.target - scenario_.start).norm() / (options_.speed_margin * robot.max_speed_aerial);
+  for (int k = 0; k <= N; ++k) {
+    const double s = static_cast<double>(k) / N;
+    Configuration q{scenario_.start + s * (scenario_.target - scenario_.start), {}};
+    for (int i = 0; i < robot.n_aerial(); ++i)
+      q.aerial.push_back(q.platform + (scenario_.start_aerial[i] - scenario_.start));
+    tr.push_back(s * std::max(duration, 1.0), q, winch_lengths(robot, q.platform));
+  }
+  return tr;
+}
+
+Eigen::VectorXd Transcription::initial_point(const Trajectory& guess) const {
+  const RobotParams& robot = scenario_.robot;
+  const Layout& L = layout_;
+  const int N = L.intervals;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(nlp_.n);
+  const double t0 = guess.t.front(), dur = std::max(guess.duration(), 1e-6);
+  for (int k = 0; k <= N; ++k) {
+    Configuration q = guess.configuration_at(t0 + dur * k / N);
+    // keep the UAVs on their cable spheres
+    for (int i = 0; i < L.n_aerial; ++i) {
+      Vec3 d = q.aerial[i] - q.platform;
+      if (d.norm() < 1e-9) d = Vec3::UnitZ();
+      q.aerial[i] = q.platform + robot.aerial_cable_lengths[i] * d.normalized();
+    }
+    x.segment<3>(L.p(k)) = q.platform;
+    for (int i = 0; i < L.n_aerial; ++i) x.segment<3>(L.a(i, k)) = q.aerial[i];
+    const TensionSolution ts = solve_tensions(robot, q.platform, q.aerial);
+    for (int c = 0; c < robot.n_cables(); ++c) {
+      const double mid = 0.5 * (robot.tension_min + robot.tension_max(c));
+      x[L.t(c, k)] = ts.feasible ? ts.tensions[c] : mid;
+    }
+  }
+  // T: the guess's duration, but no less than the speed limits need for these knots
+  double T = guess.duration();
+  for (int k = 0; k < N; ++k) {
+    for (int i = 0; i < L.n_aerial; ++i)
+      T = std::max(T, N * (x.segment<3>(L.a(i, k + 1)) - x.segment<3>(L.a(i, k))).norm() /
+                          (options_.speed_margin * robot.max_speed_aerial));
+    for (int j = 0; j < L.n_ground; ++j) {
+      const Vec3& g = robot.ground_anchors[j];
+      const double dl = (g - Vec3(x.segment<3>(L.p(k + 1)))).norm() -
+                        (g - Vec3(x.segment<3>(L.p(k)))).norm();
+      T = std::max(T, N * std::abs(dl) / (options_.speed_margin * robot.max_rate_winch));
+    }
+  }
+  x[L.time()] = std::clamp(T, nlp_.x_lo[L.time()], nlp_.x_hi[L.time()]);
+  // respect the variable bounds (fixed start and target included)
+  x = x.cwiseMax(nlp_.x_lo).cwiseMin(nlp_.x_hi);
+  set_duals_from_geometry(x);
+  return x;
+}
+
+void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
+  for (const SweptBody& s : bodies_) {
+    const Halfspaces& h = scenario_.obstacles[s.obstacle].halfspaces();
+    const int F = static_cast<int>(h.A.rows());
+    // the face whose plane best separates all points of the body
+    int best = 0;
+    double best_sep = -kInf;
+    for (int f = 0; f < F; ++f) {
+      double sep = kInf;
+      for (const PointRef& e : s.points)
+        sep = std::min(sep, h.A.row(f).dot(e.eval(x.data())) - h.b[f]);
+      if (sep > best_sep) {
+        best_sep = sep;
+        best = f;
+      }
+    }
+    x.segment(s.dual, F).setZero();
+    x[s.dual + best] = 1.0;
+  }
+}
+
+Trajectory Transcription::trajectory(const Eigen::VectorXd& x) const {
+  const RobotParams& robot = scenario_.robot;
+  const Layout& L = layout_;
+  Trajectory tr = Trajectory::for_robot(robot);
+  const double T = x[L.time()];
+  for (int k = 0; k <= L.intervals; ++k) {
+    Configuration q{x.segment<3>(L.p(k)), {}};
+    for (int i = 0; i < L.n_aerial; ++i) q.aerial.push_back(x.segment<3>(L.a(i, k)));
+    std::vector<double> t;
+    for (int c = 0; c < robot.n_cables(); ++c) t.push_back(x[L.t(c, k)]);
+    tr.push_back(T * k / L.intervals, q, winch_lengths(robot, q.platform), t);
+  }
+  return tr;
+}
+
+}  // namespace ctap::optim

@@ -1,0 +1,54 @@
+// Building the NLP of model.md section 3 from a scenario, warm starts, and reading plans back.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/scenario.hpp"
+#include "model/trajectory.hpp"
+#include "optim/blocks.hpp"
+#include "optim/layout.hpp"
+#include "optim/nlp.hpp"
+
+namespace ctap::optim {
+
+struct TranscriptionOptions {
+  // Number of intervals N; 0 chooses it from the lower bound so that the platform moves about
+  // `knot_spacing` metres per interval (front- and back-side targets alike).
+  int intervals = 0;
+  double knot_spacing = 0.06;    // [m]
+  int min_intervals = 16, max_intervals = 60;
+  double speed_margin = 0.85;    // plan at this fraction of the UAV speed and winch rate limits
+  double max_time = 120.0;       // upper bound on T [s]
+  CostWeights weights;
+};
+
+class Transcription {
+ public:
+  Transcription(const Scenario& scenario, const TranscriptionOptions& options);
+
+  const Nlp& nlp() const { return nlp_; }
+  const Layout& layout() const { return layout_; }
+  const std::vector<SweptBody>& swept_bodies() const { return bodies_; }
+
+  // A primal point from any trajectory: resampled at the knots (uniform in time), tensions from
+  // the statics, T from the trajectory's duration (at least what the speed limits need), and the
+  // dual certificates from the geometry (the face that best separates each swept body).
+  Eigen::VectorXd initial_point(const Trajectory& guess) const;
+  // The straight line from start to target with the UAVs carried along (the cold start).
+  Trajectory straight_line_guess() const;
+  // Dual certificates for the bodies at x (overwrites the dual part of x).
+  void set_duals_from_geometry(Eigen::VectorXd& x) const;
+
+  // The plan at the knots as a Trajectory (times k T / N, winch lengths |g - p|).
+  Trajectory trajectory(const Eigen::VectorXd& x) const;
+
+ private:
+  Scenario scenario_;
+  TranscriptionOptions options_;
+  Layout layout_;
+  std::vector<SweptBody> bodies_;
+  Nlp nlp_;
+};
+
+}  // namespace ctap::optim
