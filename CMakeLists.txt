@@ -20,6 +20,7 @@ target_compile_options(ctap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fcl REQUIRED)
+find_package(mujoco REQUIRED)
 
 add_subdirectory(src/model)
 add_subdirectory(src/optim)

@@ -5,6 +5,7 @@ add_executable(ctap_tests
   model/lower_bound_test.cpp
   model/scenario_test.cpp
   model/trajectory_test.cpp
+  model/simulator_test.cpp
   optim/derivatives_test.cpp
   optim/optimizer_test.cpp
 )

@@ -9,7 +9,10 @@ add_library(ctap_model
   trajectory.cpp
   scenario.cpp
   suite.cpp
+  simulator.cpp
+  result.cpp
 )
 add_library(ctap::model ALIAS ctap_model)
 target_include_directories(ctap_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)
-target_link_libraries(ctap_model PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json fcl ctap_warnings)
+target_link_libraries(ctap_model PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+                                 PRIVATE fcl mujoco::mujoco ctap_warnings)

@@ -1,0 +1,83 @@
+// The MuJoCo 2.2 simulation of a CTAP: the dynamic truth every planner is judged in.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/configuration.hpp"
+#include "model/scenario.hpp"
+#include "model/trajectory.hpp"
+
+namespace ctap {
+
+struct SimOptions {
+  double timestep = 0.002;         // [s]
+  double platform_damping = 0.2;   // linear drag on the platform [N s/m]
+  double cable_timeconst = 0.01;   // stiffness of the cable (tendon limit) constraint [s]
+  double sensor_noise = 0.0;       // std of noise on observed positions [m] (agents only)
+  int failed_actuator = -1;        // aerial i (0..n_a-1) or ground n_a+j; -1: none
+  double failure_time = std::numeric_limits<double>::infinity();  // when it stops responding [s]
+  std::uint64_t seed = 1;
+};
+
+// What the simulation knows at one instant.
+struct SimState {
+  double time = 0.0;
+  Vec3 platform = Vec3::Zero(), platform_velocity = Vec3::Zero();
+  std::vector<Vec3> aerial, aerial_velocity;
+  std::vector<double> winch_lengths, winch_rates;
+  std::vector<double> tensions;  // aerial first, then ground [N]
+  Configuration configuration() const { return {platform, aerial}; }
+};
+
+class Simulator {
+ public:
+  Simulator(const Scenario& scenario, const SimOptions& options = {});
+  ~Simulator();
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
+
+  // Back to the start configuration (UAVs at start_aerial, winch lengths taut at the start),
+  // with the platform settled under gravity.
+  void reset();
+  // One control period `dt` (the robot's control_period by default) with commanded UAV
+  // velocities and winch rates, each clipped to its limit; a failed actuator holds still.
+  void step(const std::vector<Vec3>& uav_velocity, const std::vector<double>& winch_rate,
+            double dt = -1.0);
+  // Position the actuators directly (a settle from any configuration, for tests).
+  void set_actuators(const std::vector<Vec3>& aerial, const std::vector<double>& winch_lengths);
+  // Advance with the actuators held still.
+  void settle(double seconds);
+
+  const SimState& state() const { return state_; }
+  double time() const { return state_.time; }
+  // Obstacles where they are now (they move at the scenario's obstacle velocity).
+  std::vector<Obstacle> obstacles() const;
+  // Geometric clearance of the platform, UAVs and every cable now (MuJoCo tendons pass through
+  // geometry, so cables are checked here).
+  Clearance clearance(const BodyRadii& radii) const;
+  const Scenario& scenario() const { return scenario_; }
+  // The generated MJCF text (for inspection and rendering).
+  const std::string& mjcf() const { return mjcf_; }
+  int warnings() const;
+
+  struct Impl;
+  Impl& impl() const { return *impl_; }
+
+ private:
+  void read_state();
+  Scenario scenario_;
+  SimOptions options_;
+  std::string mjcf_;
+  std::unique_ptr<Impl> impl_;
+  SimState state_;
+};
+
+// The MJCF model of a scenario (obstacles, platform, UAVs as mocap bodies, cables as pull-only
+// spatial tendons with tension sensors).
+std::string build_mjcf(const Scenario& scenario, const SimOptions& options);
+
+}  // namespace ctap
