@@ -24,6 +24,7 @@ find_package(mujoco REQUIRED)
 
 add_subdirectory(src/model)
 add_subdirectory(src/optim)
+add_subdirectory(src/sampling)
 add_subdirectory(src/cli)
 
 if(CTAP_BUILD_TESTS)

@@ -8,8 +8,10 @@ add_executable(ctap_tests
   model/simulator_test.cpp
   optim/derivatives_test.cpp
   optim/optimizer_test.cpp
+  sampling/sampler_test.cpp
+  api/planners_test.cpp
 )
-target_link_libraries(ctap_tests PRIVATE ctap::model ctap::optim fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
+target_link_libraries(ctap_tests PRIVATE ctap::ctap fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 

@@ -9,5 +9,6 @@ namespace ctap::cli {
 
 void add_check(CLI::App& app);
 void add_suite(CLI::App& app);
+void add_plan(CLI::App& app);
 
 }  // namespace ctap::cli

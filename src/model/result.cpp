@@ -10,11 +10,16 @@ namespace ctap {
 
 const char* to_string(PlanStatus s) {
   switch (s) {
-    case PlanStatus::kReached: return "reached";
-    case PlanStatus::kCollision: return "collision";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kInfeasible: return "infeasible";
-    case PlanStatus::kSolverFailed: return "solver_failed";
+    case PlanStatus::kReached:
+      return "reached";
+    case PlanStatus::kCollision:
+      return "collision";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInfeasible:
+      return "infeasible";
+    case PlanStatus::kSolverFailed:
+      return "solver_failed";
   }
   return "solver_failed";
 }
@@ -111,10 +116,10 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
   r.solver_status = outcome.solver_status;
   r.initial_guess = outcome.initial_guess;
   r.note = outcome.note;
-  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
-                                                        scenario.obstacles,
-                                                        scenario.robot.planning.platform)
-                                    .length;
+  r.path_length_lower_bound_m =
+      path_length_lower_bound(scenario.start, scenario.target, scenario.obstacles,
+                              scenario.robot.planning.platform)
+          .length;
   return r;
 }
 

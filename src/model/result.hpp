@@ -18,14 +18,14 @@ const char* to_string(PlanStatus s);
 
 // What an offline planner hands over before anything is executed.
 struct PlanOutcome {
-  bool ok = false;                              // a plan exists
+  bool ok = false;                                 // a plan exists
   PlanStatus failure = PlanStatus::kSolverFailed;  // why not, when !ok
   Trajectory plan;
   double planning_time_s = 0.0;
-  int iterations = -1;                          // optimizer iterations (-1: not an optimizer)
+  int iterations = -1;  // optimizer iterations (-1: not an optimizer)
   std::string solver_status;
   std::string initial_guess;
-  std::string note;                             // fallbacks taken, etc.
+  std::string note;  // fallbacks taken, etc.
 };
 
 struct Tracking {
@@ -46,14 +46,14 @@ struct PlanResult {
   double final_error_m = 0.0;
   double min_clearance_m = 0.0;
   std::string min_clearance_body;
-  double reach_time_s = -1.0;                // simulated time of first reaching the target
+  double reach_time_s = -1.0;  // simulated time of first reaching the target
   int iterations = -1;
   std::string solver_status;
   std::string initial_guess;
   std::string note;
   Tracking tracking;
-  Trajectory trajectory;                     // as executed in the simulation
-  Trajectory plan;                           // as planned (offline planners)
+  Trajectory trajectory;  // as executed in the simulation
+  Trajectory plan;        // as planned (offline planners)
 };
 
 // Execute a planned trajectory in the simulation: each UAV tracks its planned positions, each

@@ -13,7 +13,9 @@ namespace {
 // MuJoCo reports errors through a C callback; keep the message and raise it from C++ afterwards
 // (no exception crosses MuJoCo's C frames).
 thread_local std::string g_mujoco_error;
-void on_mujoco_error(const char* msg) { g_mujoco_error = msg; }
+void on_mujoco_error(const char* msg) {
+  g_mujoco_error = msg;
+}
 void on_mujoco_warning(const char* msg) {
   if (g_mujoco_error.empty()) g_mujoco_error = std::string("warning: ") + msg;
 }
@@ -77,14 +79,15 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
   }
   for (int i = 0; i < r.n_aerial(); ++i)
     x << "    <body name=\"uav" << i << "\" mocap=\"true\" pos=\"" << v3(s.start_aerial[i])
-      << "\">\n      <geom type=\"cylinder\" size=\"" << r.physical.uav << " 0.02\" rgba=\".2 .4 .8 1\" "
+      << "\">\n      <geom type=\"cylinder\" size=\"" << r.physical.uav
+      << " 0.02\" rgba=\".2 .4 .8 1\" "
       << "contype=\"0\" conaffinity=\"0\"/>\n      <site name=\"uav" << i
       << "\" size=\"0.01\"/>\n    </body>\n";
   x << "    <body name=\"platform\" pos=\"" << v3(s.start) << "\">\n"
     << "      <joint name=\"platform\" type=\"free\" damping=\"" << options.platform_damping
     << "\"/>\n"
-    << "      <geom type=\"sphere\" size=\"" << r.physical.platform << "\" mass=\"" << r.platform_mass
-    << "\" rgba=\".9 .7 .1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << "      <geom type=\"sphere\" size=\"" << r.physical.platform << "\" mass=\""
+    << r.platform_mass << "\" rgba=\".9 .7 .1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
     << "      <site name=\"platform\" size=\"0.01\"/>\n    </body>\n  </worldbody>\n  <tendon>\n";
   auto tendon = [&](const std::string& name, const std::string& anchor, double length) {
     x << "    <spatial name=\"" << name << "\" limited=\"true\" range=\"0 " << length
@@ -109,8 +112,8 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
 struct Simulator::Impl {
   mjModel* m = nullptr;
   mjData* d = nullptr;
-  std::vector<double> winch;       // commanded winch lengths
-  std::vector<Vec3> aerial;        // commanded UAV positions
+  std::vector<double> winch;  // commanded winch lengths
+  std::vector<Vec3> aerial;   // commanded UAV positions
   std::vector<Vec3> aerial_vel;
   std::vector<double> winch_rate;
   ~Impl() {

@@ -14,11 +14,11 @@
 namespace ctap {
 
 struct SimOptions {
-  double timestep = 0.002;         // [s]
-  double platform_damping = 0.2;   // linear drag on the platform [N s/m]
-  double cable_timeconst = 0.01;   // stiffness of the cable (tendon limit) constraint [s]
-  double sensor_noise = 0.0;       // std of noise on observed positions [m] (agents only)
-  int failed_actuator = -1;        // aerial i (0..n_a-1) or ground n_a+j; -1: none
+  double timestep = 0.002;        // [s]
+  double platform_damping = 0.2;  // linear drag on the platform [N s/m]
+  double cable_timeconst = 0.01;  // stiffness of the cable (tendon limit) constraint [s]
+  double sensor_noise = 0.0;      // std of noise on observed positions [m] (agents only)
+  int failed_actuator = -1;       // aerial i (0..n_a-1) or ground n_a+j; -1: none
   double failure_time = std::numeric_limits<double>::infinity();  // when it stops responding [s]
   std::uint64_t seed = 1;
 };

@@ -84,6 +84,34 @@ double path_length(const std::vector<Vec3>& points) {
   return len;
 }
 
+Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configuration>& path,
+                             double speed_margin, double min_step) {
+  Trajectory tr = Trajectory::for_robot(robot);
+  double time = 0.0;
+  std::vector<double> prev_l;
+  for (size_t k = 0; k < path.size(); ++k) {
+    const std::vector<double> l = winch_lengths(robot, path[k].platform);
+    if (k > 0) {
+      double step = min_step;
+      for (int i = 0; i < robot.n_aerial(); ++i)
+        step = std::max(step, (path[k].aerial[i] - path[k - 1].aerial[i]).norm() /
+                                  (speed_margin * robot.max_speed_aerial));
+      for (int j = 0; j < robot.n_ground(); ++j)
+        step = std::max(step, std::abs(l[j] - prev_l[j]) / (speed_margin * robot.max_rate_winch));
+      time += step;
+    }
+    const TensionSolution ts = solve_tensions(robot, path[k].platform, path[k].aerial);
+    std::vector<double> t;
+    if (ts.feasible)
+      t.assign(ts.tensions.data(), ts.tensions.data() + ts.tensions.size());
+    else
+      t.assign(robot.n_cables(), 0.0);
+    tr.push_back(time, path[k], l, t);
+    prev_l = l;
+  }
+  return tr;
+}
+
 std::vector<Obstacle> obstacles_at(const std::vector<Obstacle>& obstacles, const Vec3& velocity,
                                    double time) {
   if (velocity.isZero()) return obstacles;

@@ -9,7 +9,9 @@ namespace {
 using Mat3 = Eigen::Matrix3d;
 constexpr double kInf = 1e20;
 
-Vec3 vec(const double* x, int i) { return {x[i], x[i + 1], x[i + 2]}; }
+Vec3 vec(const double* x, int i) {
+  return {x[i], x[i + 1], x[i + 2]};
+}
 const Mat3 kI = Mat3::Identity();
 
 // r = |g - p|, u = (g - p) / r, and the derivatives of y . u(p) (model of a ground cable)
@@ -264,7 +266,8 @@ class UavSeparation : public ConstraintBlock {
   void values(const double* x, double* g) const override {
     int r = 0;
     for (int k = 1; k <= lay_.intervals; ++k)
-      for (auto [i, l] : pairs_) g[r++] = (vec(x, lay_.a(i, k)) - vec(x, lay_.a(l, k))).squaredNorm();
+      for (auto [i, l] : pairs_)
+        g[r++] = (vec(x, lay_.a(i, k)) - vec(x, lay_.a(l, k))).squaredNorm();
   }
   void jacobian(const double* x, int row0, Triplets& J) const override {
     int r = row0;
@@ -381,7 +384,8 @@ class DifferenceCost : public CostTerm {
   double value(const double* x) const override {
     double f = 0.0;
     for (const auto& c : chains_)
-      for (size_t k = 0; k + 1 < c.size(); ++k) f += (vec(x, c[k + 1]) - vec(x, c[k])).squaredNorm();
+      for (size_t k = 0; k + 1 < c.size(); ++k)
+        f += (vec(x, c[k + 1]) - vec(x, c[k])).squaredNorm();
     return w_ * f;
   }
   void gradient(const double* x, double* grad) const override {

@@ -10,12 +10,18 @@ namespace ctap::optim {
 
 const char* to_string(SolveStatus s) {
   switch (s) {
-    case SolveStatus::kSolved: return "solved";
-    case SolveStatus::kAcceptable: return "acceptable";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kTimeLimit: return "time_limit";
-    case SolveStatus::kFailed: return "failed";
+    case SolveStatus::kSolved:
+      return "solved";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kTimeLimit:
+      return "time_limit";
+    case SolveStatus::kFailed:
+      return "failed";
   }
   return "failed";
 }
@@ -27,20 +33,34 @@ using Ipopt::Number;
 
 const char* ipopt_name(Ipopt::SolverReturn s) {
   switch (s) {
-    case Ipopt::SUCCESS: return "Solve_Succeeded";
-    case Ipopt::MAXITER_EXCEEDED: return "Maximum_Iterations_Exceeded";
-    case Ipopt::CPUTIME_EXCEEDED: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::STOP_AT_TINY_STEP: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: return "Solved_To_Acceptable_Level";
-    case Ipopt::LOCAL_INFEASIBILITY: return "Infeasible_Problem_Detected";
-    case Ipopt::USER_REQUESTED_STOP: return "User_Requested_Stop";
-    case Ipopt::DIVERGING_ITERATES: return "Diverging_Iterates";
-    case Ipopt::RESTORATION_FAILURE: return "Restoration_Failed";
-    case Ipopt::ERROR_IN_STEP_COMPUTATION: return "Error_In_Step_Computation";
-    case Ipopt::INVALID_NUMBER_DETECTED: return "Invalid_Number_Detected";
-    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::INTERNAL_ERROR: return "Internal_Error";
-    default: return "Unknown_Error";
+    case Ipopt::SUCCESS:
+      return "Solve_Succeeded";
+    case Ipopt::MAXITER_EXCEEDED:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::CPUTIME_EXCEEDED:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::STOP_AT_TINY_STEP:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::LOCAL_INFEASIBILITY:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::USER_REQUESTED_STOP:
+      return "User_Requested_Stop";
+    case Ipopt::DIVERGING_ITERATES:
+      return "Diverging_Iterates";
+    case Ipopt::RESTORATION_FAILURE:
+      return "Restoration_Failed";
+    case Ipopt::ERROR_IN_STEP_COMPUTATION:
+      return "Error_In_Step_Computation";
+    case Ipopt::INVALID_NUMBER_DETECTED:
+      return "Invalid_Number_Detected";
+    case Ipopt::TOO_FEW_DEGREES_OF_FREEDOM:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::INTERNAL_ERROR:
+      return "Internal_Error";
+    default:
+      return "Unknown_Error";
   }
 }
 
@@ -209,12 +229,24 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   result.ipopt_status = ipopt_name(adapter->status_);
   result.iterations = adapter->iterations_;
   switch (adapter->status_) {
-    case Ipopt::SUCCESS: result.status = SolveStatus::kSolved; break;
-    case Ipopt::STOP_AT_ACCEPTABLE_POINT: result.status = SolveStatus::kAcceptable; break;
-    case Ipopt::LOCAL_INFEASIBILITY: result.status = SolveStatus::kInfeasible; break;
-    case Ipopt::MAXITER_EXCEEDED: result.status = SolveStatus::kIterationLimit; break;
-    case Ipopt::CPUTIME_EXCEEDED: result.status = SolveStatus::kTimeLimit; break;
-    default: result.status = SolveStatus::kFailed; break;
+    case Ipopt::SUCCESS:
+      result.status = SolveStatus::kSolved;
+      break;
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+      result.status = SolveStatus::kAcceptable;
+      break;
+    case Ipopt::LOCAL_INFEASIBILITY:
+      result.status = SolveStatus::kInfeasible;
+      break;
+    case Ipopt::MAXITER_EXCEEDED:
+      result.status = SolveStatus::kIterationLimit;
+      break;
+    case Ipopt::CPUTIME_EXCEEDED:
+      result.status = SolveStatus::kTimeLimit;
+      break;
+    default:
+      result.status = SolveStatus::kFailed;
+      break;
   }
   if (adapter->x_.size() == tr.nlp().n) {
     result.x = adapter->x_;

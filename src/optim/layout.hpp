@@ -35,11 +35,11 @@ struct PointRef {
 struct SweptBody {
   int obstacle = 0;
   int interval = 0;
-  int kind = 0;    // 0 platform, 1 uav, 2 aerial cable, 3 ground cable
-  int index = 0;   // which UAV or cable
+  int kind = 0;         // 0 platform, 1 uav, 2 aerial cable, 3 ground cable
+  int index = 0;        // which UAV or cable
   double margin = 0.0;  // required distance [m]
   std::vector<PointRef> points;
-  int dual = 0;    // first variable of lambda
+  int dual = 0;  // first variable of lambda
 };
 
 }  // namespace ctap::optim

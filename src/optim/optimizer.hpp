@@ -14,15 +14,15 @@ namespace ctap::optim {
 
 struct OptimizerOptions {
   TranscriptionOptions transcription;
-  bool exact_hessian = true;       // false: Ipopt's limited-memory quasi-Newton
+  bool exact_hessian = true;  // false: Ipopt's limited-memory quasi-Newton
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
-  double max_cpu_time = 10.0;      // [s] bounded time on hopeless problems
-  double mu_init = 0.1;            // Ipopt's barrier start (smaller suits good warm starts)
+  double max_cpu_time = 10.0;           // [s] bounded time on hopeless problems
+  double mu_init = 0.1;                 // Ipopt's barrier start (smaller suits good warm starts)
   bool warm_start_multipliers = false;  // use `Multipliers` given to optimize()
   int print_level = 0;
-  bool derivative_test = false;    // Ipopt's second-order derivative checker (slow)
+  bool derivative_test = false;  // Ipopt's second-order derivative checker (slow)
 };
 
 enum class SolveStatus { kSolved, kAcceptable, kInfeasible, kIterationLimit, kTimeLimit, kFailed };
@@ -35,15 +35,15 @@ struct Multipliers {
 
 struct OptimizerResult {
   SolveStatus status = SolveStatus::kFailed;
-  std::string ipopt_status;    // Ipopt's own name, e.g. "Solve_Succeeded"
+  std::string ipopt_status;  // Ipopt's own name, e.g. "Solve_Succeeded"
   int iterations = 0;
-  double solve_time_s = 0.0;   // wall time of the Ipopt call, setup included
+  double solve_time_s = 0.0;  // wall time of the Ipopt call, setup included
   double objective = 0.0;
   double constraint_violation = 0.0;
-  std::string initial_guess;   // which start was used
+  std::string initial_guess;  // which start was used
   int intervals = 0;
   int variables = 0, constraints = 0;
-  Trajectory plan;             // the knots as a trajectory
+  Trajectory plan;  // the knots as a trajectory
   Eigen::VectorXd x;
   Multipliers multipliers;
   bool ok() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }

@@ -100,8 +100,8 @@ Trajectory Transcription::straight_line_guess() const {
   const RobotParams& robot = scenario_.robot;
   Trajectory tr = Trajectory::for_robot(robot);
   const int N = layout_.intervals;
-  const double duration =
-      (scenario_.target - scenario_.start).norm() / (options_.speed_margin * robot.max_speed_aerial);
+  const double duration = (scenario_.target - scenario_.start).norm() /
+                          (options_.speed_margin * robot.max_speed_aerial);
   for (int k = 0; k <= N; ++k) {
     const double s = static_cast<double>(k) / N;
     Configuration q{scenario_.start + s * (scenario_.target - scenario_.start), {}};
@@ -142,8 +142,8 @@ Eigen::VectorXd Transcription::initial_point(const Trajectory& guess) const {
                           (options_.speed_margin * robot.max_speed_aerial));
     for (int j = 0; j < L.n_ground; ++j) {
       const Vec3& g = robot.ground_anchors[j];
-      const double dl = (g - Vec3(x.segment<3>(L.p(k + 1)))).norm() -
-                        (g - Vec3(x.segment<3>(L.p(k)))).norm();
+      const double dl =
+          (g - Vec3(x.segment<3>(L.p(k + 1)))).norm() - (g - Vec3(x.segment<3>(L.p(k)))).norm();
       T = std::max(T, N * std::abs(dl) / (options_.speed_margin * robot.max_rate_winch));
     }
   }

@@ -16,10 +16,10 @@ struct TranscriptionOptions {
   // Number of intervals N; 0 chooses it from the lower bound so that the platform moves about
   // `knot_spacing` metres per interval (front- and back-side targets alike).
   int intervals = 0;
-  double knot_spacing = 0.06;    // [m]
+  double knot_spacing = 0.06;  // [m]
   int min_intervals = 16, max_intervals = 60;
-  double speed_margin = 0.85;    // plan at this fraction of the UAV speed and winch rate limits
-  double max_time = 120.0;       // upper bound on T [s]
+  double speed_margin = 0.85;  // plan at this fraction of the UAV speed and winch rate limits
+  double max_time = 120.0;     // upper bound on T [s]
   CostWeights weights;
 };
 

@@ -86,8 +86,8 @@ void check_blocks(const Fixture& f) {
       Triplets a, b;
       block->jacobian(xp.data(), 0, a);
       block->jacobian(xm.data(), 0, b);
-      Hfd.col(i) = (dense(a, m, n, false).transpose() * y - dense(b, m, n, false).transpose() * y) /
-                   (2 * h);
+      Hfd.col(i) =
+          (dense(a, m, n, false).transpose() * y - dense(b, m, n, false).transpose() * y) / (2 * h);
     }
     EXPECT_LT((H - Hfd).cwiseAbs().maxCoeff(), 1e-5 * (1 + H.cwiseAbs().maxCoeff()));
   }
@@ -108,7 +108,8 @@ void check_blocks(const Fixture& f) {
     const Eigen::MatrixXd H = dense(ht, n, n, true);
     Eigen::MatrixXd Hfd(n, n);
     for (int i = 0; i < n; ++i) {
-      Eigen::VectorXd xp = f.x, xm = f.x, a = Eigen::VectorXd::Zero(n), b = Eigen::VectorXd::Zero(n);
+      Eigen::VectorXd xp = f.x, xm = f.x, a = Eigen::VectorXd::Zero(n),
+                      b = Eigen::VectorXd::Zero(n);
       xp[i] += h;
       xm[i] -= h;
       cost->gradient(xp.data(), a.data());
@@ -119,7 +120,9 @@ void check_blocks(const Fixture& f) {
   }
 }
 
-TEST(Derivatives, EveryBlockAndCostTwoPlusTwo) { check_blocks(Fixture(realworld_scenario())); }
+TEST(Derivatives, EveryBlockAndCostTwoPlusTwo) {
+  check_blocks(Fixture(realworld_scenario()));
+}
 
 TEST(Derivatives, EveryBlockAndCostThreePlusThreeWithAMesh) {
   Scenario s = three_by_three();

@@ -1,0 +1,33 @@
+// The library entry point: a scenario and options in, a result judged in simulation out.
+//
+//   #include "cli/api.hpp"
+//   ctap::PlanResult r = ctap::solve(ctap::realworld_scenario(), {.planner = "opt"});
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/result.hpp"
+#include "optim/optimizer.hpp"
+#include "sampling/sampler.hpp"
+
+namespace ctap {
+
+struct PlanOptions {
+  std::string planner = "opt";  // one of planner_names()
+  std::uint64_t seed = 1;
+  optim::OptimizerOptions optimizer;
+  sampling::SamplerOptions sampler;
+  SimOptions sim;
+};
+
+// Planner names this build offers.
+std::vector<std::string> planner_names();
+// A planner by name; throws InputError naming the allowed ones for an unknown name.
+std::unique_ptr<Planner> make_planner(const PlanOptions& options);
+// Plan, execute in the simulation, judge.
+PlanResult solve(const Scenario& scenario, const PlanOptions& options = {});
+
+}  // namespace ctap

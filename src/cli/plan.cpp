@@ -1,0 +1,72 @@
+// ctap plan: solve one scenario with one planner, executed and judged in the simulation.
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/api.hpp"
+#include "cli/commands.hpp"
+
+namespace ctap::cli {
+
+void print_result(const PlanResult& r, std::ostream& os) {
+  os << std::fixed << std::setprecision(3);
+  os << "planner " << r.planner << " on " << r.scenario_name << ": "
+     << (r.success ? "SUCCESS" : "FAILURE") << " (" << to_string(r.status) << ")\n";
+  os << "  planning time   " << r.planning_time_s << " s";
+  if (r.iterations >= 0) os << ", " << r.iterations << " iterations";
+  if (!r.solver_status.empty()) os << " (" << r.solver_status << ")";
+  if (!r.initial_guess.empty()) os << ", initial guess: " << r.initial_guess;
+  os << "\n";
+  if (r.decision_time_s)
+    os << "  decision time   mean " << r.decision_time_s->first * 1e6 << " us, max "
+       << r.decision_time_s->second * 1e6 << " us\n";
+  if (!r.trajectory.empty()) {
+    os << "  path length     " << r.path_length_m << " m executed, " << r.planned_path_length_m
+       << " m planned, lower bound " << r.path_length_lower_bound_m << " m\n";
+    os << "  final error     " << r.final_error_m << " m";
+    if (r.reach_time_s >= 0)
+      os << ", reached at t = " << std::setprecision(1) << r.reach_time_s << " s";
+    os << std::setprecision(3) << "\n  min clearance   " << r.min_clearance_m << " m ("
+       << r.min_clearance_body << ")\n";
+    os << "  tracking        platform rms " << r.tracking.platform_rms << " m, max "
+       << r.tracking.platform_max << " m\n";
+  }
+  if (!r.note.empty()) os << "  note: " << r.note << "\n";
+}
+
+void add_plan(CLI::App& app) {
+  auto* cmd = app.add_subcommand("plan",
+                                 "Solve one scenario; the plan is executed in the MuJoCo "
+                                 "simulation and judged there");
+  struct Args {
+    std::string scenario, out, planner = "opt";
+    std::uint64_t seed = 1;
+    bool lbfgs = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
+  std::string names;
+  for (const auto& n : planner_names()) names += (names.empty() ? "" : "|") + n;
+  cmd->add_option("--planner", a->planner, "Planner: " + names + " (default opt)");
+  cmd->add_option("--out", a->out, "Write the result (with trajectories) as JSON");
+  cmd->add_option("--seed", a->seed, "Seed for sampling planners and the simulation (default 1)");
+  cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
+  cmd->callback([a] {
+    const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
+    PlanOptions opt;
+    opt.planner = a->planner;
+    opt.seed = a->seed;
+    opt.optimizer.exact_hessian = !a->lbfgs;
+    const PlanResult r = solve(s, opt);
+    print_result(r, std::cout);
+    if (!a->out.empty()) {
+      std::ofstream f(a->out);
+      if (!f) throw InputError(a->out + ": cannot open for writing");
+      f << to_json(r, s).dump(1) << "\n";
+    }
+  });
+}
+
+}  // namespace ctap::cli

@@ -1,0 +1,66 @@
+#include "optim/planner.hpp"
+
+#include <sstream>
+
+#include "model/statics.hpp"
+
+namespace ctap::optim {
+
+PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
+  PlanOutcome o;
+  o.plan = r.plan;
+  o.planning_time_s = r.solve_time_s;
+  o.iterations = r.iterations;
+  o.solver_status = r.ipopt_status;
+  o.initial_guess = r.initial_guess;
+  if (!r.ok()) {
+    o.failure =
+        r.status == SolveStatus::kInfeasible ? PlanStatus::kInfeasible : PlanStatus::kSolverFailed;
+    return o;
+  }
+  // re-check between knots the way the plan is executed: actuators interpolated linearly, the
+  // platform where the cables put it
+  const RobotParams& robot = scenario.robot;
+  Clearance worst;
+  const int sub = 8;
+  for (int k = 0; k + 1 < r.plan.size(); ++k)
+    for (int s = 0; s <= sub; ++s) {
+      const double t = r.plan.t[k] + (r.plan.t[k + 1] - r.plan.t[k]) * s / sub;
+      Configuration q = r.plan.configuration_at(t);
+      const ForwardStatics fs = forward_statics(robot, q.aerial, r.plan.winch_lengths_at(t));
+      if (fs.feasible) q.platform = fs.platform;
+      const Clearance c = clearance(robot, scenario.obstacles, q, robot.physical);
+      if (c.value < worst.value) worst = c;
+    }
+  if (worst.value < 0.0) {
+    std::ostringstream os;
+    os << "solver plan rejected by the exact check: " << worst.body << " clearance " << worst.value
+       << " m";
+    o.note = os.str();
+    o.failure = PlanStatus::kSolverFailed;
+    return o;
+  }
+  o.ok = true;
+  return o;
+}
+
+PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
+  std::optional<Trajectory> guess;
+  std::string guess_name = "straight line";
+  double guess_time = 0.0;
+  std::string note;
+  if (guess_) {
+    guess = guess_(scenario, guess_name, guess_time);
+    if (!guess) {
+      note = guess_name + " gave no initial guess; fell back to the straight line";
+      guess_name = "straight line";
+    }
+  }
+  const OptimizerResult r = optimize(scenario, options_, guess, guess_name);
+  PlanOutcome o = to_outcome(scenario, r);
+  o.planning_time_s += guess_time;
+  if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+  return o;
+}
+
+}  // namespace ctap::optim

@@ -1,0 +1,38 @@
+// The optimizer as a planner: any initial guess in, a judged result out.
+#pragma once
+
+#include <functional>
+#include <optional>
+
+#include "model/result.hpp"
+#include "optim/optimizer.hpp"
+
+namespace ctap::optim {
+
+// Produces an initial guess for a scenario (e.g. the sampling planner), or nullopt when it cannot;
+// the string names it in the result.
+using GuessProvider =
+    std::function<std::optional<Trajectory>(const Scenario&, std::string& name, double& seconds)>;
+
+class OptimizationPlanner : public OfflinePlanner {
+ public:
+  explicit OptimizationPlanner(OptimizerOptions options = {}, GuessProvider guess = nullptr,
+                               std::string name = "opt")
+      : options_(std::move(options)), guess_(std::move(guess)), name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  // The guess's own compute time counts as planning time. A failed guess falls back to the
+  // straight line (noted in the result).
+  PlanOutcome plan(const Scenario& scenario) override;
+
+ private:
+  OptimizerOptions options_;
+  GuessProvider guess_;
+  std::string name_;
+};
+
+// The solver result as a planner outcome, re-checked: the plan's knots and the swept motion
+// between them (forward statics of the interpolated actuators) must clear every obstacle with the
+// physical radii, or the outcome is not ok.
+PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r);
+
+}  // namespace ctap::optim

@@ -1,0 +1,201 @@
+// OMPL planning in the CTAP configuration space: platform position x (polar angle, azimuth) of
+// each UAV on its cable sphere.
+#include "sampling/sampler.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <ompl/base/goals/GoalStates.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SO2StateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+
+#include "model/random.hpp"
+
+namespace ctap::sampling {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+struct Space {
+  const RobotParams* robot;
+  std::shared_ptr<ob::CompoundStateSpace> space;
+  double max_polar;
+
+  Configuration to_configuration(const ob::State* s) const {
+    const auto* cs = s->as<ob::CompoundState>();
+    Configuration q;
+    const auto* pos = cs->as<ob::RealVectorStateSpace::StateType>(0);
+    q.platform = Vec3(pos->values[0], pos->values[1], pos->values[2]);
+    for (int i = 0; i < robot->n_aerial(); ++i) {
+      const double th = cs->as<ob::RealVectorStateSpace::StateType>(1 + 2 * i)->values[0];
+      const double ph = cs->as<ob::SO2StateSpace::StateType>(2 + 2 * i)->value;
+      q.aerial.push_back(q.platform + robot->aerial_cable_lengths[i] *
+                                          Vec3(std::sin(th) * std::cos(ph),
+                                               std::sin(th) * std::sin(ph), std::cos(th)));
+    }
+    return q;
+  }
+  void from_configuration(const Configuration& q, ob::State* s) const {
+    auto* cs = s->as<ob::CompoundState>();
+    auto* pos = cs->as<ob::RealVectorStateSpace::StateType>(0);
+    for (int c = 0; c < 3; ++c) pos->values[c] = q.platform[c];
+    for (int i = 0; i < robot->n_aerial(); ++i) {
+      const Vec3 d = (q.aerial[i] - q.platform).normalized();
+      cs->as<ob::RealVectorStateSpace::StateType>(1 + 2 * i)->values[0] =
+          std::min(std::acos(std::clamp(d.z(), -1.0, 1.0)), max_polar);
+      cs->as<ob::SO2StateSpace::StateType>(2 + 2 * i)->value = std::atan2(d.y(), d.x());
+    }
+  }
+};
+
+// Uniform sampling with the project's seeded generator, so plans repeat exactly per seed.
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, const Space& geo, std::uint64_t seed)
+      : ob::StateSampler(space), geo_(geo), rng_(seed) {}
+  void sampleUniform(ob::State* s) override {
+    auto* cs = s->as<ob::CompoundState>();
+    const auto& b = geo_.space->getSubspace(0)->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* pos = cs->as<ob::RealVectorStateSpace::StateType>(0);
+    for (int c = 0; c < 3; ++c) pos->values[c] = rng_.uniform(b.low[c], b.high[c]);
+    for (int i = 0; i < geo_.robot->n_aerial(); ++i) {
+      // uniform on the spherical cap
+      const double cz = rng_.uniform(std::cos(geo_.max_polar), 1.0);
+      cs->as<ob::RealVectorStateSpace::StateType>(1 + 2 * i)->values[0] = std::acos(cz);
+      cs->as<ob::SO2StateSpace::StateType>(2 + 2 * i)->value = rng_.uniform(-M_PI, M_PI);
+    }
+  }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double distance) override {
+    sampleUniform(s);
+    space_->interpolate(near, s,
+                        std::min(1.0, distance / std::max(1e-9, space_->distance(near, s))), s);
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double stddev) override {
+    sampleUniformNear(s, mean, std::abs(rng_.normal()) * stddev);
+  }
+
+ private:
+  const Space& geo_;
+  Rng rng_;
+};
+
+// deterministic shortcutting: seeded random pairs of waypoints, a shortcut kept when its motion is
+// valid; a bounded number of attempts (not a time limit) so the result repeats per seed
+void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& rng, int attempts) {
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    auto& states = path.getStates();
+    const int n = static_cast<int>(states.size());
+    if (n < 3) break;
+    int i = static_cast<int>(rng.uniform() * n), j = static_cast<int>(rng.uniform() * n);
+    if (i > j) std::swap(i, j);
+    if (j - i < 2) continue;
+    if (!si->checkMotion(states[i], states[j])) continue;
+    for (int k = i + 1; k < j; ++k) si->freeState(states[k]);
+    states.erase(states.begin() + i + 1, states.begin() + j);
+  }
+}
+
+}  // namespace
+
+SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const RobotParams& robot = scenario.robot;
+  SamplerResult result;
+
+  Space geo{&robot, std::make_shared<ob::CompoundStateSpace>(), options.max_polar_deg * M_PI / 180};
+  for (const Vec3& a : scenario.start_aerial) {
+    const Vec3 d = (a - scenario.start).normalized();
+    geo.max_polar = std::max(geo.max_polar, std::acos(std::clamp(d.z(), -1.0, 1.0)));
+  }
+  auto pos = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds bounds(3);
+  for (int c = 0; c < 3; ++c) {
+    bounds.setLow(c, robot.workspace.lo[c]);
+    bounds.setHigh(c, robot.workspace.hi[c]);
+  }
+  bounds.setLow(2, std::max(robot.workspace.lo.z(), robot.min_height_platform));
+  pos->setBounds(bounds);
+  geo.space->addSubspace(pos, 1.0);
+  for (int i = 0; i < robot.n_aerial(); ++i) {
+    auto polar = std::make_shared<ob::RealVectorStateSpace>(1);
+    polar->setBounds(0.0, geo.max_polar);
+    const double L = robot.aerial_cable_lengths[i];
+    geo.space->addSubspace(polar, L);  // weights make angles roughly metres of UAV motion
+    geo.space->addSubspace(std::make_shared<ob::SO2StateSpace>(), 0.5 * L);
+  }
+  std::uint64_t sampler_count = 0;
+  geo.space->setStateSamplerAllocator([&geo, &sampler_count, &options](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, geo, Rng::derive(options.seed, sampler_count++));
+  });
+
+  og::SimpleSetup ss(geo.space);
+  const auto& si = ss.getSpaceInformation();
+  ss.setStateValidityChecker([&](const ob::State* s) {
+    const Configuration q = geo.to_configuration(s);
+    return check_configuration(robot, scenario.obstacles, q, robot.planning).valid();
+  });
+  si->setStateValidityCheckingResolution(options.resolution);
+
+  ob::ScopedState<> start(geo.space);
+  geo.from_configuration(scenario.start_configuration(), start.get());
+  ss.setStartState(start);
+  auto goals = std::make_shared<ob::GoalStates>(si);
+  for (int g = 0; g < options.goal_placements; ++g) {
+    const auto place = find_placement(robot, scenario.obstacles, scenario.target,
+                                      Rng::derive(options.seed, 1000 + g), 1500);
+    if (!place) continue;
+    ob::ScopedState<> s(geo.space);
+    geo.from_configuration(*place, s.get());
+    if (si->isValid(s.get())) goals->addState(s);
+  }
+  if (!goals->hasStates() || !si->isValid(start.get())) {
+    result.status = goals->hasStates() ? "Invalid start" : "Invalid goal";
+    result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  }
+  ss.setGoal(goals);
+
+  ob::PlannerPtr planner;
+  if (options.planner == "rrtstar") {
+    planner = std::make_shared<og::RRTstar>(si);
+  } else if (options.planner == "prm") {
+    planner = std::make_shared<og::PRM>(si);
+  } else {
+    auto rrt = std::make_shared<og::RRTConnect>(si);
+    rrt->setNearestNeighbors<ompl::NearestNeighborsLinear>();  // deterministic
+    planner = rrt;
+  }
+  ss.setPlanner(planner);
+  const ob::PlannerStatus st = ss.solve(options.time_limit);
+  result.status = st.asString();
+  if (st == ob::PlannerStatus::EXACT_SOLUTION) {
+    og::PathGeometric path = ss.getSolutionPath();
+    Rng rng(Rng::derive(options.seed, 77));
+    // shortcut, densify, shortcut again: later shortcuts can start from mid-segment points
+    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    path.interpolate(std::max<unsigned>(2, static_cast<unsigned>(std::ceil(path.length() / 0.1))));
+    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    path.interpolate(std::max<unsigned>(
+        2, static_cast<unsigned>(std::ceil(path.length() / options.waypoint_spacing))));
+    std::vector<Configuration> configs;
+    for (const ob::State* s : path.getStates()) configs.push_back(geo.to_configuration(s));
+    // the platform ends exactly at the target (the goal state's position)
+    result.trajectory = time_parameterize(robot, configs, options.speed_margin);
+    result.states = static_cast<int>(configs.size());
+    result.solved = true;
+  }
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace ctap::sampling

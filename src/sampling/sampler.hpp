@@ -1,0 +1,48 @@
+// The sampling stage: OMPL planning in configuration space (platform position and each UAV's
+// direction on its cable sphere), and Ceres repair of configurations. No OMPL or Ceres types here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/configuration.hpp"
+#include "model/scenario.hpp"
+#include "model/trajectory.hpp"
+
+namespace ctap::sampling {
+
+struct SamplerOptions {
+  std::string planner = "rrtconnect";  // rrtconnect | rrtstar | prm
+  double time_limit = 2.0;             // [s] for the OMPL solve
+  std::uint64_t seed = 1;
+  int goal_placements = 4;         // UAV placements tried at the target
+  double max_polar_deg = 75.0;     // UAV directions within this angle of vertical
+  double resolution = 0.004;       // validity-checking resolution (fraction of the extent)
+  int shortcut_attempts = 600;     // seeded shortcutting after the solve
+  double waypoint_spacing = 0.02;  // [m] of state-space distance between output samples
+  double speed_margin = 0.85;      // time-parameterisation at this fraction of the limits
+};
+
+struct SamplerResult {
+  bool solved = false;    // an exact path start -> target
+  std::string status;     // OMPL's planner status, e.g. "Exact solution"
+  double time_s = 0.0;    // wall time: goal placement, planning, simplification
+  int states = 0;         // waypoints in the output
+  Trajectory trajectory;  // time-parameterised at the speed limits
+};
+
+SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options);
+
+// Ceres least squares onto the feasible set: cable closure, equilibrium with tension bounds, and
+// clearance (planning radii), heights and UAV separation as hinge residuals, staying near `q`.
+struct RepairResult {
+  bool valid = false;  // check_configuration passes afterwards
+  Configuration q;
+  double final_cost = 0.0;
+  int iterations = 0;
+};
+RepairResult repair_configuration(const RobotParams& robot, const std::vector<Obstacle>& obstacles,
+                                  const Configuration& q, bool fix_platform);
+
+}  // namespace ctap::sampling

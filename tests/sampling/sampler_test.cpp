@@ -1,0 +1,75 @@
+#include "sampling/sampler.hpp"
+
+#include <gtest/gtest.h>
+
+#include "model/random.hpp"
+
+namespace ctap::sampling {
+namespace {
+
+TEST(Sampler, FindsAValidTimedPathOnTheRealWorldCase) {
+  const Scenario s = realworld_scenario();
+  const SamplerResult r = sample_path(s, SamplerOptions{});
+  ASSERT_TRUE(r.solved) << r.status;
+  const Trajectory& tr = r.trajectory;
+  tr.validate(s.robot);
+  EXPECT_LT((tr.platform.front() - s.start).norm(), 1e-9);
+  EXPECT_LT((tr.platform.back() - s.target).norm(), 1e-9);
+  for (int k = 0; k < tr.size(); ++k)
+    EXPECT_TRUE(
+        check_configuration(s.robot, s.obstacles, tr.configuration(k), s.robot.planning).valid())
+        << "waypoint " << k;
+  const TrajectoryMetrics m =
+      measure(s.robot, s.obstacles, Vec3::Zero(), s.target, tr, s.robot.planning);
+  EXPECT_LE(m.max_uav_speed, s.robot.max_speed_aerial + 1e-9);
+  EXPECT_LE(m.max_winch_rate, s.robot.max_rate_winch + 1e-9);
+}
+
+TEST(Sampler, SameSeedSamePath) {
+  const Scenario s = realworld_scenario();
+  SamplerOptions o;
+  const SamplerResult a = sample_path(s, o), b = sample_path(s, o);
+  ASSERT_TRUE(a.solved && b.solved);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (int k = 0; k < a.trajectory.size(); ++k)
+    EXPECT_EQ(a.trajectory.platform[k], b.trajectory.platform[k]);
+  o.seed = 2;
+  const SamplerResult c = sample_path(s, o);
+  ASSERT_TRUE(c.solved);
+  bool same = a.trajectory.size() == c.trajectory.size();
+  for (int k = 0; same && k < a.trajectory.size(); ++k)
+    same = a.trajectory.platform[k] == c.trajectory.platform[k];
+  EXPECT_FALSE(same);  // another seed, another path
+}
+
+TEST(Repair, ProjectsBrokenConfigurationsOntoTheFeasibleSet) {
+  const Scenario s = realworld_scenario();
+  Rng rng(4);
+  int repaired = 0, broken = 0;
+  for (int n = 0; n < 20; ++n) {
+    Configuration q = s.start_configuration();
+    q.platform += Vec3(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(0, 0.3));
+    for (Vec3& a : q.aerial)  // off their cable spheres, skewed
+      a += Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.1));
+    if (check_configuration(s.robot, s.obstacles, q, s.robot.planning).valid()) continue;
+    ++broken;
+    const RepairResult r = repair_configuration(s.robot, s.obstacles, q, true);
+    repaired += r.valid;
+    EXPECT_EQ(r.q.platform, q.platform);  // fixed
+  }
+  EXPECT_GE(broken, 15);
+  EXPECT_GE(repaired, broken - 1);
+}
+
+TEST(Repair, MovesAUavOutOfTheBuilding) {
+  const Scenario s = realworld_scenario();
+  Configuration q{Vec3(0.45, -0.1, 0.5), {}};
+  q.aerial = {Vec3(0.45, -0.45, 0.5 + 0.94), Vec3(0.45, 0.4, 1.3)};  // UAV 0 above the roof edge
+  ASSERT_FALSE(check_configuration(s.robot, s.obstacles, q, s.robot.planning).valid());
+  const RepairResult r = repair_configuration(s.robot, s.obstacles, q, true);
+  EXPECT_TRUE(r.valid)
+      << check_configuration(s.robot, s.obstacles, r.q, s.robot.planning).reason(s.robot);
+}
+
+}  // namespace
+}  // namespace ctap::sampling
