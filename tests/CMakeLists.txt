@@ -10,6 +10,7 @@ add_executable(ctap_tests
   optim/optimizer_test.cpp
   sampling/sampler_test.cpp
   api/planners_test.cpp
+  api/bench_test.cpp
 )
 target_link_libraries(ctap_tests PRIVATE ctap::ctap fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -21,3 +22,7 @@ add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
 add_test(NAME cli.paper_suite_checks COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_check.cmake)
+add_test(NAME cli.bench_ompl_log COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_outputs.cmake)
+add_test(NAME cli.bench_mpirun_shards COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_mpirun.cmake)

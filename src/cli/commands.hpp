@@ -10,5 +10,6 @@ namespace ctap::cli {
 void add_check(CLI::App& app);
 void add_suite(CLI::App& app);
 void add_plan(CLI::App& app);
+void add_bench(CLI::App& app);
 
 }  // namespace ctap::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   ctap::cli::add_check(app);
   ctap::cli::add_suite(app);
   ctap::cli::add_plan(app);
+  ctap::cli::add_bench(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,307 @@
+#include "cli/bench.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace ctap {
+
+using nlohmann::json;
+
+Suite bench_suite(const BenchSpec& spec) {
+  if (spec.suite == "paper") return generate_paper_suite(spec.count, spec.seed);
+  if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
+  return load_suite(spec.suite);
+}
+
+json run_record(int index, const Scenario& s, const PlanResult& r) {
+  json j = to_json(r, s, false);
+  j.erase("scenario");
+  j["scenario"] = s.name;
+  j["index"] = index;
+  j["path_length_ratio"] =
+      r.path_length_lower_bound_m > 0 ? r.path_length_m / r.path_length_lower_bound_m : 1.0;
+  return j;
+}
+
+nlohmann::json run_bench(const BenchSpec& spec,
+                         const std::function<void(int, int, const std::string&)>& progress) {
+  for (const std::string& p : spec.planners) {
+    PlanOptions probe;
+    probe.planner = p;
+    make_planner(probe);  // rejects unknown names before any work
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const Suite suite = bench_suite(spec);
+  std::vector<int> mine;
+  for (int i = 0; i < static_cast<int>(suite.scenarios.size()); ++i)
+    if (i % spec.shards == spec.shard - 1) mine.push_back(i);
+  const int total = static_cast<int>(mine.size() * spec.planners.size());
+  json runs = json::array();
+  for (int i : mine) {
+    const Scenario& s = suite.scenarios[i];
+    for (const std::string& p : spec.planners) {
+      PlanOptions opt;
+      opt.planner = p;
+      opt.seed = spec.seed;
+      const PlanResult r = solve(s, opt);
+      runs.push_back(run_record(i, s, r));
+      if (progress)
+        progress(static_cast<int>(runs.size()), total,
+                 s.name + " " + p + (r.success ? " ok" : " FAILED"));
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summarize(spec, std::move(runs), wall);
+}
+
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(pos);
+  const size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return std::nan("");
+  double s = 0;
+  for (double x : v) s += x;
+  return s / v.size();
+}
+
+json number_or_null(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
+
+const char* kStatuses[] = {"reached", "collision", "timeout", "infeasible", "solver_failed"};
+
+}  // namespace
+
+json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
+  std::map<std::string, int> planner_order;
+  for (size_t p = 0; p < spec.planners.size(); ++p) planner_order[spec.planners[p]] = p;
+  std::sort(runs.begin(), runs.end(), [&](const json& a, const json& b) {
+    const int ia = a["index"], ib = b["index"];
+    if (ia != ib) return ia < ib;
+    return planner_order[a["planner"]] < planner_order[b["planner"]];
+  });
+  json s;
+  s["suite"] = spec.suite;
+  s["seed"] = spec.seed;
+  std::set<int> cases;
+  for (const json& r : runs) cases.insert(r["index"].get<int>());
+  s["count"] = cases.size();
+  s["planner_order"] = spec.planners;
+  s["wall_time_s"] = wall_time_s;
+  s["planners"] = json::object();
+  for (const std::string& p : spec.planners) {
+    std::vector<double> time, length, ratio, iters, dec_mean, dec_max;
+    int n = 0, ok = 0;
+    json failures = json::object();
+    for (const char* st : kStatuses)
+      if (std::string(st) != "reached") failures[st] = 0;
+    for (const json& r : runs) {
+      if (r["planner"] != p) continue;
+      ++n;
+      time.push_back(r["planning_time_s"]);
+      if (r.contains("solver") && r["solver"]["iterations"].get<int>() >= 0)
+        iters.push_back(r["solver"]["iterations"]);
+      if (r.contains("decision_time_s")) {
+        dec_mean.push_back(r["decision_time_s"]["mean"]);
+        dec_max.push_back(r["decision_time_s"]["max"]);
+      }
+      if (r["success"].get<bool>()) {
+        ++ok;
+        length.push_back(r["path_length_m"]);
+        ratio.push_back(r["path_length_ratio"]);
+      } else {
+        failures[r["status"].get<std::string>()] =
+            failures[r["status"].get<std::string>()].get<int>() + 1;
+      }
+    }
+    json e;
+    e["runs"] = n;
+    e["successes"] = ok;
+    e["success_rate"] = n ? static_cast<double>(ok) / n : 0.0;
+    e["planning_time_s"] = {{"median", number_or_null(quantile(time, 0.5))},
+                            {"mean", number_or_null(mean(time))},
+                            {"p95", number_or_null(quantile(time, 0.95))},
+                            {"max", number_or_null(quantile(time, 1.0))}};
+    if (!dec_mean.empty())
+      e["decision_time_s"] = {{"median", number_or_null(quantile(dec_mean, 0.5))},
+                              {"max", number_or_null(quantile(dec_max, 1.0))}};
+    e["path_length_m"] = {{"median", number_or_null(quantile(length, 0.5))},
+                          {"mean", number_or_null(mean(length))}};
+    e["path_length_ratio"] = {{"median", number_or_null(quantile(ratio, 0.5))},
+                              {"mean", number_or_null(mean(ratio))}};
+    if (!iters.empty()) e["iterations"] = {{"median", quantile(iters, 0.5)}, {"mean", mean(iters)}};
+    e["failures"] = failures;
+    s["planners"][p] = e;
+  }
+  s["runs"] = std::move(runs);
+  return s;
+}
+
+namespace {
+
+std::string csv_field(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    if (s.find_first_of(",\"\n") != std::string::npos) {
+      std::string q = "\"";
+      for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      return q + "\"";
+    }
+    return s;
+  }
+  return v.dump();
+}
+
+std::string hostname() {
+  char buf[256] = "";
+  gethostname(buf, sizeof(buf) - 1);
+  return buf;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+  return "unknown";
+}
+
+void write_ompl_log(const std::string& path, const json& s) {
+  std::ofstream f(path);
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof(date), "%Y-%m-%d %H:%M:%S", std::localtime(&now));
+  f << "ctap version 0.1.0\n";
+  f << "Experiment ctap-" << s["suite"].get<std::string>() << "\n";
+  f << "0 experiment properties\n";
+  f << "Running on " << hostname() << "\n";
+  f << "Starting at " << date << "\n";
+  f << "<<<|\nsuite " << s["suite"].get<std::string>() << ", " << s["count"] << " cases, seed "
+    << s["seed"] << "; every run executed and judged in the MuJoCo simulation\n|>>>\n";
+  f << "<<<|\n" << cpu_model() << "\n|>>>\n";
+  f << s["seed"] << " is the random seed\n";
+  f << 60 << " seconds per run\n";
+  f << 0 << " MB per run\n";
+  f << s["count"] << " runs per planner\n";
+  f << s["wall_time_s"].get<double>() << " seconds spent to collect the data\n";
+  f << "1 enum types\nstatus";
+  for (const char* st : kStatuses) f << "|" << st;
+  f << "\n";
+  f << s["planner_order"].size() << " planners\n";
+  const std::vector<std::pair<std::string, std::string>> props{{"scenario", "VARCHAR(64)"},
+                                                               {"solved", "BOOLEAN"},
+                                                               {"status", "ENUM"},
+                                                               {"time", "REAL"},
+                                                               {"path length", "REAL"},
+                                                               {"path length ratio", "REAL"},
+                                                               {"planned path length", "REAL"},
+                                                               {"final error", "REAL"},
+                                                               {"min clearance", "REAL"},
+                                                               {"iterations", "INTEGER"},
+                                                               {"decision time mean", "REAL"},
+                                                               {"decision time max", "REAL"}};
+  for (const auto& p : s["planner_order"]) {
+    const std::string name = p.get<std::string>();
+    f << "ctap_" << name << "\n0 common properties\n"
+      << props.size() << " properties for each run\n";
+    for (const auto& [n, t] : props) f << n << " " << t << "\n";
+    std::vector<const json*> runs;
+    for (const json& r : s["runs"])
+      if (r["planner"] == name) runs.push_back(&r);
+    f << runs.size() << " runs\n";
+    for (const json* r : runs) {
+      int status = 0;
+      for (int k = 0; k < 5; ++k)
+        if ((*r)["status"] == kStatuses[k]) status = k;
+      const bool dec = r->contains("decision_time_s");
+      f << (*r)["scenario"].get<std::string>() << "; " << ((*r)["success"].get<bool>() ? 1 : 0)
+        << "; " << status << "; " << (*r)["planning_time_s"] << "; " << (*r)["path_length_m"]
+        << "; " << (*r)["path_length_ratio"] << "; " << (*r)["planned_path_length_m"] << "; "
+        << (*r)["final_error_m"] << "; " << (*r)["min_clearance_m"] << "; "
+        << (r->contains("solver") ? (*r)["solver"]["iterations"].get<int>() : -1) << "; "
+        << (dec ? (*r)["decision_time_s"]["mean"].dump() : "nan") << "; "
+        << (dec ? (*r)["decision_time_s"]["max"].dump() : "nan") << "; \n";
+    }
+    f << ".\n";
+  }
+}
+
+}  // namespace
+
+void write_bench_outputs(const std::string& dir, const json& s) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
+  {
+    std::ofstream f(dir + "/summary.json");
+    if (!f) throw InputError(dir + "/summary.json: cannot open for writing");
+    f << s.dump(1) << "\n";
+  }
+  {
+    std::ofstream f(dir + "/runs.csv");
+    const std::vector<std::string> cols{"index",
+                                        "scenario",
+                                        "planner",
+                                        "success",
+                                        "status",
+                                        "planning_time_s",
+                                        "path_length_m",
+                                        "planned_path_length_m",
+                                        "path_length_lower_bound_m",
+                                        "path_length_ratio",
+                                        "final_error_m",
+                                        "min_clearance_m",
+                                        "min_clearance_body",
+                                        "reach_time_s",
+                                        "initial_guess"};
+    for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c];
+    f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note\n";
+    for (const json& r : s["runs"]) {
+      for (size_t c = 0; c < cols.size(); ++c)
+        f << (c ? "," : "") << (r.contains(cols[c]) ? csv_field(r[cols[c]]) : "");
+      const bool solver = r.contains("solver"), dec = r.contains("decision_time_s");
+      f << "," << (solver ? csv_field(r["solver"]["iterations"]) : "") << ","
+        << (solver ? csv_field(r["solver"]["status"]) : "") << ","
+        << (dec ? csv_field(r["decision_time_s"]["mean"]) : "") << ","
+        << (dec ? csv_field(r["decision_time_s"]["max"]) : "") << ","
+        << (r.contains("note") ? csv_field(r["note"]) : "") << "\n";
+    }
+  }
+  write_ompl_log(dir + "/benchmark.log", s);
+}
+
+json merge_summaries(const std::vector<json>& shards) {
+  if (shards.empty()) throw InputError("bench merge: no shard summaries given");
+  BenchSpec spec;
+  spec.suite = shards.front()["suite"];
+  spec.seed = shards.front()["seed"];
+  spec.planners = shards.front()["planner_order"].get<std::vector<std::string>>();
+  json runs = json::array();
+  double wall = 0;
+  for (const json& s : shards) {
+    if (s["suite"] != shards.front()["suite"] || s["seed"] != shards.front()["seed"] ||
+        s["planner_order"] != shards.front()["planner_order"])
+      throw InputError("bench merge: shards come from different suites, seeds or planner lists");
+    for (const json& r : s["runs"]) runs.push_back(r);
+    wall = std::max(wall, s["wall_time_s"].get<double>());
+  }
+  return summarize(spec, std::move(runs), wall);
+}
+
+}  // namespace ctap

@@ -1,0 +1,43 @@
+// Suite runs: one result per (scenario, planner), summaries, CSV, and OMPL's benchmark log.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/api.hpp"
+
+namespace ctap {
+
+struct BenchSpec {
+  std::string suite = "paper";  // "paper", "realworld", or a suite file
+  int count = 100;              // paper suite size
+  std::uint64_t seed = 1;
+  std::vector<std::string> planners{"opt"};
+  int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
+};
+
+// The suite's scenarios (every one, before sharding).
+Suite bench_suite(const BenchSpec& spec);
+
+// One run as a JSON record: the result without trajectories, plus "index" (case number in the
+// suite) and "scenario" (its name).
+nlohmann::json run_record(int index, const Scenario& s, const PlanResult& r);
+
+// The summary of interface.md from run records (any order; sorted by case, then planner order).
+nlohmann::json summarize(const BenchSpec& spec, nlohmann::json runs, double wall_time_s);
+
+// Run the spec's shard of the suite: every case with every planner, in order. `progress` is
+// called after each run with (runs done, runs in all, a one-line description).
+nlohmann::json run_bench(const BenchSpec& spec,
+                         const std::function<void(int, int, const std::string&)>& progress = {});
+
+// Write DIR/summary.json, DIR/runs.csv and DIR/benchmark.log (OMPL's format).
+void write_bench_outputs(const std::string& dir, const nlohmann::json& summary);
+
+// Join shard outputs (their summary.json files) into one summary.
+nlohmann::json merge_summaries(const std::vector<nlohmann::json>& shards);
+
+}  // namespace ctap

@@ -1,0 +1,132 @@
+// ctap bench: run a suite with several planners; ctap bench merge: join shard outputs.
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli/bench.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+
+namespace ctap::cli {
+
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, sep))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+// "I/N" with 1 <= I <= N, or "mpi": the rank and size OpenMPI's mpirun gives each process
+void parse_shard(const std::string& text, BenchSpec& spec) {
+  if (text == "mpi") {
+    const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+    const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+    if (!rank || !size)
+      throw InputError("--shard mpi: expected to run under mpirun (OMPI_COMM_WORLD_RANK unset)");
+    spec.shard = std::atoi(rank) + 1;
+    spec.shards = std::atoi(size);
+    return;
+  }
+  const auto parts = split(text, '/');
+  int i = 0, n = 0;
+  if (parts.size() == 2) {
+    i = std::atoi(parts[0].c_str());
+    n = std::atoi(parts[1].c_str());
+  }
+  if (n < 1 || i < 1 || i > n)
+    throw InputError("--shard: expected I/N with 1 <= I <= N (or 'mpi'), got '" + text + "'");
+  spec.shard = i;
+  spec.shards = n;
+}
+
+void print_table(const nlohmann::json& s, std::ostream& os) {
+  os << std::left << std::setw(10) << "planner" << std::right << std::setw(9) << "success"
+     << std::setw(12) << "time med" << std::setw(12) << "time p95" << std::setw(11) << "iter med"
+     << std::setw(11) << "path med" << std::setw(12) << "ratio med"
+     << "  failures\n";
+  for (const auto& p : s["planner_order"]) {
+    const auto& e = s["planners"][p.get<std::string>()];
+    auto num = [](const nlohmann::json& v, int prec) {
+      std::ostringstream o;
+      if (v.is_null()) return std::string("-");
+      o << std::fixed << std::setprecision(prec) << v.get<double>();
+      return o.str();
+    };
+    std::string fails;
+    for (const auto& [k, v] : e["failures"].items())
+      if (v.get<int>() > 0) fails += k + "=" + std::to_string(v.get<int>()) + " ";
+    os << std::left << std::setw(10) << p.get<std::string>() << std::right << std::setw(4)
+       << e["successes"].get<int>() << "/" << std::left << std::setw(4) << e["runs"].get<int>()
+       << std::right << std::setw(12) << num(e["planning_time_s"]["median"], 3) << std::setw(12)
+       << num(e["planning_time_s"]["p95"], 3) << std::setw(11)
+       << (e.contains("iterations") ? num(e["iterations"]["median"], 0) : "-") << std::setw(11)
+       << num(e["path_length_m"]["median"], 3) << std::setw(12)
+       << num(e["path_length_ratio"]["median"], 3) << "  " << (fails.empty() ? "-" : fails) << "\n";
+  }
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app) {
+  auto* cmd =
+      app.add_subcommand("bench", "Run a suite with several planners, judged in simulation");
+  struct Args {
+    BenchSpec spec;
+    std::string planners = "opt,ompl", out = "bench-out", shard;
+    std::vector<std::string> merge_in;
+    std::string merge_out = "bench-out";
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("--suite", a->spec.suite, "paper | realworld | FILE.json (default paper)");
+  cmd->add_option("--count", a->spec.count, "Cases of the paper suite (default 100)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
+  cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
+  cmd->add_option("--out", a->out, "Output folder (default bench-out)");
+  cmd->add_option("--shard", a->shard,
+                  "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
+  auto* merge = cmd->add_subcommand("merge", "Join shard outputs into one summary");
+  merge->add_option("dirs", a->merge_in, "Shard output folders")->required();
+  merge->add_option("--out", a->merge_out, "Output folder (default bench-out)");
+  merge->callback([a] {
+    std::vector<nlohmann::json> shards;
+    for (const std::string& d : a->merge_in) {
+      const std::string path = d + "/summary.json";
+      try {
+        shards.push_back(nlohmann::json::parse(read_text_file(path)));
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(path + ": not a summary file: " + e.what());
+      }
+    }
+    const nlohmann::json s = merge_summaries(shards);
+    write_bench_outputs(a->merge_out, s);
+    print_table(s, std::cout);
+    std::cout << "merged " << shards.size() << " shards into " << a->merge_out << "\n";
+  });
+  cmd->callback([a, merge] {
+    if (merge->parsed()) return;
+    BenchSpec& spec = a->spec;
+    spec.planners = split(a->planners, ',');
+    if (!a->shard.empty()) parse_shard(a->shard, spec);
+    std::unique_ptr<Progress> bar;
+    const nlohmann::json summary =
+        run_bench(spec, [&](int done, int total, const std::string& what) {
+          if (!bar) bar = std::make_unique<Progress>("bench " + spec.suite, total);
+          bar->update(done, what);
+        });
+    // shards write beside each other, for `ctap bench merge OUT/shard-*`
+    const std::string out =
+        spec.shards > 1 ? a->out + "/shard-" + std::to_string(spec.shard) : a->out;
+    write_bench_outputs(out, summary);
+    print_table(summary, std::cout);
+    std::cout << "wrote " << out << "/summary.json, runs.csv, benchmark.log\n";
+  });
+}
+
+}  // namespace ctap::cli

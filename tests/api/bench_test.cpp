@@ -1,0 +1,68 @@
+#include "cli/bench.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ctap {
+namespace {
+
+// what does not depend on the clock
+nlohmann::json deterministic(const nlohmann::json& run) {
+  nlohmann::json j;
+  for (const char* k : {"index", "scenario", "planner", "success", "status", "path_length_m",
+                        "planned_path_length_m", "final_error_m", "min_clearance_m"})
+    j[k] = run[k];
+  if (run.contains("solver")) j["iterations"] = run["solver"]["iterations"];
+  return j;
+}
+
+TEST(Bench, TwoShardsMergedEqualTheUnshardedRunCaseByCase) {
+  BenchSpec spec;
+  spec.count = 5;
+  spec.planners = {"opt", "ompl"};
+  const nlohmann::json whole = run_bench(spec);
+  std::vector<nlohmann::json> parts;
+  for (int i = 1; i <= 2; ++i) {
+    BenchSpec shard = spec;
+    shard.shard = i;
+    shard.shards = 2;
+    parts.push_back(run_bench(shard));
+  }
+  EXPECT_EQ(parts[0]["count"], 3);
+  EXPECT_EQ(parts[1]["count"], 2);
+  const nlohmann::json merged = merge_summaries(parts);
+  ASSERT_EQ(merged["runs"].size(), whole["runs"].size());
+  for (size_t k = 0; k < whole["runs"].size(); ++k)
+    EXPECT_EQ(deterministic(merged["runs"][k]), deterministic(whole["runs"][k])) << "run " << k;
+  for (const char* p : {"opt", "ompl"}) {
+    EXPECT_EQ(merged["planners"][p]["success_rate"], whole["planners"][p]["success_rate"]);
+    EXPECT_EQ(merged["planners"][p]["path_length_m"], whole["planners"][p]["path_length_m"]);
+    EXPECT_EQ(merged["planners"][p]["failures"], whole["planners"][p]["failures"]);
+  }
+  EXPECT_EQ(merged["count"], 5);
+}
+
+TEST(Bench, SummaryHasTheInterfaceFields) {
+  BenchSpec spec;
+  spec.suite = "realworld";
+  spec.planners = {"opt"};
+  const nlohmann::json s = run_bench(spec);
+  EXPECT_EQ(s["suite"], "realworld");
+  EXPECT_EQ(s["count"], 1);
+  const auto& e = s["planners"]["opt"];
+  for (const char* k : {"success_rate", "planning_time_s", "path_length_m", "path_length_ratio",
+                        "failures", "iterations"})
+    EXPECT_TRUE(e.contains(k)) << k;
+  EXPECT_EQ(e["success_rate"], 1.0);
+  EXPECT_GE(s["runs"][0]["path_length_ratio"].get<double>(), 1.0);
+}
+
+TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
+  BenchSpec a, b;
+  a.planners = b.planners = {"ompl"};
+  a.count = b.count = 1;
+  b.seed = 2;
+  EXPECT_THROW(merge_summaries({run_bench(a), run_bench(b)}), InputError);
+}
+
+}  // namespace
+}  // namespace ctap

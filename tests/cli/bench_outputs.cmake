@@ -1,0 +1,25 @@
+# ctap bench on the real-world case: the OMPL benchmark log becomes a Planner Arena database.
+set(dir ${OUT}/bench-realworld)
+file(REMOVE_RECURSE ${dir})
+execute_process(COMMAND ${CTAP} bench --suite realworld --planners opt,ompl --out ${dir}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ctap bench failed (${rc}): ${err}")
+endif()
+foreach(f summary.json runs.csv benchmark.log)
+  if(NOT EXISTS ${dir}/${f})
+    message(FATAL_ERROR "missing ${dir}/${f}")
+  endif()
+endforeach()
+find_program(STATS ompl_benchmark_statistics REQUIRED)
+execute_process(COMMAND ${STATS} ${dir}/benchmark.log -d ${dir}/benchmark.db
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "ompl_benchmark_statistics rejected the log (${rc}): ${out} ${err}")
+endif()
+find_program(PY python3 REQUIRED)
+execute_process(COMMAND ${PY} -c "import sqlite3,sys; c=sqlite3.connect(sys.argv[1]); n=c.execute('select count(*) from runs where solved=1').fetchone()[0]; p=c.execute('select count(*) from plannerConfigs').fetchone()[0]; print(n, p); sys.exit(0 if (n, p) == (2, 2) else 1)" ${dir}/benchmark.db
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the database does not hold 2 solved runs of 2 planners: ${out}")
+endif()
