@@ -26,6 +26,7 @@ add_subdirectory(src/model)
 add_subdirectory(src/optim)
 add_subdirectory(src/sampling)
 add_subdirectory(src/cli)
+add_subdirectory(benchmarks)
 
 if(CTAP_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,137 @@
+// Micro-benchmarks of the kernels planners spend their time in. Prints and saves (with
+// --benchmark_out=FILE --benchmark_out_format=json) Google Benchmark's figures.
+#include <benchmark/benchmark.h>
+
+#include "model/lower_bound.hpp"
+#include "model/random.hpp"
+#include "model/scenario.hpp"
+#include "model/simulator.hpp"
+#include "model/statics.hpp"
+#include "optim/optimizer.hpp"
+
+namespace ctap {
+namespace {
+
+void BM_TensionClosedForm(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  for (auto _ : state) benchmark::DoNotOptimize(solve_tensions(s.robot, s.start, s.start_aerial));
+}
+BENCHMARK(BM_TensionClosedForm);
+
+void BM_TensionGeneralThreePlusThree(benchmark::State& state) {
+  RobotParams r;
+  r.aerial_cable_lengths = {1, 1, 1};
+  r.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  const Vec3 p(0, 0, 0.6);
+  const auto a = default_aerial_placement(r, p);
+  for (auto _ : state) benchmark::DoNotOptimize(solve_tensions(r, p, a));
+}
+BENCHMARK(BM_TensionGeneralThreePlusThree);
+
+void BM_ForwardStatics(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  auto l = winch_lengths(s.robot, s.start);
+  l[0] += 0.01;
+  for (auto _ : state) benchmark::DoNotOptimize(forward_statics(s.robot, s.start_aerial, l));
+}
+BENCHMARK(BM_ForwardStatics);
+
+void BM_SegmentBoxDistance(benchmark::State& state) {
+  const Obstacle o = Obstacle::cuboid({0.45, -0.498, 0}, {0.4, 0.4, 0.8});
+  Rng rng(1);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 1024; ++i) pts.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 1.5));
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(o.distance(pts[k & 1023], pts[(k + 1) & 1023]));
+    ++k;
+  }
+}
+BENCHMARK(BM_SegmentBoxDistance);
+
+void BM_ConfigurationClearance(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  const Configuration q = s.start_configuration();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(clearance(s.robot, s.obstacles, q, s.robot.planning));
+}
+BENCHMARK(BM_ConfigurationClearance);
+
+void BM_ConfigurationCheck(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  const Configuration q = s.start_configuration();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(check_configuration(s.robot, s.obstacles, q, s.robot.planning));
+}
+BENCHMARK(BM_ConfigurationCheck);
+
+void BM_LowerBound(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  for (auto _ : state)
+    benchmark::DoNotOptimize(path_length_lower_bound(s.start, s.target, s.obstacles, 0.08));
+}
+BENCHMARK(BM_LowerBound)->Unit(benchmark::kMillisecond);
+
+struct NlpFixture {
+  Scenario s = realworld_scenario();
+  optim::Transcription tr{s, optim::TranscriptionOptions{}};
+  Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(tr.nlp().rows());
+  Eigen::VectorXd y = Eigen::VectorXd::Ones(tr.nlp().rows());
+};
+
+void BM_NlpConstraints(benchmark::State& state) {
+  NlpFixture f;
+  for (auto _ : state) f.tr.nlp().constraints(f.x.data(), f.g.data());
+  state.counters["rows"] = f.tr.nlp().rows();
+}
+BENCHMARK(BM_NlpConstraints)->Unit(benchmark::kMicrosecond);
+
+void BM_NlpJacobian(benchmark::State& state) {
+  NlpFixture f;
+  optim::Triplets jac;
+  f.tr.nlp().jacobian(f.x.data(), jac);
+  for (auto _ : state) {
+    jac.begin_values();
+    f.tr.nlp().jacobian(f.x.data(), jac);
+  }
+  state.counters["nonzeros"] = static_cast<double>(jac.size());
+}
+BENCHMARK(BM_NlpJacobian)->Unit(benchmark::kMicrosecond);
+
+void BM_NlpHessian(benchmark::State& state) {
+  NlpFixture f;
+  optim::Triplets hess;
+  f.tr.nlp().hessian(f.x.data(), 1.0, f.y.data(), hess);
+  for (auto _ : state) {
+    hess.begin_values();
+    f.tr.nlp().hessian(f.x.data(), 1.0, f.y.data(), hess);
+  }
+  state.counters["nonzeros"] = static_cast<double>(hess.size());
+}
+BENCHMARK(BM_NlpHessian)->Unit(benchmark::kMicrosecond);
+
+void BM_IpoptSolveRealWorld(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  const optim::OptimizerOptions opt;
+  int iterations = 0;
+  for (auto _ : state) iterations = optim::optimize(s, opt).iterations;
+  state.counters["iterations"] = iterations;
+}
+BENCHMARK(BM_IpoptSolveRealWorld)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+void BM_SimulatorControlStep(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  Simulator sim(s);
+  const std::vector<Vec3> v(2, Vec3(0.01, 0, 0));
+  const std::vector<double> rate(2, 0.0);
+  for (auto _ : state) sim.step(v, rate);
+  state.counters["control_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimulatorControlStep)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace ctap
+
+BENCHMARK_MAIN();
