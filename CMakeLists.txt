@@ -17,6 +17,12 @@ add_library(ctap_warnings INTERFACE)
 target_compile_options(ctap_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                                                $<$<BOOL:${CTAP_WERROR}>:-Werror>)
 
+# BLAS: Ceres pulls in ATLAS (libf77blas), which would then serve every sgemm_/dgemm_ call in the
+# process (libtorch's and MUMPS's) ahead of OpenBLAS. Executables put the system libblas.so.3
+# (OpenBLAS through Debian's alternatives, see scripts/setup.sh) first in their load order.
+add_library(ctap_blas_first INTERFACE)
+target_link_options(ctap_blas_first INTERFACE "LINKER:--push-state,--no-as-needed,-lblas,--pop-state")
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fcl REQUIRED)
@@ -25,6 +31,7 @@ find_package(mujoco REQUIRED)
 add_subdirectory(src/model)
 add_subdirectory(src/optim)
 add_subdirectory(src/sampling)
+add_subdirectory(src/rl)
 add_subdirectory(src/cli)
 add_subdirectory(benchmarks)
 

@@ -40,7 +40,8 @@ void BM_SegmentBoxDistance(benchmark::State& state) {
   const Obstacle o = Obstacle::cuboid({0.45, -0.498, 0}, {0.4, 0.4, 0.8});
   Rng rng(1);
   std::vector<Vec3> pts;
-  for (int i = 0; i < 1024; ++i) pts.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 1.5));
+  for (int i = 0; i < 1024; ++i)
+    pts.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 1.5));
   size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(o.distance(pts[k & 1023], pts[(k + 1) & 1023]));

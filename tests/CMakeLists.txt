@@ -11,8 +11,11 @@ add_executable(ctap_tests
   sampling/sampler_test.cpp
   api/planners_test.cpp
   api/bench_test.cpp
+  model/env_test.cpp
+  rl/policy_test.cpp
+  rl/trainer_test.cpp
 )
-target_link_libraries(ctap_tests PRIVATE ctap::ctap fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
+target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 

@@ -4,6 +4,6 @@ add_library(ctap_api api.cpp bench.cpp)
 add_library(ctap::ctap ALIAS ctap_api)
 target_link_libraries(ctap_api PUBLIC ctap::model ctap::optim ctap::sampling PRIVATE ctap_warnings)
 
-add_executable(ctap main.cpp check.cpp plan.cpp bench_cmd.cpp)
+add_executable(ctap main.cpp check.cpp plan.cpp bench_cmd.cpp train_cmd.cpp)
 set_target_properties(ctap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_link_libraries(ctap PRIVATE ctap::ctap CLI11::CLI11 nlohmann_json::nlohmann_json ctap_warnings)
+target_link_libraries(ctap PRIVATE ctap_blas_first ctap::ctap ctap::rl_trainer CLI11::CLI11 nlohmann_json::nlohmann_json ctap_warnings)

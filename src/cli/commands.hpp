@@ -11,5 +11,6 @@ void add_check(CLI::App& app);
 void add_suite(CLI::App& app);
 void add_plan(CLI::App& app);
 void add_bench(CLI::App& app);
+void add_train(CLI::App& app);
 
 }  // namespace ctap::cli

@@ -11,6 +11,8 @@ add_library(ctap_model
   suite.cpp
   simulator.cpp
   result.cpp
+  env.cpp
+  svg.cpp
 )
 add_library(ctap::model ALIAS ctap_model)
 target_include_directories(ctap_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>)

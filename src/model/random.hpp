@@ -2,6 +2,7 @@
 // (std:: distributions are not), so seeded suites and tests reproduce everywhere.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -31,6 +32,11 @@ class Rng {
   double normal() {
     const double u1 = 1.0 - uniform(), u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+  // the generator's state, to save and restore it (checkpoints)
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  void set_state(const std::array<std::uint64_t, 4>& s) {
+    for (int i = 0; i < 4; ++i) s_[i] = s[i];
   }
   // an independent stream derived from this seed and a key (e.g. a case index)
   static std::uint64_t derive(std::uint64_t seed, std::uint64_t key) {

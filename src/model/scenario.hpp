@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ nlohmann::json to_json(const RobotParams& r);
 
 // Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::string& path);
+
+// Ranges of a random case around one cuboid obstacle (defaults: the paper suite's).
+struct CaseRanges {
+  std::string name = "paper";
+  Vec3 size_lo{0.1, 0.1, 0.2}, size_hi{0.5, 0.5, 1.0};  // length, width, height [m]
+  double center_radius = 0.8;                           // obstacle centre within this of the origin
+  bool with_obstacle = true;  // false: the target is drawn the same way, the obstacle removed
+};
+// One case drawn from `rng`, or nullopt when its start or target is infeasible (draw again).
+std::optional<Scenario> random_case(class Rng& rng, int index, const CaseRanges& ranges);
 
 // The seeded paper suite of model.md section 7: `count` cases, each one's start and target
 // statically feasible and clear of the obstacle. Deterministic per (count, seed).

@@ -7,14 +7,15 @@
 
 namespace ctap {
 
-namespace {
-
 // One candidate case from its own random stream; nullopt when it must be rejected.
-std::optional<Scenario> paper_case(Rng& rng, int index) {
+std::optional<Scenario> random_case(Rng& rng, int index, const CaseRanges& ranges) {
   Scenario s;
-  const double sx = rng.uniform(0.1, 0.5), sy = rng.uniform(0.1, 0.5), sz = rng.uniform(0.2, 1.0);
+  const double sx = rng.uniform(ranges.size_lo.x(), ranges.size_hi.x());
+  const double sy = rng.uniform(ranges.size_lo.y(), ranges.size_hi.y());
+  const double sz = rng.uniform(ranges.size_lo.z(), ranges.size_hi.z());
   // centre uniform in the disc of radius 0.8 m around the origin
-  const double rc = 0.8 * std::sqrt(rng.uniform()), ac = rng.uniform(0.0, 2.0 * M_PI);
+  const double rc = ranges.center_radius * std::sqrt(rng.uniform());
+  const double ac = rng.uniform(0.0, 2.0 * M_PI);
   const Vec3 center(rc * std::cos(ac), rc * std::sin(ac), 0.0);
   s.obstacles.push_back(Obstacle::cuboid(center, {sx, sy, sz}));
   s.start = {0.0, 0.0, 0.5};
@@ -35,8 +36,8 @@ std::optional<Scenario> paper_case(Rng& rng, int index) {
   s.target = center + (reach + gap) * dir;
   s.target.z() = height;
 
-  char name[32];
-  std::snprintf(name, sizeof(name), "paper-%03d", index);
+  char name[48];
+  std::snprintf(name, sizeof(name), "%s-%03d", ranges.name.c_str(), index);
   s.name = name;
 
   // reject what no planner could be asked to do
@@ -52,17 +53,16 @@ std::optional<Scenario> paper_case(Rng& rng, int index) {
   } catch (const InputError&) {
     return std::nullopt;
   }
+  if (!ranges.with_obstacle) s.obstacles.clear();
   return s;
 }
-
-}  // namespace
 
 Suite generate_paper_suite(int count, std::uint64_t seed) {
   Suite suite;
   suite.name = "paper";
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
     Rng rng(Rng::derive(seed, attempt));
-    if (auto s = paper_case(rng, static_cast<int>(suite.scenarios.size())))
+    if (auto s = random_case(rng, static_cast<int>(suite.scenarios.size()), CaseRanges{}))
       suite.scenarios.push_back(std::move(*s));
   }
   return suite;

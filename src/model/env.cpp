@@ -1,0 +1,284 @@
+#include "model/env.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "model/random.hpp"
+#include "model/statics.hpp"
+
+namespace ctap {
+
+int observation_size_for(const RobotParams& r) {
+  return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 9 + 6;
+}
+
+MultiAgentEnv::MultiAgentEnv(const RobotParams& robot, EnvConfig config)
+    : config_(std::move(config)), robot_(robot), rng_(std::make_unique<Rng>(1)) {
+  for (int i = 0; i < robot.n_aerial(); ++i) agents_.push_back("aerial_" + std::to_string(i));
+  agents_.push_back("ground");
+}
+
+MultiAgentEnv::~MultiAgentEnv() = default;
+MultiAgentEnv::MultiAgentEnv(MultiAgentEnv&&) noexcept = default;
+MultiAgentEnv& MultiAgentEnv::operator=(MultiAgentEnv&&) noexcept = default;
+
+int MultiAgentEnv::observation_size() const {
+  return observation_size_for(robot_);
+}
+
+int MultiAgentEnv::action_size(int agent) const {
+  return agent < robot_.n_aerial() ? 3 : robot_.n_ground();
+}
+
+std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std::uint64_t seed) {
+  if (scenario.robot.n_aerial() != robot_.n_aerial() ||
+      scenario.robot.n_ground() != robot_.n_ground())
+    throw std::invalid_argument(
+        "MultiAgentEnv::reset: the scenario's robot has other actuator "
+        "counts than the environment's");
+  scenario_ = scenario;
+  robot_ = scenario.robot;
+  *rng_ = Rng(seed);
+  time_ = 0.0;
+  done_ = false;
+  if (config_.backend == EnvBackend::kMuJoCo) {
+    sim_ = std::make_unique<Simulator>(scenario, config_.sim);
+    const SimState& st = sim_->state();
+    platform_ = st.platform;
+    tensions_ = st.tensions;
+  } else {
+    platform_ = scenario.start;
+    const TensionSolution ts = solve_tensions(robot_, scenario.start, scenario.start_aerial);
+    tensions_.assign(robot_.n_cables(), 0.0);
+    if (ts.feasible)
+      for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ts.tensions[k];
+  }
+  platform_velocity_.setZero();
+  aerial_ = scenario.start_aerial;
+  aerial_velocity_.assign(robot_.n_aerial(), Vec3::Zero());
+  winch_ = ctap::winch_lengths(robot_, scenario.start);
+  winch_rate_.assign(robot_.n_ground(), 0.0);
+  distance_ = (platform_ - scenario.target).norm();
+  std::vector<Eigen::VectorXf> obs;
+  for (int a = 0; a < num_agents(); ++a) obs.push_back(observe(rng_.get()));
+  return obs;
+}
+
+Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
+  const RobotParams& r = robot_;
+  Eigen::VectorXf o(observation_size());
+  int k = 0;
+  const double sigma = noise ? config_.observation_noise : 0.0;
+  auto put_pos = [&](const Vec3& v, double scale) {
+    for (int c = 0; c < 3; ++c)
+      o[k++] = static_cast<float>((v[c] + (sigma > 0 ? sigma * noise->normal() : 0.0)) / scale);
+  };
+  auto put = [&](const Vec3& v, double scale) {
+    for (int c = 0; c < 3; ++c) o[k++] = static_cast<float>(v[c] / scale);
+  };
+  const double va = r.max_speed_aerial, vl = r.max_rate_winch;
+  put_pos(platform_, 2.5);
+  put(platform_velocity_, va);
+  for (int i = 0; i < r.n_aerial(); ++i) {
+    put_pos(aerial_[i], 2.5);
+    put(aerial_velocity_[i], va);
+  }
+  for (int j = 0; j < r.n_ground(); ++j) {
+    o[k++] = static_cast<float>(winch_[j] / 3.0);
+    o[k++] = static_cast<float>(winch_rate_[j] / vl);
+  }
+  if (!scenario_.obstacles.empty()) {
+    const Obstacle o0 = scenario_.obstacles[0].translated(scenario_.obstacle_velocity * time_);
+    put_pos(o0.bottom_center(), 2.5);
+    put(o0.size(), 1.0);
+    put(scenario_.obstacle_velocity, va);
+  } else {
+    for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
+  }
+  put(scenario_.target, 2.5);
+  put(scenario_.target - platform_, 2.5);
+  return o;
+}
+
+Eigen::VectorXf MultiAgentEnv::state() const {
+  return observe(nullptr);
+}
+
+EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
+  if (done_) throw std::logic_error("MultiAgentEnv::step after the episode ended; call reset()");
+  const RobotParams& r = robot_;
+  const int na = r.n_aerial(), ng = r.n_ground();
+  const double dt = r.control_period;
+  std::vector<Vec3> v(na);
+  std::vector<double> rate(ng);
+  for (int i = 0; i < na; ++i) {
+    const Eigen::VectorXf& a = actions.at(i);
+    v[i] =
+        r.max_speed_aerial * Vec3(std::clamp<double>(a[0], -1, 1), std::clamp<double>(a[1], -1, 1),
+                                  std::clamp<double>(a[2], -1, 1));
+    if (v[i].norm() > r.max_speed_aerial) v[i] *= r.max_speed_aerial / v[i].norm();
+  }
+  for (int j = 0; j < ng; ++j)
+    rate[j] = r.max_rate_winch * std::clamp<double>(actions.at(na)[j], -1, 1);
+  const bool failed = time_ >= config_.sim.failure_time;
+  for (int i = 0; i < na; ++i)
+    if (failed && config_.sim.failed_actuator == i) v[i].setZero();
+  for (int j = 0; j < ng; ++j)
+    if (failed && config_.sim.failed_actuator == na + j) rate[j] = 0.0;
+
+  EnvInfo info;
+  const Vec3 p_old = platform_;
+  if (sim_) {
+    sim_->step(v, rate, dt);
+    const SimState& st = sim_->state();
+    platform_ = st.platform;
+    platform_velocity_ = st.platform_velocity;
+    aerial_ = st.aerial;
+    aerial_velocity_ = st.aerial_velocity;
+    winch_ = st.winch_lengths;
+    winch_rate_ = st.winch_rates;
+    tensions_ = st.tensions;
+  } else {
+    // commanded actuator states. When the cables cannot all reach one point there, the winches
+    // slip (pay out, as a winch does at its tension limit) by the least common amount that makes
+    // it possible; only when no slip helps (the UAVs' own cables cannot meet) is the motion blocked
+    // where the cables went taut.
+    const std::vector<Vec3> a_old = aerial_;
+    const std::vector<double> l_old = winch_;
+    auto at = [&](double f, double slip, std::vector<Vec3>& a, std::vector<double>& l) {
+      for (int i = 0; i < na; ++i)
+        a[i] = (a_old[i] + f * dt * v[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
+      for (int j = 0; j < ng; ++j) l[j] = std::max(0.05, l_old[j] + f * dt * rate[j]) + slip;
+    };
+    std::vector<Vec3> a = a_old;
+    std::vector<double> l = l_old;
+    at(1.0, 0.0, a, l);
+    ForwardStatics fs = forward_statics(r, a, l);
+    double fraction = 1.0;
+    if (!fs.feasible) {
+      info.broken = true;
+      constexpr double kMaxSlip = 3.0;
+      at(1.0, kMaxSlip, a, l);
+      if (forward_statics(r, a, l).feasible) {
+        double lo = 0.0, hi = kMaxSlip;  // infeasible at lo, feasible at hi
+        for (int it = 0; it < 30; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          at(1.0, mid, a, l);
+          (forward_statics(r, a, l).feasible ? hi : lo) = mid;
+        }
+        at(1.0, hi, a, l);
+      } else {
+        double lo = 0.0, hi = 1.0;  // feasible at lo
+        for (int it = 0; it < 12; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          at(mid, kMaxSlip, a, l);
+          (forward_statics(r, a, l).feasible ? lo : hi) = mid;
+        }
+        fraction = lo;
+        at(fraction, 0.0, a, l);
+        if (!forward_statics(r, a, l).feasible) at(fraction, kMaxSlip, a, l);
+      }
+      fs = forward_statics(r, a, l);
+    }
+    aerial_ = a;
+    winch_ = l;
+    for (int i = 0; i < na; ++i) aerial_velocity_[i] = fraction * v[i];
+    for (int j = 0; j < ng; ++j) winch_rate_[j] = (winch_[j] - l_old[j]) / dt;
+    if (fs.feasible) {
+      platform_ = fs.platform;
+      for (int k = 0; k < r.n_cables(); ++k) tensions_[k] = fs.tensions[k];
+    }
+    platform_velocity_ = (platform_ - p_old) / dt;
+  }
+  time_ += dt;
+
+  const auto obstacles = obstacles_at(scenario_.obstacles, scenario_.obstacle_velocity, time_);
+  const Configuration q{platform_, aerial_};
+  info.clearance = clearance(r, obstacles, q, r.physical);
+  info.collided = info.clearance.value < 0.0;
+  info.tensions = tensions_;
+  info.out_of_bounds = !r.workspace.contains(platform_) || platform_.z() < 0.0;
+  const double d = (platform_ - scenario_.target).norm();
+  info.distance = d;
+  info.reached = d <= r.reach_tolerance;
+
+  // rewards per agent, three groups
+  const RewardConfig& w = config_.reward;
+  EnvStep out;
+  const int n = num_agents();
+  out.reward_groups.assign(n, {0.0f, 0.0f, 0.0f});
+  const double progress = distance_ - d;
+  distance_ = d;
+  // clearance shaping within a margin beyond the planning radius, per body
+  auto shaping = [&](double dist, double planning_radius) {
+    const double c = dist - planning_radius;
+    return c < w.shaping_margin ? (w.shaping_margin - c) / w.shaping_margin : 0.0;
+  };
+  double shape_platform = 0.0;
+  std::vector<double> shape_uav(na, 0.0), shape_ground(ng, 0.0);
+  for (const Obstacle& o : obstacles) {
+    shape_platform += shaping(o.distance(platform_), r.planning.platform);
+    for (int i = 0; i < na; ++i)
+      shape_uav[i] += shaping(o.distance(aerial_[i]), r.planning.uav) +
+                      shaping(o.distance(aerial_[i], platform_), r.planning.cable);
+    for (int j = 0; j < ng; ++j)
+      shape_ground[j] += shaping(o.distance(r.ground_anchors[j], platform_), r.planning.cable);
+  }
+  auto tension_excess = [&](int k) {
+    const double t = tensions_[k];
+    // a slack cable reads 0: counted as slack, not as a tension violation
+    if (t <= 1e-9) return 0.0;
+    // relative to the rating and capped: an over-stretched cable in MuJoCo reads thousands of N
+    const double excess = std::max(0.0, r.tension_min - t) + std::max(0.0, t - r.tension_max(k));
+    return std::min(1.0, excess / r.tension_max(k));
+  };
+  for (int a = 0; a < n; ++a) {
+    std::array<float, 3>& g = out.reward_groups[a];
+    if (w.goal) {
+      double goal = w.progress * progress - w.step_cost;
+      if (info.reached) goal += w.reach_bonus;
+      g[0] = static_cast<float>(goal);
+    }
+    if (w.collision) {
+      double col = -w.shaping * shape_platform;
+      if (a < na)
+        col -= w.shaping * shape_uav[a];
+      else
+        for (double s : shape_ground) col -= w.shaping * s;
+      if (info.collided) col -= w.collision_penalty;
+      g[1] = static_cast<float>(col);
+    }
+    if (w.coordination) {
+      double coord = 0.0;
+      const double eps = 0.005;
+      if (a < na) {
+        const double slack = r.aerial_cable_lengths[a] - (aerial_[a] - platform_).norm() - eps;
+        coord -= w.slack * std::max(0.0, slack) + w.tension * tension_excess(a);
+        for (int l = 0; l < na; ++l)
+          if (l != a)
+            coord -=
+                w.separation * std::max(0.0, r.min_uav_distance - (aerial_[a] - aerial_[l]).norm());
+        coord -= w.separation * std::max(0.0, r.min_height_uav - aerial_[a].z());
+      } else {
+        for (int j = 0; j < ng; ++j) {
+          const double slack = winch_[j] - (r.ground_anchors[j] - platform_).norm() - eps;
+          coord -= w.slack * std::max(0.0, slack) + w.tension * tension_excess(na + j);
+        }
+      }
+      if (info.broken) coord -= w.blocked_penalty;
+      if (info.out_of_bounds) coord -= w.broken_penalty;
+      g[2] = static_cast<float>(coord);
+    }
+    out.rewards.push_back(g[0] + g[1] + g[2]);
+  }
+  const bool terminated = info.reached || info.collided || info.out_of_bounds;
+  const bool truncated = !terminated && time_ >= config_.time_limit - 1e-9;
+  done_ = terminated || truncated;
+  out.terminated.assign(n, terminated);
+  out.truncated.assign(n, truncated);
+  for (int a = 0; a < n; ++a) out.observations.push_back(observe(rng_.get()));
+  out.info = std::move(info);
+  return out;
+}
+
+}  // namespace ctap

@@ -1,0 +1,114 @@
+// The multi-agent environment, in the shape of PettingZoo's parallel API: one agent per UAV
+// ("aerial_i", action: its velocity), one for all winches ("ground", action: each winch's rate).
+// Actions are in [-1, 1] and scaled to the limits. Two backends behind one interface: the
+// quasi-static model (forward statics, exact and fast) and the MuJoCo simulation.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "model/scenario.hpp"
+#include "model/simulator.hpp"
+
+namespace ctap {
+
+enum class EnvBackend { kQuasiStatic, kMuJoCo };
+
+// The reward of model.md section 6 in three groups, each switchable (the paper's ablation).
+struct RewardConfig {
+  bool goal = true;          // goal-reaching
+  bool collision = true;     // collision-avoidance
+  bool coordination = true;  // taut cables, feasible tensions, UAV spacing
+  double progress = 10.0;    // per metre of decrease in distance to the target
+  double reach_bonus = 10.0;
+  double step_cost = 0.02;
+  double collision_penalty = 10.0;  // and the episode ends
+  double shaping = 0.2;             // per unit of (margin - clearance) / margin, summed
+  double shaping_margin = 0.15;     // [m] beyond the planning radius
+  double slack = 2.0;               // per metre of slack in the agent's own cables
+  double tension = 0.5;             // per cable outside its bounds, by the excess over its
+                                    // rating (capped at 1)
+  double separation = 1.0;          // per metre below the UAV spacing (aerial agents)
+  double blocked_penalty = 0.1;     // per step the command over-stretches a cable (winches slip)
+  double broken_penalty = 10.0;     // the platform leaves the workspace (episode ends)
+};
+
+struct EnvConfig {
+  EnvBackend backend = EnvBackend::kQuasiStatic;
+  RewardConfig reward;
+  double time_limit = 40.0;        // [s] simulated; then truncated
+  double observation_noise = 0.0;  // std of noise on observed positions [m], per agent
+  SimOptions sim;                  // MuJoCo backend (and actuator failures for both backends)
+};
+
+struct EnvInfo {
+  Clearance clearance;           // physical radii
+  std::vector<double> tensions;  // [N]
+  bool reached = false, collided = false, out_of_bounds = false;
+  bool broken = false;    // quasi-static: the command would over-stretch a cable (winches slip)
+  double distance = 0.0;  // platform to target [m]
+};
+
+struct EnvStep {
+  std::vector<Eigen::VectorXf> observations;  // per agent
+  std::vector<float> rewards;
+  std::vector<bool> terminated, truncated;  // PettingZoo semantics (same for all agents here)
+  EnvInfo info;
+  // each group's share of each agent's reward, for ablation plots: [agent][group]
+  std::vector<std::array<float, 3>> reward_groups;
+};
+
+class MultiAgentEnv {
+ public:
+  // Agents and sizes follow the robot; every scenario given to reset() must have its counts.
+  explicit MultiAgentEnv(const RobotParams& robot, EnvConfig config = {});
+  ~MultiAgentEnv();
+  MultiAgentEnv(MultiAgentEnv&&) noexcept;
+  MultiAgentEnv& operator=(MultiAgentEnv&&) noexcept;
+
+  const std::vector<std::string>& agents() const { return agents_; }
+  int num_agents() const { return static_cast<int>(agents_.size()); }
+  int observation_size() const;
+  int action_size(int agent) const;
+  int state_size() const { return observation_size(); }
+
+  // Start an episode on `scenario`; `seed` drives the observation noise.
+  std::vector<Eigen::VectorXf> reset(const Scenario& scenario, std::uint64_t seed);
+  EnvStep step(const std::vector<Eigen::VectorXf>& actions);
+  // The noise-free global observation, for centralized critics.
+  Eigen::VectorXf state() const;
+
+  double time() const { return time_; }
+  const Scenario& scenario() const { return scenario_; }
+  Configuration configuration() const { return {platform_, aerial_}; }
+  const std::vector<double>& winch_lengths() const { return winch_; }
+
+ private:
+  // the observation, with noise drawn from `noise` when given
+  Eigen::VectorXf observe(class Rng* noise) const;
+  EnvConfig config_;
+  RobotParams robot_;
+  Scenario scenario_;
+  std::vector<std::string> agents_;
+  std::unique_ptr<Simulator> sim_;  // MuJoCo backend
+  std::unique_ptr<class Rng> rng_;
+  double time_ = 0.0;
+  Vec3 platform_ = Vec3::Zero(), platform_velocity_ = Vec3::Zero();
+  std::vector<Vec3> aerial_, aerial_velocity_;
+  std::vector<double> winch_, winch_rate_, tensions_;
+  double distance_ = 0.0;
+  bool done_ = true;
+};
+
+// Observation layout (every agent the same content, normalised): platform position / 2.5 and
+// velocity / v_a; per UAV position / 2.5 and velocity / v_a; per winch length / 3 and rate / v_l;
+// the first obstacle's bottom centre / 2.5, size, velocity / v_a (zeros without obstacle); the
+// target / 2.5 and (target - platform) / 2.5.
+int observation_size_for(const RobotParams& robot);
+
+}  // namespace ctap

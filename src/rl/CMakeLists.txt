@@ -1,0 +1,11 @@
+# ctap_rl: the deployed policy (Eigen only), decentralized execution, the learned planner.
+add_library(ctap_rl policy.cpp team.cpp marl_planner.cpp)
+add_library(ctap::rl ALIAS ctap_rl)
+find_package(Threads REQUIRED)
+target_link_libraries(ctap_rl PUBLIC ctap::model Threads::Threads PRIVATE ctap_warnings)
+
+# ctap_rl_trainer: MATD3 training (libtorch, private to this target)
+find_package(Torch REQUIRED)
+add_library(ctap_rl_trainer matd3.cpp)
+add_library(ctap::rl_trainer ALIAS ctap_rl_trainer)
+target_link_libraries(ctap_rl_trainer PUBLIC ctap::rl PRIVATE ${TORCH_LIBRARIES} ctap_warnings)

@@ -1,0 +1,89 @@
+#include "rl/marl_planner.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "model/lower_bound.hpp"
+#include "rl/team.hpp"
+
+namespace ctap::rl {
+
+Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
+                bool threaded, std::uint64_t seed) {
+  MultiAgentEnv env(scenario.robot, env_config);
+  if (policy.observation_size() != env.observation_size() ||
+      static_cast<int>(policy.actors.size()) != env.num_agents())
+    throw InputError("policy: expects " + std::to_string(policy.actors.size()) + " agents with " +
+                     std::to_string(policy.observation_size()) + " observations; this robot has " +
+                     std::to_string(env.num_agents()) + " agents with " +
+                     std::to_string(env.observation_size()));
+  DecentralizedTeam team(policy, threaded);
+  Rollout r;
+  r.trajectory = Trajectory::for_robot(scenario.robot);
+  std::vector<Eigen::VectorXf> obs = env.reset(scenario, seed);
+  auto record = [&](const std::vector<double>& tensions) {
+    r.trajectory.push_back(env.time(), env.configuration(), env.winch_lengths(), tensions);
+  };
+  record(std::vector<double>(scenario.robot.n_cables(), 0.0));
+  for (;;) {
+    const std::vector<Eigen::VectorXf> actions = team.act(obs);
+    EnvStep st = env.step(actions);
+    record(st.info.tensions);
+    r.last = st.info;
+    obs = std::move(st.observations);
+    if (st.terminated[0] || st.truncated[0]) {
+      r.terminated = st.terminated[0];
+      r.truncated = st.truncated[0];
+      break;
+    }
+  }
+  r.latencies = team.latencies();
+  return r;
+}
+
+PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
+  EnvConfig env;
+  env.backend = EnvBackend::kMuJoCo;
+  env.sim = sim;
+  env.observation_noise = sim.sensor_noise;
+  env.time_limit = options_.time_limit;
+  const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed);
+
+  PlanResult r;
+  r.planner = name();
+  r.scenario_name = scenario.name;
+  r.trajectory = ro.trajectory;
+  double sum = 0.0, worst = 0.0;
+  size_t count = 0;
+  for (const auto& agent : ro.latencies)
+    for (double l : agent) {
+      sum += l;
+      worst = std::max(worst, l);
+      ++count;
+    }
+  r.planning_time_s = sum;  // all decisions of all agents
+  r.decision_time_s = std::make_pair(count ? sum / count : 0.0, worst);
+  const RobotParams& robot = scenario.robot;
+  const TrajectoryMetrics m = measure(robot, scenario.obstacles, scenario.obstacle_velocity,
+                                      scenario.target, r.trajectory, robot.physical);
+  r.path_length_m = m.path_length;
+  r.final_error_m = m.final_error;
+  r.min_clearance_m = m.min_clearance.value;
+  r.min_clearance_body = m.min_clearance.body;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
+                                                        scenario.obstacles, robot.planning.platform)
+                                    .length;
+  if (ro.last.reached) {
+    r.status = PlanStatus::kReached;
+    r.reach_time_s = r.trajectory.t.back();
+  } else if (ro.last.collided) {
+    r.status = PlanStatus::kCollision;
+  } else {
+    r.status = PlanStatus::kTimeout;
+    if (ro.last.out_of_bounds) r.note = "the platform left the workspace";
+  }
+  r.success = r.status == PlanStatus::kReached;
+  return r;
+}
+
+}  // namespace ctap::rl

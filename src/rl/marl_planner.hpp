@@ -1,0 +1,39 @@
+// The learned planner: the agents run closed-loop in the MuJoCo simulation, each deciding alone.
+#pragma once
+
+#include <string>
+
+#include "model/env.hpp"
+#include "model/result.hpp"
+#include "rl/policy.hpp"
+
+namespace ctap::rl {
+
+struct MarlOptions {
+  bool threaded = true;      // one thread per agent
+  double time_limit = 60.0;  // [s] simulated (interface.md "Success")
+};
+
+// Roll the agents out in an environment until the episode ends; the trajectory of what happened.
+struct Rollout {
+  Trajectory trajectory;
+  EnvInfo last;
+  bool terminated = false, truncated = false;
+  std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
+};
+Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
+                std::uint64_t seed);
+
+class MarlPlanner : public Planner {
+ public:
+  MarlPlanner(Policy policy, MarlOptions options = {})
+      : policy_(std::move(policy)), options_(options) {}
+  std::string name() const override { return "marl"; }
+  PlanResult solve(const Scenario& scenario, const SimOptions& sim) override;
+
+ private:
+  Policy policy_;
+  MarlOptions options_;
+};
+
+}  // namespace ctap::rl

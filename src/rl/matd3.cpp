@@ -1,0 +1,817 @@
+// MATD3 (Ackermann et al. 2019): TD3's twin critics, target-policy smoothing and delayed updates,
+// with centralized critics over the global state and every agent's action.
+#include "rl/matd3.hpp"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+
+#include "model/random.hpp"
+#include "model/scenario.hpp"
+#include "model/svg.hpp"
+#include "rl/policy.hpp"
+
+namespace ctap::rl {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// configuration
+
+json TrainConfig::to_json() const {
+  json j;
+  j["seed"] = seed;
+  j["hidden"] = hidden;
+  j["negative_slope"] = negative_slope;
+  j["actor_lr"] = actor_lr;
+  j["critic_lr"] = critic_lr;
+  j["batch"] = batch;
+  j["gamma"] = gamma;
+  j["tau"] = tau;
+  j["policy_noise"] = policy_noise;
+  j["noise_clip"] = noise_clip;
+  j["policy_delay"] = policy_delay;
+  j["exploration_noise"] = exploration_noise;
+  j["exploration_noise_final"] = exploration_noise_final;
+  j["buffer_size"] = buffer_size;
+  j["warmup_steps"] = warmup_steps;
+  j["envs"] = envs;
+  j["updates_per_step"] = updates_per_step;
+  j["total_steps"] = total_steps;
+  j["phase1"] = phase1;
+  j["phase2"] = phase2;
+  j["curriculum_start"] = curriculum_start;
+  j["curriculum_end"] = curriculum_end;
+  j["episode_time"] = episode_time;
+  j["backend"] = backend;
+  j["eval_every"] = eval_every;
+  j["eval_episodes"] = eval_episodes;
+  j["checkpoint_every"] = checkpoint_every;
+  j["obstacle_free"] = obstacle_free;
+  j["reward"] = {{"goal", reward.goal},
+                 {"collision", reward.collision},
+                 {"coordination", reward.coordination},
+                 {"progress", reward.progress},
+                 {"reach_bonus", reward.reach_bonus},
+                 {"step_cost", reward.step_cost},
+                 {"collision_penalty", reward.collision_penalty},
+                 {"shaping", reward.shaping},
+                 {"shaping_margin", reward.shaping_margin},
+                 {"slack", reward.slack},
+                 {"tension", reward.tension},
+                 {"separation", reward.separation},
+                 {"blocked_penalty", reward.blocked_penalty},
+                 {"broken_penalty", reward.broken_penalty}};
+  return j;
+}
+
+namespace {
+
+template <class T>
+void read_key(const json& j, const std::string& key, T& out, const std::string& where) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw InputError(where + ": " + key + ": expected " +
+                     (std::is_same_v<T, bool> ? "true or false" : "a number or list of numbers") +
+                     ", got " + j.at(key).dump());
+  }
+}
+
+}  // namespace
+
+TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
+  TrainConfig c;
+  if (!j.is_object()) throw InputError(source + ": expected a JSON object");
+  const json defaults = c.to_json();
+  for (const auto& [k, v] : j.items())
+    if (!defaults.contains(k)) throw InputError(source + ": " + k + ": unknown key");
+  read_key(j, "seed", c.seed, source);
+  read_key(j, "hidden", c.hidden, source);
+  read_key(j, "negative_slope", c.negative_slope, source);
+  read_key(j, "actor_lr", c.actor_lr, source);
+  read_key(j, "critic_lr", c.critic_lr, source);
+  read_key(j, "batch", c.batch, source);
+  read_key(j, "gamma", c.gamma, source);
+  read_key(j, "tau", c.tau, source);
+  read_key(j, "policy_noise", c.policy_noise, source);
+  read_key(j, "noise_clip", c.noise_clip, source);
+  read_key(j, "policy_delay", c.policy_delay, source);
+  read_key(j, "exploration_noise", c.exploration_noise, source);
+  read_key(j, "exploration_noise_final", c.exploration_noise_final, source);
+  read_key(j, "buffer_size", c.buffer_size, source);
+  read_key(j, "warmup_steps", c.warmup_steps, source);
+  read_key(j, "envs", c.envs, source);
+  read_key(j, "updates_per_step", c.updates_per_step, source);
+  read_key(j, "total_steps", c.total_steps, source);
+  read_key(j, "phase1", c.phase1, source);
+  read_key(j, "phase2", c.phase2, source);
+  read_key(j, "curriculum_start", c.curriculum_start, source);
+  read_key(j, "curriculum_end", c.curriculum_end, source);
+  read_key(j, "episode_time", c.episode_time, source);
+  read_key(j, "backend", c.backend, source);
+  read_key(j, "eval_every", c.eval_every, source);
+  read_key(j, "eval_episodes", c.eval_episodes, source);
+  read_key(j, "checkpoint_every", c.checkpoint_every, source);
+  read_key(j, "obstacle_free", c.obstacle_free, source);
+  if (j.contains("reward")) {
+    const json& r = j.at("reward");
+    const std::string w = source + ": reward";
+    if (!r.is_object()) throw InputError(w + ": expected an object");
+    for (const auto& [k, v] : r.items())
+      if (!defaults["reward"].contains(k)) throw InputError(w + "." + k + ": unknown key");
+    read_key(r, "goal", c.reward.goal, w);
+    read_key(r, "collision", c.reward.collision, w);
+    read_key(r, "coordination", c.reward.coordination, w);
+    read_key(r, "progress", c.reward.progress, w);
+    read_key(r, "reach_bonus", c.reward.reach_bonus, w);
+    read_key(r, "step_cost", c.reward.step_cost, w);
+    read_key(r, "collision_penalty", c.reward.collision_penalty, w);
+    read_key(r, "shaping", c.reward.shaping, w);
+    read_key(r, "shaping_margin", c.reward.shaping_margin, w);
+    read_key(r, "slack", c.reward.slack, w);
+    read_key(r, "tension", c.reward.tension, w);
+    read_key(r, "separation", c.reward.separation, w);
+    read_key(r, "blocked_penalty", c.reward.blocked_penalty, w);
+    read_key(r, "broken_penalty", c.reward.broken_penalty, w);
+  }
+  auto check = [&](bool ok, const std::string& key, const std::string& expected) {
+    if (!ok) throw InputError(source + ": " + key + ": expected " + expected);
+  };
+  check(!c.hidden.empty() &&
+            std::all_of(c.hidden.begin(), c.hidden.end(), [](int h) { return h > 0; }),
+        "hidden", "a non-empty list of positive layer widths");
+  check(c.batch > 0, "batch", "a positive batch size");
+  check(c.backend == "mujoco" || c.backend == "quasi_static", "backend",
+        "\"mujoco\" or \"quasi_static\"");
+  check(c.envs > 0, "envs", "a positive number of environments");
+  check(c.total_steps > 0, "total_steps", "a positive number of steps");
+  check(c.buffer_size >= c.batch, "buffer_size", "at least the batch size");
+  check(c.gamma > 0 && c.gamma < 1, "gamma", "a discount in (0, 1)");
+  check(c.tau > 0 && c.tau <= 1, "tau", "a value in (0, 1]");
+  check(c.policy_delay >= 1, "policy_delay", "at least 1");
+  check(c.curriculum_start.size() == 3 && c.curriculum_end.size() == 3, "curriculum_start",
+        "3 sizes [length, width, height] (and curriculum_end too)");
+  check(c.phase1 >= 0 && c.phase2 >= 0 && c.phase1 + c.phase2 <= 1, "phase1",
+        "fractions phase1 + phase2 <= 1");
+  return c;
+}
+
+// ---------------------------------------------------------------------------------------------
+// networks
+
+namespace {
+
+struct MlpNetImpl : torch::nn::Module {
+  MlpNetImpl(int in, const std::vector<int>& hidden, int out, float slope, bool tanh_out)
+      : slope_(slope), tanh_out_(tanh_out) {
+    int prev = in;
+    for (size_t l = 0; l <= hidden.size(); ++l) {
+      const int next = l < hidden.size() ? hidden[l] : out;
+      layers.push_back(register_module("fc" + std::to_string(l), torch::nn::Linear(prev, next)));
+      prev = next;
+    }
+  }
+  torch::Tensor forward(torch::Tensor x) {
+    for (size_t l = 0; l < layers.size(); ++l) {
+      x = layers[l]->forward(x);
+      if (l + 1 < layers.size()) x = torch::leaky_relu(x, slope_);
+    }
+    return tanh_out_ ? torch::tanh(x) : x;
+  }
+  std::vector<torch::nn::Linear> layers;
+  float slope_;
+  bool tanh_out_;
+};
+TORCH_MODULE(MlpNet);
+
+void soft_update(torch::nn::Module& target, torch::nn::Module& source, double tau) {
+  torch::NoGradGuard guard;
+  auto tp = target.parameters(), sp = source.parameters();
+  for (size_t i = 0; i < tp.size(); ++i) tp[i].mul_(1.0 - tau).add_(sp[i], tau);
+}
+
+void hard_copy(torch::nn::Module& target, torch::nn::Module& source) {
+  soft_update(target, source, 1.0);
+}
+
+Mlp to_eigen(MlpNet& net, float slope) {
+  Mlp m;
+  m.negative_slope = slope;
+  for (auto& layer : net->layers) {
+    const torch::Tensor W = layer->weight.detach().contiguous();
+    const torch::Tensor b = layer->bias.detach().contiguous();
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Wm(W.size(0), W.size(1));
+    std::memcpy(Wm.data(), W.data_ptr<float>(), sizeof(float) * W.numel());
+    Eigen::VectorXf bv(b.size(0));
+    std::memcpy(bv.data(), b.data_ptr<float>(), sizeof(float) * b.numel());
+    m.weights.push_back(Wm);
+    m.biases.push_back(bv);
+  }
+  return m;
+}
+
+struct Agent {
+  MlpNet actor{nullptr}, actor_target{nullptr};
+  MlpNet q1{nullptr}, q2{nullptr}, q1_target{nullptr}, q2_target{nullptr};
+  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt;
+};
+
+// ---------------------------------------------------------------------------------------------
+// replay buffer: one global observation (identical for all agents in training), all actions, a
+// reward per agent, the next observation and whether the episode terminated
+
+struct Replay {
+  long capacity = 0, size = 0, next = 0;
+  int obs = 0, act = 0, agents = 0;
+  std::vector<float> o, a, r, o2, done;
+  void init(long cap, int obs_size, int act_size, int n_agents) {
+    capacity = cap;
+    obs = obs_size;
+    act = act_size;
+    agents = n_agents;
+    o.assign(cap * obs, 0);
+    a.assign(cap * act, 0);
+    r.assign(cap * agents, 0);
+    o2.assign(cap * obs, 0);
+    done.assign(cap, 0);
+  }
+  void add(const Eigen::VectorXf& ob, const std::vector<float>& ac, const std::vector<float>& rw,
+           const Eigen::VectorXf& ob2, bool terminated) {
+    std::copy(ob.data(), ob.data() + obs, o.begin() + next * obs);
+    std::copy(ac.begin(), ac.end(), a.begin() + next * act);
+    std::copy(rw.begin(), rw.end(), r.begin() + next * agents);
+    std::copy(ob2.data(), ob2.data() + obs, o2.begin() + next * obs);
+    done[next] = terminated ? 1.0f : 0.0f;
+    next = (next + 1) % capacity;
+    size = std::min(size + 1, capacity);
+  }
+  void save(const std::string& path) const {
+    std::ofstream f(path, std::ios::binary);
+    const long header[3] = {capacity, size, next};
+    f.write(reinterpret_cast<const char*>(header), sizeof(header));
+    for (const auto* v : {&o, &a, &r, &o2, &done})
+      f.write(reinterpret_cast<const char*>(v->data()),
+              static_cast<std::streamsize>(v->size() * 4));
+  }
+  void load(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    long header[3];
+    f.read(reinterpret_cast<char*>(header), sizeof(header));
+    if (!f || header[0] != capacity) throw InputError(path + ": replay buffer of another size");
+    size = header[1];
+    next = header[2];
+    for (auto* v : {&o, &a, &r, &o2, &done})
+      f.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(v->size() * 4));
+    if (!f) throw InputError(path + ": truncated replay buffer");
+  }
+};
+
+// the curriculum: which scenario ranges at a given fraction of training
+struct Stage {
+  int phase;
+  double scale;  // phase 3 progress in [0, 1]
+  CaseRanges ranges;
+};
+
+Stage stage_at(const TrainConfig& c, double frac) {
+  Stage s;
+  s.ranges.name = "train";
+  s.ranges.center_radius = 0.8;
+  const Vec3 start(c.curriculum_start[0], c.curriculum_start[1], c.curriculum_start[2]);
+  const Vec3 end(c.curriculum_end[0], c.curriculum_end[1], c.curriculum_end[2]);
+  const Vec3 lo(0.1, 0.1, 0.05);
+  if (c.obstacle_free || frac < c.phase1) {
+    s.phase = 1;
+    s.scale = 0;
+    s.ranges.with_obstacle = false;
+    s.ranges.size_lo = lo;
+    s.ranges.size_hi = start;
+  } else if (frac < c.phase1 + c.phase2) {
+    s.phase = 2;
+    s.scale = 0;
+    s.ranges.size_lo = lo;
+    s.ranges.size_hi = start;
+  } else {
+    s.phase = 3;
+    const double rest = std::max(1e-9, 1.0 - c.phase1 - c.phase2);
+    // the largest size reaches the end at 80% of phase 3, then stays
+    s.scale = std::min(1.0, (frac - c.phase1 - c.phase2) / (0.8 * rest));
+    s.ranges.size_hi = start + s.scale * (end - start);
+    s.ranges.size_lo = lo.cwiseMin(s.ranges.size_hi);
+  }
+  return s;
+}
+
+Scenario draw_scenario(Rng& rng, const CaseRanges& ranges) {
+  for (int attempt = 0;; ++attempt) {
+    if (auto s = random_case(rng, attempt, ranges)) return *s;
+  }
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// training
+
+namespace {
+
+class Trainer {
+ public:
+  Trainer(const TrainConfig& c, std::string dir) : c_(c), dir_(std::move(dir)), rng_(c.seed) {
+    torch::manual_seed(static_cast<std::uint64_t>(c.seed));
+    const RobotParams robot;
+    n_aerial_ = robot.n_aerial();
+    obs_ = observation_size_for(robot);
+    for (int i = 0; i < robot.n_aerial(); ++i) {
+      act_sizes_.push_back(3);
+      names_.push_back("aerial_" + std::to_string(i));
+    }
+    act_sizes_.push_back(robot.n_ground());
+    names_.push_back("ground");
+    act_total_ = std::accumulate(act_sizes_.begin(), act_sizes_.end(), 0);
+    for (size_t i = 0; i < act_sizes_.size(); ++i) {
+      Agent a;
+      a.actor = MlpNet(obs_, c.hidden, act_sizes_[i], c.negative_slope, true);
+      a.actor_target = MlpNet(obs_, c.hidden, act_sizes_[i], c.negative_slope, true);
+      a.q1 = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
+      a.q2 = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
+      a.q1_target = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
+      a.q2_target = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
+      hard_copy(*a.actor_target, *a.actor);
+      hard_copy(*a.q1_target, *a.q1);
+      hard_copy(*a.q2_target, *a.q2);
+      a.actor_opt = std::make_unique<torch::optim::Adam>(a.actor->parameters(),
+                                                         torch::optim::AdamOptions(c.actor_lr));
+      std::vector<torch::Tensor> qp = a.q1->parameters();
+      for (auto& p : a.q2->parameters()) qp.push_back(p);
+      a.critic_opt =
+          std::make_unique<torch::optim::Adam>(qp, torch::optim::AdamOptions(c.critic_lr));
+      agents_.push_back(std::move(a));
+    }
+    replay_.init(c.buffer_size, obs_, act_total_, static_cast<int>(agents_.size()));
+    offsets_.push_back(0);
+    for (int s : act_sizes_) offsets_.push_back(offsets_.back() + s);
+  }
+
+  void run(bool resume, const std::function<void(const TrainProgress&)>& progress);
+
+ private:
+  std::vector<float> act(const Eigen::VectorXf& obs, double noise, bool random);
+  void update();
+  void evaluate();
+  EnvConfig env_config() const {
+    EnvConfig ec;
+    ec.reward = c_.reward;
+    ec.backend = c_.backend == "mujoco" ? EnvBackend::kMuJoCo : EnvBackend::kQuasiStatic;
+    return ec;
+  }
+  void checkpoint();
+  void restore();
+  void export_policy(const std::string& path);
+  void log_episode(int env_index);
+  void write_plots();
+
+  TrainConfig c_;
+  std::string dir_;
+  Rng rng_;
+  int obs_ = 0, act_total_ = 0, n_aerial_ = 0;
+  std::vector<int> act_sizes_, offsets_;
+  std::vector<std::string> names_;
+  std::vector<Agent> agents_;
+  Replay replay_;
+  std::vector<MultiAgentEnv> envs_;
+  std::vector<Eigen::VectorXf> obs_now_;
+  std::vector<std::vector<double>> returns_now_;
+  std::deque<std::vector<double>> recent_returns_;
+  std::deque<int> recent_outcome_;  // 0 timeout, 1 reached, 2 collision, 3 broken/out
+  long step_ = 0, episodes_ = 0, updates_ = 0;
+  double update_debt_ = 0.0;
+  double critic_loss_ = 0.0, actor_loss_ = 0.0;
+  double best_eval_ = -1.0, last_eval_ = -1.0;
+  double wall_before_ = 0.0;  // wall time of earlier sessions (resume)
+  std::chrono::steady_clock::time_point t0_;
+  std::ofstream log_, eval_log_;
+};
+
+std::vector<float> Trainer::act(const Eigen::VectorXf& obs, double noise, bool random) {
+  std::vector<float> a(act_total_);
+  if (random) {
+    for (float& x : a) x = static_cast<float>(rng_.uniform(-1, 1));
+    return a;
+  }
+  torch::NoGradGuard guard;
+  const torch::Tensor o = torch::from_blob(const_cast<float*>(obs.data()), {1, obs_}).clone();
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    const torch::Tensor out = agents_[i].actor->forward(o).contiguous();
+    for (int k = 0; k < act_sizes_[i]; ++k) {
+      const double v = out.data_ptr<float>()[k] + noise * rng_.normal();
+      a[offsets_[i] + k] = static_cast<float>(std::clamp(v, -1.0, 1.0));
+    }
+  }
+  return a;
+}
+
+void Trainer::update() {
+  const int B = c_.batch, n = static_cast<int>(agents_.size());
+  std::vector<float> o(B * obs_), a(B * act_total_), r(B * n), o2(B * obs_), d(B);
+  for (int b = 0; b < B; ++b) {
+    const long idx = static_cast<long>(rng_.uniform() * replay_.size);
+    std::copy_n(replay_.o.begin() + idx * obs_, obs_, o.begin() + b * obs_);
+    std::copy_n(replay_.a.begin() + idx * act_total_, act_total_, a.begin() + b * act_total_);
+    std::copy_n(replay_.r.begin() + idx * n, n, r.begin() + b * n);
+    std::copy_n(replay_.o2.begin() + idx * obs_, obs_, o2.begin() + b * obs_);
+    d[b] = replay_.done[idx];
+  }
+  const torch::Tensor O = torch::from_blob(o.data(), {B, obs_}).clone();
+  const torch::Tensor A = torch::from_blob(a.data(), {B, act_total_}).clone();
+  const torch::Tensor R = torch::from_blob(r.data(), {B, n}).clone();
+  const torch::Tensor O2 = torch::from_blob(o2.data(), {B, obs_}).clone();
+  const torch::Tensor D = torch::from_blob(d.data(), {B, 1}).clone();
+
+  // smoothed target actions of every agent, noise drawn per sample and per action component
+  torch::Tensor A2;
+  {
+    torch::NoGradGuard guard;
+    std::vector<torch::Tensor> parts;
+    for (int i = 0; i < n; ++i) {
+      const torch::Tensor mu = agents_[i].actor_target->forward(O2);
+      const torch::Tensor eps =
+          (torch::randn_like(mu) * c_.policy_noise).clamp(-c_.noise_clip, c_.noise_clip);
+      parts.push_back((mu + eps).clamp(-1.0, 1.0));
+    }
+    A2 = torch::cat(parts, 1);
+  }
+  const torch::Tensor SA = torch::cat({O, A}, 1), SA2 = torch::cat({O2, A2}, 1);
+  const bool delayed = updates_ % c_.policy_delay == 0;
+  double closs = 0, aloss = 0;
+  for (int i = 0; i < n; ++i) {
+    Agent& ag = agents_[i];
+    torch::Tensor y;
+    {
+      torch::NoGradGuard guard;
+      const torch::Tensor qn = torch::min(ag.q1_target->forward(SA2), ag.q2_target->forward(SA2));
+      // no bootstrapping through terminal states; time-limit truncations are not terminal
+      y = R.slice(1, i, i + 1) + c_.gamma * (1.0 - D) * qn;
+    }
+    const torch::Tensor loss =
+        torch::mse_loss(ag.q1->forward(SA), y) + torch::mse_loss(ag.q2->forward(SA), y);
+    ag.critic_opt->zero_grad();
+    loss.backward();
+    ag.critic_opt->step();
+    closs += loss.item<double>();
+    if (delayed) {
+      // replace this agent's action by its actor's; the others' from the buffer
+      std::vector<torch::Tensor> parts;
+      for (int j = 0; j < n; ++j)
+        parts.push_back(j == i ? ag.actor->forward(O) : A.slice(1, offsets_[j], offsets_[j + 1]));
+      const torch::Tensor aloss_t =
+          -ag.q1->forward(torch::cat({O, torch::cat(parts, 1)}, 1)).mean();
+      ag.actor_opt->zero_grad();
+      aloss_t.backward();
+      ag.actor_opt->step();
+      aloss += aloss_t.item<double>();
+      soft_update(*ag.actor_target, *ag.actor, c_.tau);
+      soft_update(*ag.q1_target, *ag.q1, c_.tau);
+      soft_update(*ag.q2_target, *ag.q2, c_.tau);
+    }
+  }
+  critic_loss_ = 0.99 * critic_loss_ + 0.01 * closs / n;
+  if (delayed) actor_loss_ = 0.99 * actor_loss_ + 0.01 * aloss / n;
+  ++updates_;
+}
+
+void Trainer::export_policy(const std::string& path) {
+  Policy p;
+  p.agents = names_;
+  for (Agent& a : agents_) p.actors.push_back(to_eigen(a.actor, c_.negative_slope));
+  p.header["training"] = {
+      {"config", c_.to_json()},
+      {"steps", step_},
+      {"episodes", episodes_},
+      {"updates", updates_},
+      {"eval_success", last_eval_},
+      {"wall_time_s",
+       wall_before_ +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()}};
+  p.header["n_aerial"] = n_aerial_;
+  p.header["n_ground"] = act_sizes_.back();
+  save_policy(p, path);
+}
+
+void Trainer::evaluate() {
+  // seeded validation cases of the current stage's hardest ranges (phase 3: the full ranges)
+  const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
+  Rng vrng(Rng::derive(c_.seed, 424242));
+  int ok = 0;
+  for (int e = 0; e < c_.eval_episodes; ++e) {
+    const Scenario s = draw_scenario(vrng, st.ranges);
+    EnvConfig ec = env_config();
+    ec.time_limit = 45.0;
+    MultiAgentEnv env(s.robot, ec);
+    Eigen::VectorXf o = env.reset(s, e)[0];
+    for (;;) {
+      const std::vector<float> a = act(o, 0.0, false);
+      std::vector<Eigen::VectorXf> acts;
+      for (size_t i = 0; i < agents_.size(); ++i)
+        acts.push_back(Eigen::Map<const Eigen::VectorXf>(a.data() + offsets_[i], act_sizes_[i]));
+      EnvStep r = env.step(acts);
+      o = r.observations[0];
+      if (r.terminated[0] || r.truncated[0]) {
+        ok += r.info.reached;
+        break;
+      }
+    }
+  }
+  last_eval_ = static_cast<double>(ok) / c_.eval_episodes;
+  eval_log_ << step_ << "," << st.phase << "," << st.scale << "," << last_eval_ << "\n";
+  eval_log_.flush();
+  // keep the best policy of the final stage (curriculum complete); before that, the latest
+  if (st.phase < 3 || st.scale < 1.0 || last_eval_ >= best_eval_) {
+    if (st.phase == 3 && st.scale >= 1.0) best_eval_ = last_eval_;
+    export_policy(dir_ + "/policy.ctp");
+  }
+}
+
+void Trainer::log_episode(int k) {
+  ++episodes_;
+  recent_returns_.push_back(returns_now_[k]);
+  if (recent_returns_.size() > 100) recent_returns_.pop_front();
+}
+
+void Trainer::checkpoint() {
+  const std::string tmp = dir_ + "/checkpoint.tmp", dst = dir_ + "/checkpoint";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    Agent& a = agents_[i];
+    const std::string p = tmp + "/agent" + std::to_string(i) + "_";
+    torch::save(a.actor, p + "actor.pt");
+    torch::save(a.actor_target, p + "actor_target.pt");
+    torch::save(a.q1, p + "q1.pt");
+    torch::save(a.q2, p + "q2.pt");
+    torch::save(a.q1_target, p + "q1_target.pt");
+    torch::save(a.q2_target, p + "q2_target.pt");
+    torch::save(*a.actor_opt, p + "actor_opt.pt");
+    torch::save(*a.critic_opt, p + "critic_opt.pt");
+  }
+  replay_.save(tmp + "/replay.bin");
+  json st;
+  st["step"] = step_;
+  st["episodes"] = episodes_;
+  st["updates"] = updates_;
+  st["update_debt"] = update_debt_;
+  st["best_eval"] = best_eval_;
+  st["last_eval"] = last_eval_;
+  st["wall_s"] =
+      wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  st["config"] = c_.to_json();
+  // the generator state, so noise and sampling continue as they would have
+  st["rng"] = rng_.state();
+  // environments restart fresh episodes on resume (their in-flight episodes are dropped)
+  {
+    std::ofstream f(tmp + "/state.json");
+    f << st.dump();
+  }
+  fs::remove_all(dst + ".old");
+  if (fs::exists(dst)) fs::rename(dst, dst + ".old");
+  fs::rename(tmp, dst);
+  fs::remove_all(dst + ".old");
+}
+
+void Trainer::restore() {
+  const std::string dst = dir_ + "/checkpoint";
+  if (!fs::exists(dst + "/state.json"))
+    throw InputError(dst + ": no checkpoint to resume from (state.json missing)");
+  const json st = json::parse(read_text_file(dst + "/state.json"));
+  // the same run: only its length may change (training for longer)
+  json saved = st["config"], now = c_.to_json();
+  saved.erase("total_steps");
+  now.erase("total_steps");
+  if (saved != now)
+    throw InputError(dst +
+                     "/state.json: the checkpoint was made with another configuration "
+                     "(only total_steps may change on resume)");
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    Agent& a = agents_[i];
+    const std::string p = dst + "/agent" + std::to_string(i) + "_";
+    torch::load(a.actor, p + "actor.pt");
+    torch::load(a.actor_target, p + "actor_target.pt");
+    torch::load(a.q1, p + "q1.pt");
+    torch::load(a.q2, p + "q2.pt");
+    torch::load(a.q1_target, p + "q1_target.pt");
+    torch::load(a.q2_target, p + "q2_target.pt");
+    torch::load(*a.actor_opt, p + "actor_opt.pt");
+    torch::load(*a.critic_opt, p + "critic_opt.pt");
+  }
+  replay_.load(dst + "/replay.bin");
+  step_ = st["step"];
+  episodes_ = st["episodes"];
+  updates_ = st["updates"];
+  update_debt_ = st["update_debt"];
+  best_eval_ = st["best_eval"];
+  last_eval_ = st["last_eval"];
+  wall_before_ = st["wall_s"];
+  rng_.set_state(st["rng"].get<std::array<std::uint64_t, 4>>());
+  torch::manual_seed(static_cast<std::uint64_t>(c_.seed + step_));
+  // drop log rows written after the checkpoint by the run that stopped
+  for (const char* name : {"/train_log.csv", "/eval_log.csv"}) {
+    const std::string path = dir_ + name;
+    if (!fs::exists(path)) continue;
+    std::ifstream in(path);
+    std::string line, kept;
+    for (bool header = true; std::getline(in, line); header = false)
+      if (header || std::atol(line.c_str()) <= step_) kept += line + "\n";
+    in.close();
+    write_text_atomic(path, kept);
+  }
+}
+
+void Trainer::write_plots() {
+  // accumulated reward per agent against training steps (the paper's Figures 7-9)
+  std::ifstream in(dir_ + "/train_log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<Series> series(agents_.size());
+  for (size_t i = 0; i < agents_.size(); ++i) series[i].name = names_[i];
+  Series success{"success rate x 100", {}, {}};
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::atof(cell.c_str()));
+    if (v.size() < 7 + agents_.size()) continue;
+    for (size_t i = 0; i < agents_.size(); ++i) {
+      series[i].x.push_back(v[0]);
+      series[i].y.push_back(v[7 + i]);
+    }
+  }
+  write_text_atomic(
+      dir_ + "/rewards.svg",
+      svg_line_chart("Accumulated reward per agent (mean of the last 100 episodes)",
+                     "training step (environment transitions)", "accumulated reward", series));
+}
+
+void Trainer::run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
+  fs::create_directories(dir_);
+  if (resume) restore();
+  t0_ = std::chrono::steady_clock::now();
+  write_text_atomic(dir_ + "/config.json", c_.to_json().dump(2) + "\n");
+  const bool fresh_log = !resume || !fs::exists(dir_ + "/train_log.csv");
+  log_.open(dir_ + "/train_log.csv", fresh_log ? std::ios::trunc : std::ios::app);
+  eval_log_.open(dir_ + "/eval_log.csv", fresh_log ? std::ios::trunc : std::ios::app);
+  if (fresh_log) {
+    log_ << "step,episodes,phase,obstacle_scale,success_rate,collision_rate,broken_rate";
+    for (const auto& n : names_) log_ << ",return_" << n;
+    log_ << ",critic_loss,actor_loss,wall_s\n";
+    eval_log_ << "step,phase,obstacle_scale,success_rate\n";
+  }
+
+  RobotParams robot;
+  EnvConfig ec = env_config();
+  ec.time_limit = c_.episode_time;
+  envs_.clear();
+  obs_now_.clear();
+  returns_now_.assign(c_.envs, std::vector<double>(agents_.size(), 0.0));
+  auto start_episode = [&](int k) {
+    const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
+    const Scenario s = draw_scenario(rng_, st.ranges);
+    obs_now_[k] = envs_[k].reset(s, rng_.next())[0];
+    std::fill(returns_now_[k].begin(), returns_now_[k].end(), 0.0);
+  };
+  for (int k = 0; k < c_.envs; ++k) {
+    envs_.emplace_back(robot, ec);
+    obs_now_.emplace_back();
+    start_episode(k);
+  }
+  long next_log = (step_ / 2000 + 1) * 2000,
+       next_eval = (step_ / c_.eval_every + 1) * c_.eval_every;
+  long next_ckpt = (step_ / c_.checkpoint_every + 1) * c_.checkpoint_every;
+  const long session_start = step_;
+  while (step_ < c_.total_steps) {
+    const double frac = static_cast<double>(step_) / c_.total_steps;
+    const double noise =
+        c_.exploration_noise + (c_.exploration_noise_final - c_.exploration_noise) * frac;
+    for (int k = 0; k < c_.envs && step_ < c_.total_steps; ++k) {
+      const bool random = step_ < c_.warmup_steps;
+      const std::vector<float> a = act(obs_now_[k], noise, random);
+      std::vector<Eigen::VectorXf> acts;
+      for (size_t i = 0; i < agents_.size(); ++i)
+        acts.push_back(Eigen::Map<const Eigen::VectorXf>(a.data() + offsets_[i], act_sizes_[i]));
+      const EnvStep r = envs_[k].step(acts);
+      replay_.add(obs_now_[k], a, r.rewards, r.observations[0], r.terminated[0]);
+      for (size_t i = 0; i < agents_.size(); ++i) returns_now_[k][i] += r.rewards[i];
+      ++step_;
+      if (r.terminated[0] || r.truncated[0]) {
+        log_episode(k);
+        recent_outcome_.push_back(r.info.reached         ? 1
+                                  : r.info.collided      ? 2
+                                  : r.info.out_of_bounds ? 3
+                                                         : 0);
+        if (recent_outcome_.size() > 100) recent_outcome_.pop_front();
+        start_episode(k);
+      } else {
+        obs_now_[k] = r.observations[0];
+      }
+    }
+    if (step_ >= c_.warmup_steps && replay_.size >= c_.batch) {
+      update_debt_ += c_.updates_per_step * c_.envs;
+      while (update_debt_ >= 1.0) {
+        update();
+        update_debt_ -= 1.0;
+      }
+    }
+    if (step_ >= next_log || step_ >= c_.total_steps) {
+      next_log += 2000;
+      TrainProgress p;
+      p.step = step_;
+      p.total = c_.total_steps;
+      p.episodes = episodes_;
+      const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
+      p.phase = st.phase;
+      p.obstacle_scale = st.scale;
+      int reached = 0, collided = 0, broken = 0;
+      for (int o : recent_outcome_) {
+        reached += o == 1;
+        collided += o == 2;
+        broken += o == 3;
+      }
+      const double nrec = std::max<size_t>(1, recent_outcome_.size());
+      p.success_rate = reached / nrec;
+      p.collision_rate = collided / nrec;
+      p.mean_return.assign(agents_.size(), 0.0);
+      for (const auto& ret : recent_returns_)
+        for (size_t i = 0; i < agents_.size(); ++i)
+          p.mean_return[i] += ret[i] / recent_returns_.size();
+      p.eval_success = last_eval_;
+      p.critic_loss = critic_loss_;
+      p.actor_loss = actor_loss_;
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+      p.wall_s = wall_before_ + wall;
+      p.steps_per_s = (step_ - session_start) / std::max(1e-9, wall);
+      log_ << step_ << "," << episodes_ << "," << p.phase << "," << p.obstacle_scale << ","
+           << p.success_rate << "," << p.collision_rate << "," << broken / nrec;
+      for (double m : p.mean_return) log_ << "," << m;
+      log_ << "," << critic_loss_ << "," << actor_loss_ << "," << p.wall_s << "\n";
+      log_.flush();
+      if (progress) progress(p);
+    }
+    if (step_ >= next_eval || step_ >= c_.total_steps) {
+      next_eval += c_.eval_every;
+      evaluate();
+      write_plots();
+    }
+    if (step_ >= next_ckpt || step_ >= c_.total_steps) {
+      next_ckpt += c_.checkpoint_every;
+      checkpoint();
+    }
+  }
+}
+
+}  // namespace
+
+double max_export_error(const TrainConfig& config, int samples) {
+  torch::manual_seed(config.seed);
+  const int obs = observation_size_for(RobotParams{});
+  double worst = 0.0;
+  for (int out : {3, 2}) {
+    MlpNet net(obs, config.hidden, out, config.negative_slope, true);
+    const Mlp m = to_eigen(net, config.negative_slope);
+    torch::NoGradGuard guard;
+    const torch::Tensor x = torch::randn({samples, obs}) * 2.0;
+    const torch::Tensor y = net->forward(x).contiguous();
+    for (int k = 0; k < samples; ++k) {
+      const Eigen::VectorXf xe =
+          Eigen::Map<const Eigen::VectorXf>(x[k].contiguous().data_ptr<float>(), obs);
+      const Eigen::VectorXf ye = m.forward(xe);
+      for (int c = 0; c < out; ++c)
+        worst = std::max(worst, static_cast<double>(std::abs(ye[c] - y[k][c].item<float>())));
+    }
+  }
+  return worst;
+}
+
+void train(const TrainConfig& config, const std::string& out_dir, bool resume,
+           const std::function<void(const TrainProgress&)>& progress) {
+  torch::set_num_threads(1);  // two cores: OpenBLAS and torch threads fight otherwise
+  Trainer t(config, out_dir);
+  t.run(resume, progress);
+}
+
+}  // namespace ctap::rl

@@ -1,0 +1,74 @@
+// MATD3 training of the decentralized planner (libtorch inside matd3.cpp only).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "model/env.hpp"
+
+namespace ctap::rl {
+
+// Every hyper-parameter in one place. Defaults: the paper where it says (learning rates, batch,
+// leaky-ReLU MLPs with tanh output, phases, curriculum), ours where it does not.
+struct TrainConfig {
+  std::uint64_t seed = 1;
+  std::vector<int> hidden{128, 128, 128};  // paper: 3 x 256; narrower fits this 2-core budget
+  float negative_slope = 0.01f;
+  double actor_lr = 1e-3, critic_lr = 1e-4;  // paper
+  int batch = 256;                           // paper
+  double gamma = 0.98;
+  double tau = 0.005;                           // soft target updates
+  double policy_noise = 0.2, noise_clip = 0.5;  // target-policy smoothing, in action units
+  int policy_delay = 2;                         // actor and target updates every 2 critic updates
+  double exploration_noise = 0.2;               // Gaussian, in action units, decays to the final
+  double exploration_noise_final = 0.05;
+  long buffer_size = 400000;
+  long warmup_steps = 5000;             // random actions before learning
+  int envs = 8;                         // environments stepped together
+  double updates_per_step = 0.25;       // gradient updates per environment transition
+  long total_steps = 1000000;           // environment transitions
+  double phase1 = 0.15, phase2 = 0.15;  // fractions: no obstacle, then small obstacles
+  // curriculum of phase 3: the largest obstacle grows from the first to the second
+  std::vector<double> curriculum_start{0.2, 0.2, 0.1}, curriculum_end{0.6, 0.6, 1.2};
+  double episode_time = 30.0;  // [s] per training episode (then truncated)
+  // the MuJoCo simulation (the judge itself; cables slightly elastic) or the quasi-static model
+  // (exact statics; motions the cables forbid are blocked)
+  std::string backend = "mujoco";
+  RewardConfig reward;
+  long eval_every = 50000;  // transitions between evaluations
+  int eval_episodes = 40;   // seeded validation cases (quasi-static)
+  long checkpoint_every = 50000;
+  bool obstacle_free = false;  // train on phase 1 only (the small-task test)
+
+  nlohmann::json to_json() const;
+  // Strict: unknown keys and wrong types are InputError naming `source` and the key.
+  static TrainConfig from_json(const nlohmann::json& j, const std::string& source);
+};
+
+struct TrainProgress {
+  long step = 0, total = 0, episodes = 0;
+  int phase = 1;
+  double obstacle_scale = 0.0;  // curriculum position in [0, 1]
+  double success_rate = 0.0;    // of the last 100 training episodes
+  double collision_rate = 0.0;
+  std::vector<double> mean_return;  // per agent, last 100 episodes
+  double eval_success = -1.0;       // last evaluation
+  double critic_loss = 0.0, actor_loss = 0.0;
+  double wall_s = 0.0, steps_per_s = 0.0;
+};
+
+// Train into `out_dir`: checkpoint/ (written atomically), train_log.csv, eval_log.csv,
+// policy.ctp (the best evaluated actors), config.json, rewards.svg. With resume, continue from
+// out_dir/checkpoint exactly where it stopped. `progress` is called every few thousand steps.
+void train(const TrainConfig& config, const std::string& out_dir, bool resume,
+           const std::function<void(const TrainProgress&)>& progress = {});
+
+// The largest difference between libtorch's actors (freshly initialised from config.seed) and
+// their export to the Eigen runtime, over `samples` random observations.
+double max_export_error(const TrainConfig& config, int samples);
+
+}  // namespace ctap::rl

@@ -1,0 +1,143 @@
+#include "rl/policy.hpp"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "model/scenario.hpp"
+
+namespace ctap::rl {
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'T', 'A', 'P', 'P', 'O', 'L', '\0'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+}  // namespace
+
+Eigen::VectorXf Mlp::forward(const Eigen::VectorXf& x) const {
+  Eigen::VectorXf h = x;
+  const size_t n = weights.size();
+  for (size_t l = 0; l < n; ++l) {
+    Eigen::VectorXf z = biases[l];
+    z.noalias() += weights[l] * h;
+    if (l + 1 < n) {
+      h = z.cwiseMax(negative_slope * z);  // leaky ReLU (slope < 1)
+    } else {
+      h = z.array().tanh();
+    }
+  }
+  return h;
+}
+
+void save_policy(const Policy& policy, const std::string& path) {
+  nlohmann::json header = policy.header;
+  header["agents"] = nlohmann::json::array();
+  for (size_t a = 0; a < policy.actors.size(); ++a) {
+    std::vector<int> layers{policy.actors[a].input_size()};
+    for (const auto& W : policy.actors[a].weights) layers.push_back(static_cast<int>(W.rows()));
+    header["agents"].push_back({{"name", policy.agents[a]}, {"layers", layers}});
+  }
+  header["activation"] = "leaky_relu";
+  header["negative_slope"] = policy.actors.front().negative_slope;
+  header["output"] = "tanh";
+  header["observation_size"] = policy.observation_size();
+  const std::string text = header.dump();
+  std::string bytes(kMagic, 8);
+  put(bytes, kVersion);
+  put(bytes, static_cast<std::uint32_t>(text.size()));
+  bytes += text;
+  for (const Mlp& m : policy.actors)
+    for (size_t l = 0; l < m.weights.size(); ++l) {
+      // row-major
+      const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W = m.weights[l];
+      bytes.append(reinterpret_cast<const char*>(W.data()), W.size() * sizeof(float));
+      bytes.append(reinterpret_cast<const char*>(m.biases[l].data()),
+                   m.biases[l].size() * sizeof(float));
+    }
+  put(bytes, fnv1a(bytes));
+  // write atomically: a temporary beside the target, then rename
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw InputError(path + ": cannot open for writing");
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!f) throw InputError(path + ": write failed");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+Policy load_policy(const std::string& path) {
+  const std::string bytes = read_text_file(path);
+  auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
+  if (bytes.size() < 8 + 8 + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    fail("not a ctap policy file (expected the magic bytes CTAPPOL)");
+  std::uint32_t version = 0, len = 0;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&len, bytes.data() + 12, 4);
+  if (version != kVersion)
+    fail("policy format version " + std::to_string(version) + ", expected " +
+         std::to_string(kVersion));
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  if (fnv1a(bytes.substr(0, bytes.size() - 8)) != stored)
+    fail("checksum mismatch: the file is corrupt or truncated");
+  if (16 + static_cast<size_t>(len) > bytes.size() - 8) fail("header length beyond the file");
+  Policy p;
+  try {
+    p.header = nlohmann::json::parse(bytes.substr(16, len));
+  } catch (const nlohmann::json::exception& e) {
+    fail(std::string("header is not JSON: ") + e.what());
+  }
+  size_t pos = 16 + len;
+  const size_t end = bytes.size() - 8;
+  try {
+    const float slope = p.header.at("negative_slope").get<float>();
+    for (const auto& a : p.header.at("agents")) {
+      const auto layers = a.at("layers").get<std::vector<int>>();
+      if (layers.size() < 2)
+        fail("agent " + a.at("name").get<std::string>() + ": fewer than 2 layer sizes");
+      Mlp m;
+      m.negative_slope = slope;
+      for (size_t l = 0; l + 1 < layers.size(); ++l) {
+        const int in = layers[l], out = layers[l + 1];
+        if (in <= 0 || out <= 0) fail("layer sizes must be positive");
+        const size_t need = (static_cast<size_t>(in) * out + out) * sizeof(float);
+        if (pos + need > end) fail("weights end before the sizes in the header say");
+        Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W(out, in);
+        std::memcpy(W.data(), bytes.data() + pos, static_cast<size_t>(in) * out * sizeof(float));
+        pos += static_cast<size_t>(in) * out * sizeof(float);
+        Eigen::VectorXf b(out);
+        std::memcpy(b.data(), bytes.data() + pos, out * sizeof(float));
+        pos += out * sizeof(float);
+        m.weights.push_back(W);
+        m.biases.push_back(b);
+      }
+      p.agents.push_back(a.at("name").get<std::string>());
+      p.actors.push_back(std::move(m));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    fail(std::string("header lacks a field: ") + e.what());
+  }
+  if (pos != end) fail("weights do not match the sizes in the header (extra bytes)");
+  if (p.actors.empty()) fail("no agents");
+  for (const Mlp& m : p.actors)
+    if (m.input_size() != p.observation_size()) fail("agents disagree on the observation size");
+  return p;
+}
+
+}  // namespace ctap::rl

@@ -1,0 +1,161 @@
+#include "model/env.hpp"
+
+#include <gtest/gtest.h>
+
+namespace ctap {
+namespace {
+
+Eigen::VectorXf vecf(std::initializer_list<float> v) {
+  Eigen::VectorXf x(static_cast<Eigen::Index>(v.size()));
+  int k = 0;
+  for (float f : v) x[k++] = f;
+  return x;
+}
+
+std::vector<Eigen::VectorXf> constant_actions(const MultiAgentEnv& env, float v) {
+  std::vector<Eigen::VectorXf> a;
+  for (int i = 0; i < env.num_agents(); ++i)
+    a.push_back(Eigen::VectorXf::Constant(env.action_size(i), v));
+  return a;
+}
+
+TEST(Env, AgentsAndSizes) {
+  const Scenario s = realworld_scenario();
+  MultiAgentEnv env(s.robot);
+  EXPECT_EQ(env.agents(), (std::vector<std::string>{"aerial_0", "aerial_1", "ground"}));
+  EXPECT_EQ(env.observation_size(), 37);
+  EXPECT_EQ(env.state_size(), 37);
+  EXPECT_EQ(env.action_size(0), 3);
+  EXPECT_EQ(env.action_size(2), 2);
+  const auto obs = env.reset(s, 1);
+  ASSERT_EQ(obs.size(), 3u);
+  for (const auto& o : obs) EXPECT_EQ(o.size(), 37);
+  const EnvStep st = env.step(constant_actions(env, 0.0f));
+  EXPECT_EQ(st.rewards.size(), 3u);
+  EXPECT_EQ(st.observations.size(), 3u);
+  EXPECT_EQ(st.info.tensions.size(), 4u);
+
+  Scenario big = s;
+  big.robot.aerial_cable_lengths = {1, 1, 1};
+  big.robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  big.start_aerial = default_aerial_placement(big.robot, big.start);
+  MultiAgentEnv env3(big.robot);
+  EXPECT_EQ(env3.num_agents(), 4);
+  EXPECT_EQ(env3.observation_size(), observation_size_for(big.robot));
+  EXPECT_EQ(env3.action_size(3), 3);
+  EXPECT_THROW(env3.reset(s, 1), std::invalid_argument);  // another robot
+}
+
+TEST(Env, DeterministicPerSeedWithNoise) {
+  const Scenario s = realworld_scenario();
+  EnvConfig c;
+  c.observation_noise = 0.01;
+  auto run = [&](std::uint64_t seed) {
+    MultiAgentEnv env(s.robot, c);
+    std::vector<float> trace;
+    auto obs = env.reset(s, seed);
+    for (int k = 0; k < 20; ++k) {
+      const EnvStep st = env.step(constant_actions(env, 0.3f));
+      for (const auto& o : st.observations)
+        trace.insert(trace.end(), o.data(), o.data() + o.size());
+      trace.insert(trace.end(), st.rewards.begin(), st.rewards.end());
+    }
+    return trace;
+  };
+  EXPECT_EQ(run(5), run(5));
+  EXPECT_NE(run(5), run(6));
+  // each agent its own sensors: the noise differs between agents
+  MultiAgentEnv env(s.robot, c);
+  const auto obs = env.reset(s, 5);
+  EXPECT_NE(obs[0], obs[1]);
+  EXPECT_LT((obs[0] - obs[1]).cwiseAbs().maxCoeff(), 0.05f);
+}
+
+TEST(Env, TruncatedAtTheTimeLimitTerminatedOnReaching) {
+  const Scenario s = realworld_scenario();
+  EnvConfig c;
+  c.time_limit = 0.5;
+  MultiAgentEnv env(s.robot, c);
+  env.reset(s, 1);
+  EnvStep st;
+  for (int k = 0; k < 5; ++k) st = env.step(constant_actions(env, 0.0f));
+  EXPECT_TRUE(st.truncated[0]);
+  EXPECT_FALSE(st.terminated[0]);
+  EXPECT_THROW(env.step(constant_actions(env, 0.0f)), std::logic_error);
+
+  Scenario near = s;
+  near.obstacles.clear();
+  near.target = s.start + Vec3(0.0, 0.0, 0.03);  // already within the tolerance
+  env.reset(near, 1);
+  st = env.step(constant_actions(env, 0.0f));
+  EXPECT_TRUE(st.terminated[0]);
+  EXPECT_FALSE(st.truncated[0]);
+  EXPECT_TRUE(st.info.reached);
+}
+
+TEST(Env, CollisionEndsTheEpisodeWithThePenalty) {
+  Scenario s = realworld_scenario();
+  s.obstacles = {Obstacle::cuboid({0.9, -0.5, 0.0}, {0.1, 0.2, 0.3})};
+  s.target = {0.0, -1.0, 0.5};
+  MultiAgentEnv env(s.robot);
+  env.reset(s, 1);
+  // everything moves to -y: the +x winch cable sweeps into the low wall
+  std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
+  a[0] = vecf({0, -1, 0});
+  a[1] = vecf({0, -1, 0});
+  EnvStep st;
+  for (int k = 0; k < 100 && !st.terminated.size(); ++k) {
+    st = env.step(a);
+    if (!st.terminated[0]) st.terminated.clear();
+  }
+  ASSERT_FALSE(st.terminated.empty());
+  EXPECT_TRUE(st.info.collided);
+  EXPECT_LT(st.reward_groups[2][1], -5.0f);  // the ground agent's collision group
+}
+
+TEST(Env, EachRewardGroupSwitchesOff) {
+  const Scenario s = realworld_scenario();
+  for (int g = 0; g < 3; ++g) {
+    EnvConfig c;
+    (g == 0 ? c.reward.goal : g == 1 ? c.reward.collision : c.reward.coordination) = false;
+    MultiAgentEnv env(s.robot, c);
+    env.reset(s, 1);
+    bool others_nonzero = false;
+    for (int k = 0; k < 30; ++k) {
+      const EnvStep st = env.step(constant_actions(env, 0.5f));
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_EQ(st.reward_groups[a][g], 0.0f) << "group " << g;
+        EXPECT_FLOAT_EQ(st.rewards[a],
+                        st.reward_groups[a][0] + st.reward_groups[a][1] + st.reward_groups[a][2]);
+        for (int h = 0; h < 3; ++h) others_nonzero |= h != g && st.reward_groups[a][h] != 0.0f;
+      }
+      if (st.terminated[0] || st.truncated[0]) break;
+    }
+    EXPECT_TRUE(others_nonzero) << "group " << g;
+  }
+}
+
+TEST(Env, BackendsAgreeOnAShortManoeuvre) {
+  // both backends under the same commands: the platform goes to the same place
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  Eigen::Vector3d end[2];
+  for (int b = 0; b < 2; ++b) {
+    EnvConfig c;
+    c.backend = b == 0 ? EnvBackend::kQuasiStatic : EnvBackend::kMuJoCo;
+    MultiAgentEnv env(s.robot, c);
+    env.reset(s, 1);
+    std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
+    a[0] = vecf({0.5f, 0, 0});
+    a[1] = vecf({0.5f, 0, 0});
+    // winches follow the platform's x motion: reel in +x, pay out -x
+    a[2] = vecf({-0.45f, 0.45f});
+    for (int k = 0; k < 30; ++k) env.step(a);
+    end[b] = env.configuration().platform;
+  }
+  EXPECT_LT((end[0] - end[1]).norm(), 0.02) << end[0].transpose() << " vs " << end[1].transpose();
+  EXPECT_GT(end[0].x(), 0.1);
+}
+
+}  // namespace
+}  // namespace ctap

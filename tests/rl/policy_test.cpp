@@ -1,0 +1,132 @@
+#include "rl/policy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model/random.hpp"
+#include "model/scenario.hpp"
+#include "rl/marl_planner.hpp"
+#include "rl/matd3.hpp"
+#include "rl/team.hpp"
+
+namespace ctap::rl {
+namespace {
+
+Policy random_policy(std::uint64_t seed, const std::vector<int>& hidden = {32, 32}) {
+  Rng rng(seed);
+  Policy p;
+  const int obs = 37;
+  const std::vector<int> outs{3, 3, 2};
+  const char* names[] = {"aerial_0", "aerial_1", "ground"};
+  for (int a = 0; a < 3; ++a) {
+    Mlp m;
+    int prev = obs;
+    std::vector<int> sizes = hidden;
+    sizes.push_back(outs[a]);
+    for (int h : sizes) {
+      Eigen::MatrixXf W(h, prev);
+      for (int i = 0; i < W.size(); ++i)
+        W.data()[i] = static_cast<float>(rng.normal() / std::sqrt(prev));
+      Eigen::VectorXf b(h);
+      for (int i = 0; i < h; ++i) b[i] = static_cast<float>(0.1 * rng.normal());
+      m.weights.push_back(W);
+      m.biases.push_back(b);
+      prev = h;
+    }
+    p.actors.push_back(m);
+    p.agents.push_back(names[a]);
+  }
+  p.header["n_aerial"] = 2;
+  p.header["n_ground"] = 2;
+  return p;
+}
+
+std::string tmp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("ctap_test_" + name)).string();
+}
+
+TEST(Policy, SaveLoadRoundTrip) {
+  const Policy p = random_policy(1);
+  const std::string path = tmp_path("roundtrip.ctp");
+  save_policy(p, path);
+  const Policy q = load_policy(path);
+  ASSERT_EQ(q.actors.size(), 3u);
+  EXPECT_EQ(q.agents, p.agents);
+  Eigen::VectorXf x = Eigen::VectorXf::Random(37);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(q.actors[a].forward(x), p.actors[a].forward(x));
+}
+
+TEST(Policy, CorruptOrForeignFilesAreRejectedClearly) {
+  const std::string path = tmp_path("corrupt.ctp");
+  save_policy(random_policy(2), path);
+  std::string bytes;
+  {
+    std::ifstream f(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  auto expect_error = [&](const std::string& content, const std::string& what) {
+    const std::string p2 = tmp_path("bad.ctp");
+    std::ofstream(p2, std::ios::binary) << content;
+    try {
+      load_policy(p2);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p2), std::string::npos) << e.what();
+    }
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x40;
+  expect_error(flipped, "checksum mismatch");
+  expect_error(bytes.substr(0, bytes.size() - 100), "checksum mismatch");
+  expect_error("not a policy at all, just text", "not a ctap policy file");
+  try {
+    load_policy(tmp_path("missing.ctp"));
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
+  const Policy p = random_policy(3);
+  DecentralizedTeam threaded(p, true), sequential(p, false);
+  Rng rng(4);
+  for (int k = 0; k < 200; ++k) {
+    std::vector<Eigen::VectorXf> obs;
+    for (int a = 0; a < 3; ++a) {
+      Eigen::VectorXf o(37);
+      for (int i = 0; i < 37; ++i) o[i] = static_cast<float>(rng.uniform(-1, 1));
+      obs.push_back(o);  // each agent its own observation
+    }
+    EXPECT_EQ(threaded.act(obs), sequential.act(obs));
+  }
+  for (const auto& l : threaded.latencies()) EXPECT_EQ(l.size(), 200u);
+}
+
+TEST(Team, RolloutInBothBackendsRunsToAnEnd) {
+  const Policy p = random_policy(5);
+  const Scenario s = realworld_scenario();
+  for (EnvBackend b : {EnvBackend::kQuasiStatic, EnvBackend::kMuJoCo}) {
+    EnvConfig c;
+    c.backend = b;
+    c.time_limit = 3.0;
+    const Rollout r = rollout(p, s, c, true, 1);
+    EXPECT_TRUE(r.terminated || r.truncated);
+    EXPECT_GE(r.trajectory.size(), 2);
+    EXPECT_EQ(r.latencies.size(), 3u);
+  }
+}
+
+TEST(Team, MismatchedPolicyIsBadInput) {
+  Scenario s = realworld_scenario();
+  s.robot.aerial_cable_lengths = {1, 1, 1};
+  s.robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  s.start_aerial = default_aerial_placement(s.robot, s.start);
+  EXPECT_THROW(rollout(random_policy(6), s, EnvConfig{}, false, 1), InputError);
+}
+
+}  // namespace
+}  // namespace ctap::rl

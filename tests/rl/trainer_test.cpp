@@ -1,0 +1,85 @@
+#include "rl/matd3.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model/scenario.hpp"
+#include "rl/policy.hpp"
+
+namespace ctap::rl {
+namespace {
+
+std::string fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("ctap_train_" + name);
+  std::filesystem::remove_all(d);
+  return d.string();
+}
+
+std::vector<long> logged_steps(const std::string& dir) {
+  std::ifstream in(dir + "/train_log.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<long> steps;
+  while (std::getline(in, line)) steps.push_back(std::atol(line.c_str()));
+  return steps;
+}
+
+TEST(Trainer, ExportedActorsMatchLibtorch) {
+  TrainConfig c;
+  EXPECT_LT(max_export_error(c, 200), 1e-5);
+  c.hidden = {256, 256, 256};  // the paper's networks
+  EXPECT_LT(max_export_error(c, 50), 1e-5);
+}
+
+TEST(Trainer, ConfigIsStrict) {
+  EXPECT_THROW(TrainConfig::from_json({{"hiden", {64}}}, "cfg.json"), InputError);
+  EXPECT_THROW(TrainConfig::from_json({{"batch", "big"}}, "cfg.json"), InputError);
+  EXPECT_THROW(TrainConfig::from_json({{"reward", {{"goal", 3}}}}, "cfg.json"), InputError);
+  EXPECT_THROW(TrainConfig::from_json({{"backend", "gazebo"}}, "cfg.json"), InputError);
+  const TrainConfig c =
+      TrainConfig::from_json({{"hidden", {64, 64}}, {"reward", {{"goal", false}}}}, "cfg.json");
+  EXPECT_EQ(c.hidden, (std::vector<int>{64, 64}));
+  EXPECT_FALSE(c.reward.goal);
+  EXPECT_EQ(TrainConfig::from_json(c.to_json(), "round trip").to_json(), c.to_json());
+}
+
+TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
+  TrainConfig c;
+  c.hidden = {32, 32};
+  c.batch = 64;
+  c.buffer_size = 20000;
+  c.warmup_steps = 500;
+  c.total_steps = 6000;
+  c.checkpoint_every = 2000;
+  c.eval_every = 2000;
+  c.eval_episodes = 2;
+  c.backend = "quasi_static";
+  const std::string dir = fresh_dir("resume");
+  // the run dies at step 4000, after logging it and before its checkpoint
+  struct Killed {};
+  EXPECT_THROW(train(c, dir, false,
+                     [](const TrainProgress& p) {
+                       if (p.step >= 4000) throw Killed{};
+                     }),
+               Killed);
+  ASSERT_TRUE(std::filesystem::exists(dir + "/checkpoint/state.json"));
+  EXPECT_EQ(logged_steps(dir).back(), 4000);
+  const nlohmann::json st = nlohmann::json::parse(read_text_file(dir + "/checkpoint/state.json"));
+  EXPECT_EQ(st["step"], 2000);
+
+  // another configuration is refused; the same one (longer, even) resumes
+  TrainConfig other = c;
+  other.hidden = {16};
+  EXPECT_THROW(train(other, dir, true), InputError);
+  c.total_steps = 8000;
+  train(c, dir, true);
+  EXPECT_EQ(logged_steps(dir), (std::vector<long>{2000, 4000, 6000, 8000}));
+  const nlohmann::json end = nlohmann::json::parse(read_text_file(dir + "/checkpoint/state.json"));
+  EXPECT_EQ(end["step"], 8000);
+  EXPECT_NO_THROW(load_policy(dir + "/policy.ctp"));
+}
+
+}  // namespace
+}  // namespace ctap::rl
