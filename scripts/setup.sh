@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config git clang-format
-  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev python3
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev
   libompl-dev ompl-demos

@@ -7,6 +7,8 @@
 
 #include "cli/api.hpp"
 #include "cli/commands.hpp"
+#include "model/render.hpp"
+#include "model/svg.hpp"
 
 namespace ctap::cli {
 
@@ -43,6 +45,7 @@ void add_plan(CLI::App& app) {
   struct Args {
     std::string scenario, out, planner = "opt";
     std::uint64_t seed = 1;
+    std::string svg, png;
     bool lbfgs = false;
   };
   auto a = std::make_shared<Args>();
@@ -53,6 +56,8 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--out", a->out, "Write the result (with trajectories) as JSON");
   cmd->add_option("--seed", a->seed, "Seed for sampling planners and the simulation (default 1)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
+  cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
+  cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
     PlanOptions opt;
@@ -61,6 +66,12 @@ void add_plan(CLI::App& app) {
     opt.optimizer.exact_hessian = !a->lbfgs;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
+    if (!a->svg.empty())
+      write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));
+    if (!a->png.empty() && !r.trajectory.empty()) {
+      const double T = r.trajectory.t.back();
+      render_frames(s, r.trajectory, {0.0, T / 3, 2 * T / 3, T}, a->png);
+    }
     if (!a->out.empty()) {
       std::ofstream f(a->out);
       if (!f) throw InputError(a->out + ": cannot open for writing");

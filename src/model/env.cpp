@@ -9,7 +9,7 @@
 namespace ctap {
 
 int observation_size_for(const RobotParams& r) {
-  return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 9 + 6;
+  return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 9 + 6 + 3 * r.n_aerial() + r.n_ground();
 }
 
 MultiAgentEnv::MultiAgentEnv(const RobotParams& robot, EnvConfig config)
@@ -97,6 +97,11 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
   }
   put(scenario_.target, 2.5);
   put(scenario_.target - platform_, 2.5);
+  // derived from the above, given explicitly: each cable's direction and each winch's slack
+  for (int i = 0; i < r.n_aerial(); ++i) put(aerial_[i] - platform_, r.aerial_cable_lengths[i]);
+  for (int j = 0; j < r.n_ground(); ++j)
+    o[k++] = static_cast<float>(
+        std::clamp((winch_[j] - (r.ground_anchors[j] - platform_).norm()) / 0.1, -1.0, 1.0));
   return o;
 }
 

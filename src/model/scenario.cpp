@@ -357,6 +357,13 @@ std::string read_text_file(const std::string& path) {
   return ss.str();
 }
 
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw InputError(path + ": cannot open for writing");
+  out << text;
+  if (!out) throw InputError(path + ": write failed");
+}
+
 Scenario load_scenario(const std::string& path) {
   return parse_scenario(read_text_file(path), path);
 }

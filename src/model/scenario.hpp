@@ -62,6 +62,8 @@ nlohmann::json to_json(const RobotParams& r);
 
 // Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::string& path);
+// Write a whole file; throws InputError naming it when it cannot be written.
+void write_text_file(const std::string& path, const std::string& text);
 
 // Ranges of a random case around one cuboid obstacle (defaults: the paper suite's).
 struct CaseRanges {

@@ -50,7 +50,9 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
     << "  <asset>\n"
     << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\".85 .87 .9\" "
        "rgb2=\".75 .77 .8\" width=\"300\" height=\"300\"/>\n"
-    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"10 10\"/>\n";
+    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"10 10\"/>\n"
+    << "    <texture type=\"skybox\" builtin=\"gradient\" rgb1=\".75 .85 .95\" rgb2=\"1 1 1\" "
+       "width=\"64\" height=\"64\"/>\n";
   for (size_t o = 0; o < s.obstacles.size(); ++o) {
     const Obstacle& ob = s.obstacles[o];
     if (ob.is_cuboid()) continue;
@@ -218,11 +220,7 @@ void Simulator::step(const std::vector<Vec3>& uav_velocity, const std::vector<do
       im.winch[j] = std::max(0.0, im.winch[j] + h * im.winch_rate[j]);
       im.m->tendon_range[2 * (na + j) + 1] = im.winch[j];
     }
-    const double t_next = im.d->time + h;
-    for (int o = 0; o < nobs; ++o)
-      for (int c = 0; c < 3; ++c)
-        im.d->mocap_pos[3 * o + c] =
-            scenario_.obstacles[o].bottom_center()[c] + scenario_.obstacle_velocity[c] * t_next;
+    place_obstacles(im.d->time + h);
     mj_step(im.m, im.d);
   }
   raise_pending("mj_step");
@@ -240,6 +238,25 @@ void Simulator::read_state() {
   state_.winch_lengths = im.winch;
   state_.winch_rates = im.winch_rate;
   state_.tensions.assign(im.d->sensordata, im.d->sensordata + r.n_cables());
+}
+
+const mjModel* Simulator::model() const {
+  return impl_->m;
+}
+mjData* Simulator::data() const {
+  return impl_->d;
+}
+
+void Simulator::place_platform(const Vec3& p) {
+  for (int c = 0; c < 3; ++c) impl_->d->qpos[c] = p[c];
+  for (int c = 0; c < 6; ++c) impl_->d->qvel[c] = 0.0;
+}
+
+void Simulator::place_obstacles(double time) {
+  for (size_t o = 0; o < scenario_.obstacles.size(); ++o)
+    for (int c = 0; c < 3; ++c)
+      impl_->d->mocap_pos[3 * o + c] =
+          scenario_.obstacles[o].bottom_center()[c] + scenario_.obstacle_velocity[c] * time;
 }
 
 std::vector<Obstacle> Simulator::obstacles() const {

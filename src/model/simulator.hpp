@@ -11,6 +11,9 @@
 #include "model/scenario.hpp"
 #include "model/trajectory.hpp"
 
+struct mjModel_;
+struct mjData_;
+
 namespace ctap {
 
 struct SimOptions {
@@ -64,8 +67,13 @@ class Simulator {
   const std::string& mjcf() const { return mjcf_; }
   int warnings() const;
 
+  // For rendering: the MuJoCo model and data, and placing bodies without simulating.
+  const ::mjModel_* model() const;
+  ::mjData_* data() const;
+  void place_platform(const Vec3& p);
+  void place_obstacles(double time);
+
   struct Impl;
-  Impl& impl() const { return *impl_; }
 
  private:
   void read_state();

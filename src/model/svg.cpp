@@ -96,7 +96,7 @@ std::string svg_views(const Scenario& s, const std::vector<NamedTrajectory>& tra
   const double pw = (xmax - xmin) * scale, ph_top = (ymax - ymin) * scale,
                ph_side = (zmax - zmin) * scale;
   const double margin = 30, legend = 24;
-  const double W = 2 * pw + 3 * margin, H = std::max(ph_top, ph_side) + 2 * margin + legend + 20;
+  const double W = 2 * pw + 3 * margin, H = std::max(ph_top, ph_side) + 2 * margin + legend + 40;
   std::ostringstream o;
   o << std::setprecision(5);
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
@@ -121,10 +121,16 @@ std::string svg_views(const Scenario& s, const std::vector<NamedTrajectory>& tra
     // 0.5 m grid
     for (double g = std::ceil(p.amin * 2) / 2; g <= p.amin + pw / scale + 1e-9; g += 0.5)
       o << "<line x1=\"" << p.ox + (g - p.amin) * scale << "\" y1=\"" << p.oy << "\" x2=\""
-        << p.ox + (g - p.amin) * scale << "\" y2=\"" << p.oy + p.h << "\" stroke=\"#eee\"/>\n";
+        << p.ox + (g - p.amin) * scale << "\" y2=\"" << p.oy + p.h
+        << "\" stroke=\"#eee\"/><text x=\"" << p.ox + (g - p.amin) * scale << "\" y=\""
+        << p.oy + p.h + 13 << "\" text-anchor=\"middle\" font-size=\"10\" fill=\"#777\">" << g
+        << "</text>\n";
     for (double g = std::ceil(p.bmin * 2) / 2; g <= p.bmin + p.h / scale + 1e-9; g += 0.5)
       o << "<line x1=\"" << p.ox << "\" y1=\"" << p.oy + p.h - (g - p.bmin) * scale << "\" x2=\""
-        << p.ox + pw << "\" y2=\"" << p.oy + p.h - (g - p.bmin) * scale << "\" stroke=\"#eee\"/>\n";
+        << p.ox + pw << "\" y2=\"" << p.oy + p.h - (g - p.bmin) * scale
+        << "\" stroke=\"#eee\"/><text x=\"" << p.ox + 3 << "\" y=\""
+        << p.oy + p.h - (g - p.bmin) * scale - 2 << "\" font-size=\"10\" fill=\"#777\">" << g
+        << "</text>\n";
     for (const Obstacle& ob : s.obstacles) {
       const Aabb& bb = ob.bounds();
       const double x0 = X(bb.lo), x1 = X(bb.hi), y0 = Y(bb.hi), y1 = Y(bb.lo);
@@ -168,15 +174,15 @@ std::string svg_views(const Scenario& s, const std::vector<NamedTrajectory>& tra
   }
   // legend
   double lx = margin;
-  const double ly = H - 14;
+  const double ly = H - 30;
   for (size_t k = 0; k < trajectories.size(); ++k) {
     o << "<line x1=\"" << lx << "\" y1=\"" << ly - 4 << "\" x2=\"" << lx + 22 << "\" y2=\""
       << ly - 4 << "\" stroke=\"" << kColors[k % 8] << "\" stroke-width=\"2.5\"/><text x=\""
       << lx + 28 << "\" y=\"" << ly << "\">" << esc(trajectories[k].name) << "</text>\n";
     lx += 40 + 8.0 * trajectories[k].name.size();
   }
-  o << "<text x=\"" << lx + 10 << "\" y=\"" << ly
-    << "\" fill=\"#555\">thick: platform; dotted: UAVs; thin: aerial cables, dashed: winch "
+  o << "<text x=\"" << margin << "\" y=\"" << ly + 18
+    << "\" fill=\"#555\">metres; thick: platform; dotted: UAVs; thin: aerial cables, dashed: winch "
        "cables (5 key frames); black dot: start; red ring: target; squares: winches</text>\n";
   o << "</svg>\n";
   return o.str();

@@ -23,13 +23,13 @@ TEST(Env, AgentsAndSizes) {
   const Scenario s = realworld_scenario();
   MultiAgentEnv env(s.robot);
   EXPECT_EQ(env.agents(), (std::vector<std::string>{"aerial_0", "aerial_1", "ground"}));
-  EXPECT_EQ(env.observation_size(), 37);
-  EXPECT_EQ(env.state_size(), 37);
+  EXPECT_EQ(env.observation_size(), 45);
+  EXPECT_EQ(env.state_size(), 45);
   EXPECT_EQ(env.action_size(0), 3);
   EXPECT_EQ(env.action_size(2), 2);
   const auto obs = env.reset(s, 1);
   ASSERT_EQ(obs.size(), 3u);
-  for (const auto& o : obs) EXPECT_EQ(o.size(), 37);
+  for (const auto& o : obs) EXPECT_EQ(o.size(), 45);
   const EnvStep st = env.step(constant_actions(env, 0.0f));
   EXPECT_EQ(st.rewards.size(), 3u);
   EXPECT_EQ(st.observations.size(), 3u);

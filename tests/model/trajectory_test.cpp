@@ -63,3 +63,66 @@ TEST(Trajectory, InterpolatesAndRejectsInconsistentLists) {
 
 }  // namespace
 }  // namespace ctap
+
+#include <fstream>
+
+#include "model/render.hpp"
+#include "model/svg.hpp"
+
+namespace ctap {
+namespace {
+
+TEST(Pictures, SvgViewsShowEveryTrajectoryAndTheObstacle) {
+  const Scenario s = realworld_scenario();
+  Trajectory tr = Trajectory::for_robot(s.robot);
+  tr.push_back(0.0, s.start_configuration(), winch_lengths(s.robot, s.start));
+  Configuration q = s.start_configuration();
+  q.platform = s.target;
+  tr.push_back(5.0, q, winch_lengths(s.robot, s.target));
+  const std::string svg = svg_views(s, {{"first", tr}, {"second", tr}});
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_NE(svg.find("first"), std::string::npos);
+  EXPECT_NE(svg.find("second"), std::string::npos);
+  EXPECT_NE(svg.find("#c8765a"), std::string::npos);  // the obstacle
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  const std::string chart = svg_line_chart("t", "x", "y", {{"a", {0, 1, 2}, {1, 3, 2}}});
+  EXPECT_NE(chart.find("polyline"), std::string::npos);
+}
+
+TEST(Pictures, PngEncoderWritesAValidHeader) {
+  const std::string path = ::testing::TempDir() + "/ctap_test.png";
+  std::vector<unsigned char> rgb(3 * 4 * 3, 200);
+  write_png(path, 4, 3, rgb);
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), {});
+  ASSERT_GT(bytes.size(), 40u);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(bytes.substr(12, 4), "IHDR");
+  EXPECT_EQ(bytes.substr(bytes.size() - 8, 4), "IEND");
+}
+
+TEST(Pictures, MujocoRendersOffscreen) {
+  const Scenario s = realworld_scenario();
+  Trajectory tr = Trajectory::for_robot(s.robot);
+  tr.push_back(0.0, s.start_configuration(), winch_lengths(s.robot, s.start));
+  const std::string path = ::testing::TempDir() + "/ctap_render.png";
+  RenderOptions o;
+  o.width = 160;
+  o.height = 120;
+  render_frames(s, tr, {0.0, 0.0}, path, o);
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), {});
+  ASSERT_GT(bytes.size(), 100u);
+  // width 2 x 160, height 120 in the header
+  const auto u32 = [&](size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) |
+           (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) |
+           static_cast<unsigned char>(bytes[at + 3]);
+  };
+  EXPECT_EQ(u32(16), 320u);
+  EXPECT_EQ(u32(20), 120u);
+}
+
+}  // namespace
+}  // namespace ctap

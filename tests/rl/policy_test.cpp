@@ -17,7 +17,7 @@ namespace {
 Policy random_policy(std::uint64_t seed, const std::vector<int>& hidden = {32, 32}) {
   Rng rng(seed);
   Policy p;
-  const int obs = 37;
+  const int obs = 45;
   const std::vector<int> outs{3, 3, 2};
   const char* names[] = {"aerial_0", "aerial_1", "ground"};
   for (int a = 0; a < 3; ++a) {
@@ -54,7 +54,7 @@ TEST(Policy, SaveLoadRoundTrip) {
   const Policy q = load_policy(path);
   ASSERT_EQ(q.actors.size(), 3u);
   EXPECT_EQ(q.agents, p.agents);
-  Eigen::VectorXf x = Eigen::VectorXf::Random(37);
+  Eigen::VectorXf x = Eigen::VectorXf::Random(45);
   for (int a = 0; a < 3; ++a) EXPECT_EQ(q.actors[a].forward(x), p.actors[a].forward(x));
 }
 
@@ -97,8 +97,8 @@ TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
   for (int k = 0; k < 200; ++k) {
     std::vector<Eigen::VectorXf> obs;
     for (int a = 0; a < 3; ++a) {
-      Eigen::VectorXf o(37);
-      for (int i = 0; i < 37; ++i) o[i] = static_cast<float>(rng.uniform(-1, 1));
+      Eigen::VectorXf o(45);
+      for (int i = 0; i < 45; ++i) o[i] = static_cast<float>(rng.uniform(-1, 1));
       obs.push_back(o);  // each agent its own observation
     }
     EXPECT_EQ(threaded.act(obs), sequential.act(obs));

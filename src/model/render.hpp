@@ -1,0 +1,29 @@
+// Offscreen pictures of the MuJoCo simulation (EGL, headless) written as PNG.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/scenario.hpp"
+#include "model/trajectory.hpp"
+
+namespace ctap {
+
+struct RenderOptions {
+  int width = 800, height = 600;
+  double azimuth = -120.0, elevation = -30.0, distance = 4.5;  // camera [deg, deg, m]
+  Vec3 lookat{0.3, -0.4, 0.6};
+};
+
+// Frames of a trajectory (the configuration at each given time; the platform where the plan puts
+// it), tiled left to right into one PNG. Throws std::runtime_error when no OpenGL context can be
+// made (no EGL device).
+void render_frames(const Scenario& scenario, const Trajectory& trajectory,
+                   const std::vector<double>& times, const std::string& png_path,
+                   const RenderOptions& options = {});
+
+// Encode RGB rows (top row first) as a PNG file.
+void write_png(const std::string& path, int width, int height,
+               const std::vector<unsigned char>& rgb);
+
+}  // namespace ctap
