@@ -17,6 +17,7 @@ add_executable(ctap_tests
 )
 target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(ctap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 
 # the command line, end to end (exit codes and messages)

@@ -1,12 +1,78 @@
 #include "cli/api.hpp"
 
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+
 #include "optim/planner.hpp"
+#include "rl/marl_planner.hpp"
 #include "sampling/planner.hpp"
 
 namespace ctap {
 
+namespace {
+
+// The hybrid planner: the learned agents rolled out in the quasi-static model warm-start the
+// optimizer. A rollout that does not reach the target is replaced by the sampling planner's path;
+// a solve that fails returns the learned rollout, marked unrefined.
+class HybridPlanner : public OfflinePlanner {
+ public:
+  HybridPlanner(rl::Policy policy, optim::OptimizerOptions opt, sampling::SamplerOptions sampler)
+      : policy_(std::move(policy)), opt_(std::move(opt)), sampler_(std::move(sampler)) {}
+  std::string name() const override { return "hybrid"; }
+  PlanOutcome plan(const Scenario& scenario) override {
+    const auto t0 = std::chrono::steady_clock::now();
+    EnvConfig env;
+    env.backend = EnvBackend::kQuasiStatic;
+    env.time_limit = 60.0;
+    const rl::Rollout ro = rl::rollout(policy_, scenario, env, false, sampler_.seed);
+    const double rollout_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::optional<Trajectory> guess;
+    std::string guess_name = "marl rollout", note;
+    double guess_s = rollout_s;
+    if (ro.last.reached) {
+      guess = ro.trajectory;
+    } else {
+      note = "learned rollout did not reach the target; fell back to the sampling seed";
+      const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler_);
+      guess_s += sr.time_s;
+      guess_name = "ompl";
+      if (sr.solved) guess = sr.trajectory;
+    }
+    const optim::OptimizerResult r = optim::optimize(scenario, opt_, guess, guess_name);
+    PlanOutcome o = optim::to_outcome(scenario, r);
+    o.planning_time_s += guess_s;
+    if (!o.ok && ro.last.reached) {
+      const std::string why = o.note.empty() ? o.solver_status : o.note;
+      o = PlanOutcome{};
+      o.ok = true;
+      o.plan = ro.trajectory;
+      o.planning_time_s = r.solve_time_s + guess_s;
+      o.iterations = r.iterations;
+      o.solver_status = r.ipopt_status;
+      o.initial_guess = guess_name;
+      note = "unrefined: the optimizer failed (" + why + "); the learned rollout is the plan";
+    }
+    if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+    return o;
+  }
+
+ private:
+  rl::Policy policy_;
+  optim::OptimizerOptions opt_;
+  sampling::SamplerOptions sampler_;
+};
+
+}  // namespace
+
+std::string default_policy_path() {
+  if (const char* env = std::getenv("CTAP_POLICY")) return env;
+  return std::string(CTAP_DATA_DIR) + "/policy/policy.ctp";
+}
+
 std::vector<std::string> planner_names() {
-  return {"opt", "opt-ompl", "ompl"};
+  return {"opt", "opt-ompl", "ompl", "marl", "hybrid"};
 }
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
@@ -25,6 +91,26 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     return std::make_unique<optim::OptimizationPlanner>(options.optimizer, guess, "opt-ompl");
   }
   if (options.planner == "ompl") return std::make_unique<sampling::SamplingPlanner>(sampler);
+  if (options.planner == "marl" || options.planner == "hybrid") {
+    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
+    if (options.policy.empty() && !std::ifstream(path))
+      throw InputError(path +
+                       ": no trained policy here; train one with `ctap train` or give "
+                       "--policy FILE");
+    rl::Policy policy = rl::load_policy(path);
+    if (options.planner == "marl") return std::make_unique<rl::MarlPlanner>(std::move(policy));
+    return std::make_unique<HybridPlanner>(std::move(policy), options.optimizer, sampler);
+  }
+  if (options.planner == "marl" || options.planner == "hybrid") {
+    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
+    if (options.policy.empty() && !std::ifstream(path))
+      throw InputError(path +
+                       ": no trained policy here; train one with `ctap train` or give "
+                       "--policy FILE");
+    rl::Policy policy = rl::load_policy(path);
+    if (options.planner == "marl") return std::make_unique<rl::MarlPlanner>(std::move(policy));
+    return std::make_unique<HybridPlanner>(std::move(policy), options.optimizer, sampler);
+  }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("--planner: expected one of " + names + ", got '" + options.planner + "'");

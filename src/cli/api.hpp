@@ -17,11 +17,15 @@ namespace ctap {
 
 struct PlanOptions {
   std::string planner = "opt";  // one of planner_names()
+  std::string policy;           // learned planners: policy file (default: the shipped one)
   std::uint64_t seed = 1;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;
 };
+
+// The shipped policy: data/policy/policy.ctp of the source tree (CTAP_POLICY overrides).
+std::string default_policy_path();
 
 // Planner names this build offers.
 std::vector<std::string> planner_names();

@@ -12,5 +12,6 @@ void add_suite(CLI::App& app);
 void add_plan(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_train(CLI::App& app);
+void add_compare(CLI::App& app);
 
 }  // namespace ctap::cli

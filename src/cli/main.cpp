@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   ctap::cli::add_plan(app);
   ctap::cli::add_bench(app);
   ctap::cli::add_train(app);
+  ctap::cli::add_compare(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -45,7 +45,7 @@ void add_plan(CLI::App& app) {
   struct Args {
     std::string scenario, out, planner = "opt";
     std::uint64_t seed = 1;
-    std::string svg, png;
+    std::string svg, png, policy;
     bool lbfgs = false;
   };
   auto a = std::make_shared<Args>();
@@ -55,6 +55,8 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--planner", a->planner, "Planner: " + names + " (default opt)");
   cmd->add_option("--out", a->out, "Write the result (with trajectories) as JSON");
   cmd->add_option("--seed", a->seed, "Seed for sampling planners and the simulation (default 1)");
+  cmd->add_option("--policy", a->policy,
+                  "Learned planners: policy file (default: the shipped one)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
@@ -64,6 +66,7 @@ void add_plan(CLI::App& app) {
     opt.planner = a->planner;
     opt.seed = a->seed;
     opt.optimizer.exact_hessian = !a->lbfgs;
+    opt.policy = a->policy;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())

@@ -3,6 +3,7 @@
 
 #include "cli/api.hpp"
 #include "model/lower_bound.hpp"
+#include "rl/test_policy.hpp"
 
 namespace ctap {
 namespace {
@@ -73,6 +74,39 @@ TEST(Planners, NoSolutionEndsWithAStatusNotASuccess) {
     EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kSolverFailed)
         << planner << ": " << to_string(r.status);
     EXPECT_LT(r.planning_time_s, 8.0) << planner;
+  }
+}
+
+TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
+  // an untrained policy: marl fails with a status and its decision times; hybrid notices the failed
+  // rollout, takes the sampling seed and still solves
+  const std::string path = ::testing::TempDir() + "/ctap_random_policy.ctp";
+  rl::save_policy(rl::random_policy(7), path);
+  const Scenario s = realworld_scenario();
+  PlanOptions opt;
+  opt.policy = path;
+  opt.planner = "marl";
+  const PlanResult m = solve(s, opt);
+  EXPECT_FALSE(m.success);
+  ASSERT_TRUE(m.decision_time_s.has_value());
+  EXPECT_GT(m.decision_time_s->first, 0.0);
+  EXPECT_GT(m.trajectory.size(), 1);
+  opt.planner = "hybrid";
+  const PlanResult h = solve(s, opt);
+  expect_judged_success(h, s);
+  EXPECT_EQ(h.initial_guess, "ompl");
+  EXPECT_NE(h.note.find("fell back to the sampling seed"), std::string::npos) << h.note;
+}
+
+TEST(Planners, MissingPolicyIsBadInputNamingTheFile) {
+  PlanOptions opt;
+  opt.planner = "marl";
+  opt.policy = "/nonexistent/policy.ctp";
+  try {
+    make_planner(opt);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/policy.ctp"), std::string::npos);
   }
 }
 

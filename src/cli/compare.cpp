@@ -1,0 +1,75 @@
+// ctap compare: every planner on one scenario; a table, results and pictures.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/api.hpp"
+#include "cli/commands.hpp"
+#include "model/render.hpp"
+#include "model/svg.hpp"
+
+namespace ctap::cli {
+
+void add_compare(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "compare", "Every planner on one scenario: a table on stdout, results and pictures in DIR");
+  struct Args {
+    std::string scenario, out = "compare-out", planners = "opt,opt-ompl,ompl,marl,hybrid", policy;
+    std::uint64_t seed = 1;
+    bool no_png = false;
+  };
+  auto a = std::make_shared<Args>();
+  cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
+  cmd->add_option("--out", a->out, "Output folder (default compare-out)");
+  cmd->add_option("--planners", a->planners, "Comma-separated planners");
+  cmd->add_option("--policy", a->policy, "Policy for marl and hybrid (default: the shipped one)");
+  cmd->add_option("--seed", a->seed, "Seed (default 1)");
+  cmd->add_flag("--no-png", a->no_png, "Skip the MuJoCo frames");
+  cmd->callback([a] {
+    const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
+    std::filesystem::create_directories(a->out);
+    std::vector<NamedTrajectory> paths;
+    std::stringstream list(a->planners);
+    std::string name;
+    std::cout << std::left << std::setw(10) << "planner" << std::setw(10) << "success"
+              << std::setw(14) << "status" << std::right << std::setw(12) << "time [s]"
+              << std::setw(11) << "path [m]" << std::setw(9) << "ratio" << std::setw(12)
+              << "clear. [m]"
+              << "  note\n";
+    while (std::getline(list, name, ',')) {
+      PlanOptions opt;
+      opt.planner = name;
+      opt.seed = a->seed;
+      opt.policy = a->policy;
+      PlanResult r;
+      try {
+        r = solve(s, opt);
+      } catch (const InputError& e) {
+        // a learned planner without a policy: say so in the table, go on with the others
+        std::cout << std::left << std::setw(10) << name << "skipped: " << e.what() << "\n";
+        continue;
+      }
+      write_text_file(a->out + "/" + name + ".json", to_json(r, s).dump(1) + "\n");
+      paths.push_back({name, r.trajectory});
+      if (!a->no_png && !r.trajectory.empty()) {
+        const double T = r.trajectory.t.back();
+        render_frames(s, r.trajectory, {0.0, T / 3, 2 * T / 3, T}, a->out + "/" + name + ".png");
+      }
+      const double ratio =
+          r.path_length_lower_bound_m > 0 ? r.path_length_m / r.path_length_lower_bound_m : 1.0;
+      std::cout << std::left << std::setw(10) << name << std::setw(10) << (r.success ? "yes" : "NO")
+                << std::setw(14) << to_string(r.status) << std::right << std::fixed
+                << std::setprecision(3) << std::setw(12) << r.planning_time_s << std::setw(11)
+                << r.path_length_m << std::setw(9) << ratio << std::setw(12) << r.min_clearance_m
+                << "  " << r.note << "\n";
+    }
+    write_text_file(a->out + "/paths.svg", svg_views(s, paths));
+    std::cout << "results, paths.svg" << (a->no_png ? "" : " and frames (PNG)") << " in " << a->out
+              << "\n";
+  });
+}
+
+}  // namespace ctap::cli
