@@ -1,3 +1,4 @@
 find_package(benchmark REQUIRED)
 add_executable(ctap_micro micro.cpp)
-target_link_libraries(ctap_micro PRIVATE ctap_blas_first ctap::ctap benchmark::benchmark ctap_warnings)
+target_link_libraries(ctap_micro PRIVATE ctap_blas_first ctap::ctap ctap::rl benchmark::benchmark ctap_warnings)
+

@@ -1,13 +1,19 @@
 // Micro-benchmarks of the kernels planners spend their time in. Prints and saves (with
 // --benchmark_out=FILE --benchmark_out_format=json) Google Benchmark's figures.
 #include <benchmark/benchmark.h>
+#include <dlfcn.h>
 
+#include <cmath>
+
+#include "model/env.hpp"
 #include "model/lower_bound.hpp"
 #include "model/random.hpp"
 #include "model/scenario.hpp"
 #include "model/simulator.hpp"
 #include "model/statics.hpp"
 #include "optim/optimizer.hpp"
+#include "rl/policy.hpp"
+#include "rl/team.hpp"
 
 namespace ctap {
 namespace {
@@ -132,7 +138,55 @@ void BM_SimulatorControlStep(benchmark::State& state) {
 }
 BENCHMARK(BM_SimulatorControlStep)->Unit(benchmark::kMicrosecond);
 
+// one control step of the multi-agent environment, each backend, on one core
+void env_steps(benchmark::State& state, EnvBackend backend) {
+  const Scenario s = realworld_scenario();
+  EnvConfig c;
+  c.backend = backend;
+  c.time_limit = 1e9;
+  MultiAgentEnv env(s.robot, c);
+  env.reset(s, 1);
+  Rng rng(1);
+  std::vector<Eigen::VectorXf> a;
+  for (int i = 0; i < env.num_agents(); ++i) a.push_back(Eigen::VectorXf::Zero(env.action_size(i)));
+  long k = 0;
+  for (auto _ : state) {
+    // small wandering commands, reset now and then
+    for (auto& x : a)
+      for (int c2 = 0; c2 < x.size(); ++c2)
+        x[c2] = static_cast<float>(0.3 * std::sin(0.05 * k + c2));
+    const EnvStep st = env.step(a);
+    if (st.terminated[0] || st.truncated[0] || ++k % 500 == 0) env.reset(s, k);
+  }
+  state.counters["steps_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_EnvStepQuasiStatic(benchmark::State& state) {
+  env_steps(state, EnvBackend::kQuasiStatic);
+}
+void BM_EnvStepMujoco(benchmark::State& state) {
+  env_steps(state, EnvBackend::kMuJoCo);
+}
+BENCHMARK(BM_EnvStepQuasiStatic)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EnvStepMujoco)->Unit(benchmark::kMicrosecond);
+
+// one agent's decision (the Eigen runtime), for network widths 64, 128, 256 (x hidden layers)
+void BM_AgentDecision(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0)), layers = static_cast<int>(state.range(1));
+  const rl::Policy p = rl::random_policy(RobotParams{}, std::vector<int>(layers, width), 1);
+  const Eigen::VectorXf obs = Eigen::VectorXf::Constant(p.observation_size(), 0.1f);
+  for (auto _ : state) benchmark::DoNotOptimize(p.actors[0].forward(obs));
+}
+BENCHMARK(BM_AgentDecision)->Args({64, 2})->Args({128, 2})->Args({256, 3});
+
 }  // namespace
 }  // namespace ctap
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // single-threaded BLAS, as the ctap command runs
+  using SetThreads = void (*)(int);
+  if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}

@@ -71,6 +71,7 @@ struct CaseRanges {
   Vec3 size_lo{0.1, 0.1, 0.2}, size_hi{0.5, 0.5, 1.0};  // length, width, height [m]
   double center_radius = 0.8;                           // obstacle centre within this of the origin
   bool with_obstacle = true;  // false: the target is drawn the same way, the obstacle removed
+  double target_max_distance = 1e9;  // reject targets farther than this from the start [m]
 };
 // One case drawn from `rng`, or nullopt when its start or target is infeasible (draw again).
 std::optional<Scenario> random_case(class Rng& rng, int index, const CaseRanges& ranges);

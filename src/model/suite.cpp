@@ -44,6 +44,7 @@ std::optional<Scenario> random_case(Rng& rng, int index, const CaseRanges& range
   const RobotParams& robot = s.robot;
   if (!robot.workspace.contains(s.target)) return std::nullopt;
   if ((s.target - s.start).norm() < 0.3) return std::nullopt;
+  if ((s.target - s.start).norm() > ranges.target_max_distance) return std::nullopt;
   const ConfigurationCheck start =
       check_configuration(robot, s.obstacles, s.start_configuration(), robot.planning);
   if (!start.valid()) return std::nullopt;

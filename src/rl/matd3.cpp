@@ -53,6 +53,7 @@ json TrainConfig::to_json() const {
   j["eval_episodes"] = eval_episodes;
   j["checkpoint_every"] = checkpoint_every;
   j["obstacle_free"] = obstacle_free;
+  j["target_max_distance"] = target_max_distance;
   j["reward"] = {{"goal", reward.goal},
                  {"collision", reward.collision},
                  {"coordination", reward.coordination},
@@ -120,6 +121,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "eval_episodes", c.eval_episodes, source);
   read_key(j, "checkpoint_every", c.checkpoint_every, source);
   read_key(j, "obstacle_free", c.obstacle_free, source);
+  read_key(j, "target_max_distance", c.target_max_distance, source);
   if (j.contains("reward")) {
     const json& r = j.at("reward");
     const std::string w = source + ": reward";
@@ -284,6 +286,7 @@ Stage stage_at(const TrainConfig& c, double frac) {
   Stage s;
   s.ranges.name = "train";
   s.ranges.center_radius = 0.8;
+  s.ranges.target_max_distance = c.target_max_distance;
   const Vec3 start(c.curriculum_start[0], c.curriculum_start[1], c.curriculum_start[2]);
   const Vec3 end(c.curriculum_end[0], c.curriculum_end[1], c.curriculum_end[2]);
   const Vec3 lo(0.1, 0.1, 0.05);
@@ -619,7 +622,8 @@ void Trainer::restore() {
     torch::load(*a.actor_opt, p + "actor_opt.pt");
     torch::load(*a.critic_opt, p + "critic_opt.pt");
   }
-  replay_.load(dst + "/replay.bin");
+  // the replay buffer is large and may be left out of a shipped checkpoint: then it refills
+  if (fs::exists(dst + "/replay.bin")) replay_.load(dst + "/replay.bin");
   step_ = st["step"];
   episodes_ = st["episodes"];
   updates_ = st["updates"];

@@ -42,7 +42,8 @@ struct TrainConfig {
   long eval_every = 50000;  // transitions between evaluations
   int eval_episodes = 40;   // seeded validation cases (quasi-static)
   long checkpoint_every = 50000;
-  bool obstacle_free = false;  // train on phase 1 only (the small-task test)
+  bool obstacle_free = false;        // train on phase 1 only (the small-task test)
+  double target_max_distance = 1e9;  // targets within this of the start [m]
 
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.

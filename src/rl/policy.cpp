@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "model/env.hpp"
+#include "model/random.hpp"
 #include "model/scenario.hpp"
 
 namespace ctap::rl {
@@ -42,6 +44,34 @@ Eigen::VectorXf Mlp::forward(const Eigen::VectorXf& x) const {
     }
   }
   return h;
+}
+
+Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, std::uint64_t seed) {
+  Rng rng(seed);
+  Policy p;
+  const int obs = observation_size_for(robot);
+  for (int a = 0; a <= robot.n_aerial(); ++a) {
+    const bool aerial = a < robot.n_aerial();
+    Mlp m;
+    std::vector<int> sizes = hidden;
+    sizes.push_back(aerial ? 3 : robot.n_ground());
+    int prev = obs;
+    for (int h : sizes) {
+      Eigen::MatrixXf W(h, prev);
+      for (Eigen::Index i = 0; i < W.size(); ++i)
+        W.data()[i] = static_cast<float>(rng.normal() / std::sqrt(static_cast<double>(prev)));
+      Eigen::VectorXf b(h);
+      for (int i = 0; i < h; ++i) b[i] = static_cast<float>(0.1 * rng.normal());
+      m.weights.push_back(W);
+      m.biases.push_back(b);
+      prev = h;
+    }
+    p.actors.push_back(std::move(m));
+    p.agents.push_back(aerial ? "aerial_" + std::to_string(a) : "ground");
+  }
+  p.header["n_aerial"] = robot.n_aerial();
+  p.header["n_ground"] = robot.n_ground();
+  return p;
 }
 
 void save_policy(const Policy& policy, const std::string& path) {

@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "model/robot.hpp"
+
 namespace ctap::rl {
 
 // A multilayer perceptron: leaky-ReLU hidden layers, tanh output.
@@ -37,6 +39,10 @@ struct Policy {
   nlohmann::json header;  // the file's JSON header (training configuration and provenance)
   int observation_size() const { return actors.empty() ? 0 : actors.front().input_size(); }
 };
+
+// An untrained policy of the right shape for `robot` (Gaussian weights scaled by 1/sqrt(fan-in)),
+// seeded: a baseline, a fixture for tests, a start for experiments.
+Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, std::uint64_t seed);
 
 // Throws InputError naming the file and what is wrong (not a policy file, version, sizes,
 // truncated, checksum mismatch).

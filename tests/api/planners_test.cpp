@@ -3,7 +3,7 @@
 
 #include "cli/api.hpp"
 #include "model/lower_bound.hpp"
-#include "rl/test_policy.hpp"
+#include "rl/policy.hpp"
 
 namespace ctap {
 namespace {
@@ -81,7 +81,7 @@ TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
   // an untrained policy: marl fails with a status and its decision times; hybrid notices the failed
   // rollout, takes the sampling seed and still solves
   const std::string path = ::testing::TempDir() + "/ctap_random_policy.ctp";
-  rl::save_policy(rl::random_policy(7), path);
+  rl::save_policy(rl::random_policy(RobotParams{}, {32, 32}, 7), path);
   const Scenario s = realworld_scenario();
   PlanOptions opt;
   opt.policy = path;

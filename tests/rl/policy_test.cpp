@@ -10,7 +10,6 @@
 #include "rl/marl_planner.hpp"
 #include "rl/matd3.hpp"
 #include "rl/team.hpp"
-#include "rl/test_policy.hpp"
 
 namespace ctap::rl {
 namespace {
@@ -20,7 +19,7 @@ std::string tmp_path(const std::string& name) {
 }
 
 TEST(Policy, SaveLoadRoundTrip) {
-  const Policy p = random_policy(1);
+  const Policy p = random_policy(RobotParams{}, {32, 32}, 1);
   const std::string path = tmp_path("roundtrip.ctp");
   save_policy(p, path);
   const Policy q = load_policy(path);
@@ -32,7 +31,7 @@ TEST(Policy, SaveLoadRoundTrip) {
 
 TEST(Policy, CorruptOrForeignFilesAreRejectedClearly) {
   const std::string path = tmp_path("corrupt.ctp");
-  save_policy(random_policy(2), path);
+  save_policy(random_policy(RobotParams{}, {32, 32}, 2), path);
   std::string bytes;
   {
     std::ifstream f(path, std::ios::binary);
@@ -63,7 +62,7 @@ TEST(Policy, CorruptOrForeignFilesAreRejectedClearly) {
 }
 
 TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
-  const Policy p = random_policy(3);
+  const Policy p = random_policy(RobotParams{}, {32, 32}, 3);
   DecentralizedTeam threaded(p, true), sequential(p, false);
   Rng rng(4);
   for (int k = 0; k < 200; ++k) {
@@ -79,7 +78,7 @@ TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
 }
 
 TEST(Team, RolloutInBothBackendsRunsToAnEnd) {
-  const Policy p = random_policy(5);
+  const Policy p = random_policy(RobotParams{}, {32, 32}, 5);
   const Scenario s = realworld_scenario();
   for (EnvBackend b : {EnvBackend::kQuasiStatic, EnvBackend::kMuJoCo}) {
     EnvConfig c;
@@ -97,7 +96,8 @@ TEST(Team, MismatchedPolicyIsBadInput) {
   s.robot.aerial_cable_lengths = {1, 1, 1};
   s.robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
   s.start_aerial = default_aerial_placement(s.robot, s.start);
-  EXPECT_THROW(rollout(random_policy(6), s, EnvConfig{}, false, 1), InputError);
+  EXPECT_THROW(rollout(random_policy(RobotParams{}, {32, 32}, 6), s, EnvConfig{}, false, 1),
+               InputError);
 }
 
 }  // namespace

@@ -83,3 +83,60 @@ TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
 
 }  // namespace
 }  // namespace ctap::rl
+
+#include "model/random.hpp"
+#include "rl/marl_planner.hpp"
+
+namespace ctap::rl {
+namespace {
+
+int reached(const Policy& p, int cases) {
+  CaseRanges ranges;
+  ranges.with_obstacle = false;
+  ranges.target_max_distance = 0.6;
+  Rng rng(777);
+  int ok = 0;
+  for (int n = 0; n < cases; ++n) {
+    std::optional<Scenario> s;
+    for (int k = 0; !s; ++k) s = random_case(rng, k, ranges);
+    EnvConfig c;
+    c.backend = EnvBackend::kQuasiStatic;
+    c.time_limit = 15.0;
+    ok += rollout(p, *s, c, false, n).last.reached;
+  }
+  return ok;
+}
+
+// The small task: obstacle-free reaching to nearby targets. Deterministic per seed (single-threaded
+// torch, seeded generators), so this is not a flaky test: it fails when learning breaks.
+TEST(Trainer, LearnsObstacleFreeReaching) {
+  TrainConfig c;
+  c.obstacle_free = true;
+  c.target_max_distance = 0.6;
+  c.total_steps = 30000;
+  c.warmup_steps = 3000;
+  c.eval_every = 10000;
+  c.eval_episodes = 20;
+  c.episode_time = 10;
+  c.backend = "quasi_static";
+  c.actor_lr = 1e-4;
+  c.critic_lr = 1e-3;
+  c.exploration_noise = 0.1;
+  c.gamma = 0.95;
+  c.hidden = {64, 64};
+  c.updates_per_step = 1.0;
+  c.batch = 128;
+  c.buffer_size = 100000;
+  c.checkpoint_every = 100000;
+  c.reward.progress = 20;
+  const std::string dir = fresh_dir("learns");
+  train(c, dir, false);
+  const int trained = reached(load_policy(dir + "/policy.ctp"), 20);
+  const int untrained = reached(random_policy(RobotParams{}, {64, 64}, 1), 20);
+  std::cerr << "reached: trained " << trained << "/20, untrained " << untrained << "/20\n";
+  EXPECT_GE(trained, 12);
+  EXPECT_LE(untrained, 2);
+}
+
+}  // namespace
+}  // namespace ctap::rl
