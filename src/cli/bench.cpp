@@ -1,5 +1,7 @@
 #include "cli/bench.hpp"
 
+#include "model/random.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,9 +17,35 @@ namespace ctap {
 using nlohmann::json;
 
 Suite bench_suite(const BenchSpec& spec) {
-  if (spec.suite == "paper") return generate_paper_suite(spec.count, spec.seed);
+  if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise") {
+    Suite s = generate_paper_suite(spec.count, spec.seed);
+    s.name = spec.suite;
+    return s;
+  }
+  if (spec.suite == "dynamic") {
+    // the paper suite with each obstacle moving at a seeded constant horizontal velocity
+    Suite s = generate_paper_suite(spec.count, spec.seed);
+    s.name = "dynamic";
+    for (size_t i = 0; i < s.scenarios.size(); ++i) {
+      Rng rng(Rng::derive(spec.seed, 5000 + i));
+      const double speed = rng.uniform(0.01, 0.05), angle = rng.uniform(0, 2 * M_PI);
+      s.scenarios[i].obstacle_velocity = Vec3(speed * std::cos(angle), speed * std::sin(angle), 0);
+    }
+    return s;
+  }
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
   return load_suite(spec.suite);
+}
+
+SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot) {
+  SimOptions sim;
+  if (spec.suite == "failure") {
+    // one actuator (taking turns over the cases) stops responding 5 s into the run
+    sim.failed_actuator = index % robot.n_cables();
+    sim.failure_time = 5.0;
+  }
+  if (spec.suite == "noise") sim.sensor_noise = 0.01;  // [m], on what the agents observe
+  return sim;
 }
 
 json run_record(int index, const Scenario& s, const PlanResult& r) {
@@ -50,6 +78,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       PlanOptions opt;
       opt.planner = p;
       opt.seed = spec.seed;
+      opt.sim = bench_sim_options(spec, i, s.robot);
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)

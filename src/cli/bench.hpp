@@ -12,7 +12,9 @@
 namespace ctap {
 
 struct BenchSpec {
-  std::string suite = "paper";  // "paper", "realworld", or a suite file
+  // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
+  // "noise" (1 cm noise on what learned agents observe), or a suite file
+  std::string suite = "paper";
   int count = 100;              // paper suite size
   std::uint64_t seed = 1;
   std::vector<std::string> planners{"opt"};
@@ -21,6 +23,8 @@ struct BenchSpec {
 
 // The suite's scenarios (every one, before sharding).
 Suite bench_suite(const BenchSpec& spec);
+// The simulation settings of case `index` of the suite (failures, sensor noise).
+SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot);
 
 // One run as a JSON record: the result without trajectories, plus "index" (case number in the
 // suite) and "scenario" (its name).

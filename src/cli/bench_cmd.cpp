@@ -83,7 +83,7 @@ void add_bench(CLI::App& app) {
     std::string merge_out = "bench-out";
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--suite", a->spec.suite, "paper | realworld | FILE.json (default paper)");
+  cmd->add_option("--suite", a->spec.suite, "paper | realworld | dynamic | failure | noise | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of the paper suite (default 100)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 namespace ctap {
 namespace {
 
@@ -62,6 +64,41 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   a.count = b.count = 1;
   b.seed = 2;
   EXPECT_THROW(merge_summaries({run_bench(a), run_bench(b)}), InputError);
+}
+
+}  // namespace
+}  // namespace ctap
+
+namespace ctap {
+namespace {
+
+TEST(Bench, RobustnessSuitesVaryWhatTheyShould) {
+  BenchSpec spec;
+  spec.count = 6;
+  spec.suite = "dynamic";
+  const Suite dyn = bench_suite(spec), again = bench_suite(spec);
+  spec.suite = "paper";
+  const Suite paper = bench_suite(spec);
+  for (size_t i = 0; i < dyn.scenarios.size(); ++i) {
+    const double v = dyn.scenarios[i].obstacle_velocity.norm();
+    EXPECT_GE(v, 0.01);
+    EXPECT_LE(v, 0.05);
+    EXPECT_EQ(dyn.scenarios[i].obstacle_velocity, again.scenarios[i].obstacle_velocity);
+    EXPECT_EQ(dyn.scenarios[i].target, paper.scenarios[i].target);  // same cases, moving
+  }
+  spec.suite = "failure";
+  const RobotParams robot;
+  std::set<int> failed;
+  for (int i = 0; i < 4; ++i) {
+    const SimOptions sim = bench_sim_options(spec, i, robot);
+    EXPECT_EQ(sim.failure_time, 5.0);
+    failed.insert(sim.failed_actuator);
+  }
+  EXPECT_EQ(failed.size(), 4u);  // every actuator takes a turn
+  spec.suite = "noise";
+  EXPECT_GT(bench_sim_options(spec, 0, robot).sensor_noise, 0.0);
+  spec.suite = "paper";
+  EXPECT_EQ(bench_sim_options(spec, 0, robot).failed_actuator, -1);
 }
 
 }  // namespace
