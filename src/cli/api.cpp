@@ -101,16 +101,6 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     if (options.planner == "marl") return std::make_unique<rl::MarlPlanner>(std::move(policy));
     return std::make_unique<HybridPlanner>(std::move(policy), options.optimizer, sampler);
   }
-  if (options.planner == "marl" || options.planner == "hybrid") {
-    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
-    if (options.policy.empty() && !std::ifstream(path))
-      throw InputError(path +
-                       ": no trained policy here; train one with `ctap train` or give "
-                       "--policy FILE");
-    rl::Policy policy = rl::load_policy(path);
-    if (options.planner == "marl") return std::make_unique<rl::MarlPlanner>(std::move(policy));
-    return std::make_unique<HybridPlanner>(std::move(policy), options.optimizer, sampler);
-  }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("--planner: expected one of " + names + ", got '" + options.planner + "'");

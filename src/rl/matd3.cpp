@@ -225,6 +225,19 @@ struct Agent {
   std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt;
 };
 
+// every network and optimizer of an agent with its checkpoint name
+template <class F>
+void for_each_part(Agent& a, F&& f) {
+  f("actor", a.actor);
+  f("actor_target", a.actor_target);
+  f("q1", a.q1);
+  f("q2", a.q2);
+  f("q1_target", a.q1_target);
+  f("q2_target", a.q2_target);
+  f("actor_opt", *a.actor_opt);
+  f("critic_opt", *a.critic_opt);
+}
+
 // ---------------------------------------------------------------------------------------------
 // replay buffer: one global observation (identical for all agents in training), all actions, a
 // reward per agent, the next observation and whether the episode terminated
@@ -561,18 +574,10 @@ void Trainer::checkpoint() {
   const std::string tmp = dir_ + "/checkpoint.tmp", dst = dir_ + "/checkpoint";
   fs::remove_all(tmp);
   fs::create_directories(tmp);
-  for (size_t i = 0; i < agents_.size(); ++i) {
-    Agent& a = agents_[i];
-    const std::string p = tmp + "/agent" + std::to_string(i) + "_";
-    torch::save(a.actor, p + "actor.pt");
-    torch::save(a.actor_target, p + "actor_target.pt");
-    torch::save(a.q1, p + "q1.pt");
-    torch::save(a.q2, p + "q2.pt");
-    torch::save(a.q1_target, p + "q1_target.pt");
-    torch::save(a.q2_target, p + "q2_target.pt");
-    torch::save(*a.actor_opt, p + "actor_opt.pt");
-    torch::save(*a.critic_opt, p + "critic_opt.pt");
-  }
+  for (size_t i = 0; i < agents_.size(); ++i)
+    for_each_part(agents_[i], [&](const std::string& part, auto& x) {
+      torch::save(x, tmp + "/agent" + std::to_string(i) + "_" + part + ".pt");
+    });
   replay_.save(tmp + "/replay.bin");
   json st;
   st["step"] = step_;
@@ -610,18 +615,10 @@ void Trainer::restore() {
     throw InputError(dst +
                      "/state.json: the checkpoint was made with another configuration "
                      "(only total_steps may change on resume)");
-  for (size_t i = 0; i < agents_.size(); ++i) {
-    Agent& a = agents_[i];
-    const std::string p = dst + "/agent" + std::to_string(i) + "_";
-    torch::load(a.actor, p + "actor.pt");
-    torch::load(a.actor_target, p + "actor_target.pt");
-    torch::load(a.q1, p + "q1.pt");
-    torch::load(a.q2, p + "q2.pt");
-    torch::load(a.q1_target, p + "q1_target.pt");
-    torch::load(a.q2_target, p + "q2_target.pt");
-    torch::load(*a.actor_opt, p + "actor_opt.pt");
-    torch::load(*a.critic_opt, p + "critic_opt.pt");
-  }
+  for (size_t i = 0; i < agents_.size(); ++i)
+    for_each_part(agents_[i], [&](const std::string& part, auto& x) {
+      torch::load(x, dst + "/agent" + std::to_string(i) + "_" + part + ".pt");
+    });
   // the replay buffer is large and may be left out of a shipped checkpoint: then it refills
   if (fs::exists(dst + "/replay.bin")) replay_.load(dst + "/replay.bin");
   step_ = st["step"];
