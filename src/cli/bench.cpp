@@ -79,6 +79,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.planner = p;
       opt.seed = spec.seed;
       opt.sim = bench_sim_options(spec, i, s.robot);
+      opt.optimizer.mu_init = spec.mu_init;
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)
@@ -127,6 +128,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   json s;
   s["suite"] = spec.suite;
   s["seed"] = spec.seed;
+  s["mu_init"] = spec.mu_init;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -134,7 +136,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["wall_time_s"] = wall_time_s;
   s["planners"] = json::object();
   for (const std::string& p : spec.planners) {
-    std::vector<double> time, length, ratio, iters, dec_mean, dec_max;
+    std::vector<double> time, length, ratio, iters, dec_mean, dec_max, track_rms, track_max;
     int n = 0, ok = 0;
     json failures = json::object();
     for (const char* st : kStatuses)
@@ -148,6 +150,10 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
       if (r.contains("decision_time_s")) {
         dec_mean.push_back(r["decision_time_s"]["mean"]);
         dec_max.push_back(r["decision_time_s"]["max"]);
+      }
+      if (r.contains("tracking") && r.contains("solver")) {
+        track_rms.push_back(r["tracking"]["platform_rms_m"]);
+        track_max.push_back(r["tracking"]["platform_max_m"]);
       }
       if (r["success"].get<bool>()) {
         ++ok;
@@ -174,6 +180,9 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
     e["path_length_ratio"] = {{"median", number_or_null(quantile(ratio, 0.5))},
                               {"mean", number_or_null(mean(ratio))}};
     if (!iters.empty()) e["iterations"] = {{"median", quantile(iters, 0.5)}, {"mean", mean(iters)}};
+    if (!track_rms.empty())  // offline planners: executed against commanded platform position
+      e["tracking_platform_m"] = {{"rms_median", quantile(track_rms, 0.5)},
+                                  {"max", quantile(track_max, 1.0)}};
     e["failures"] = failures;
     s["planners"][p] = e;
   }
@@ -321,6 +330,7 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.suite = shards.front()["suite"];
   spec.seed = shards.front()["seed"];
   spec.planners = shards.front()["planner_order"].get<std::vector<std::string>>();
+  spec.mu_init = shards.front().value("mu_init", 0.1);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {

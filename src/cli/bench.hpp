@@ -15,10 +15,11 @@ struct BenchSpec {
   // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
   // "noise" (1 cm noise on what learned agents observe), or a suite file
   std::string suite = "paper";
-  int count = 100;              // paper suite size
+  int count = 100;  // paper suite size
   std::uint64_t seed = 1;
   std::vector<std::string> planners{"opt"};
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
+  double mu_init = 0.1;       // Ipopt's initial barrier parameter for every optimizer planner
 };
 
 // The suite's scenarios (every one, before sharding).

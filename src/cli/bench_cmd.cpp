@@ -83,12 +83,15 @@ void add_bench(CLI::App& app) {
     std::string merge_out = "bench-out";
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--suite", a->spec.suite, "paper | realworld | dynamic | failure | noise | FILE.json (default paper)");
+  cmd->add_option("--suite", a->spec.suite,
+                  "paper | realworld | dynamic | failure | noise | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of the paper suite (default 100)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
+  cmd->add_option("--mu-init", a->spec.mu_init,
+                  "Ipopt's initial barrier parameter for the optimizer planners (default 0.1)");
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
   auto* merge = cmd->add_subcommand("merge", "Join shard outputs into one summary");
