@@ -3,4 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-build/ctap plan "$@"
+build/ctap compare --out out/compare "$@"

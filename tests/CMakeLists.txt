@@ -22,6 +22,11 @@ gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 
 # the command line, end to end (exit codes and messages)
 add_test(NAME cli.check_realworld COMMAND ctap check)
+# the defaults run without arguments: plan (hybrid, the shipped policy) and compare
+add_test(NAME cli.plan_default COMMAND ctap plan --out ${CMAKE_CURRENT_BINARY_DIR}/plan-default.json)
+set_tests_properties(cli.plan_default PROPERTIES PASS_REGULAR_EXPRESSION "planner hybrid on realworld: SUCCESS")
+add_test(NAME cli.compare_default COMMAND ctap compare --out ${CMAKE_CURRENT_BINARY_DIR}/compare-out)
+set_tests_properties(cli.compare_default PROPERTIES PASS_REGULAR_EXPRESSION "paths.svg")
 add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
 add_test(NAME cli.paper_suite_checks COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
@@ -30,3 +35,16 @@ add_test(NAME cli.bench_ompl_log COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:c
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_outputs.cmake)
 add_test(NAME cli.bench_mpirun_shards COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_mpirun.cmake)
+
+# ctap used from another CMake project (examples/library), built from scratch and run
+add_test(NAME example.library_from_another_project
+         COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}/examples/library
+                 ${CMAKE_CURRENT_BINARY_DIR}/example-library --build-generator ${CMAKE_GENERATOR}
+                 --build-options -DCMAKE_BUILD_TYPE=Release -DCTAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 --test-command plan_realworld)
+set_tests_properties(example.library_from_another_project PROPERTIES
+                     ENVIRONMENT CMAKE_BUILD_PARALLEL_LEVEL=2 TIMEOUT 1200
+                     PASS_REGULAR_EXPRESSION "success 1, status reached")
+# a scenario with no solution: a status, exit 0, no crash
+add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
+set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

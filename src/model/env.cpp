@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "model/random.hpp"
 #include "model/statics.hpp"
@@ -283,6 +284,42 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   out.truncated.assign(n, truncated);
   for (int a = 0; a < n; ++a) out.observations.push_back(observe(rng_.get()));
   out.info = std::move(info);
+  return out;
+}
+
+}  // namespace ctap
+
+namespace ctap {
+
+VectorEnv::VectorEnv(const RobotParams& robot, int count, EnvConfig config,
+                     ScenarioSource next_scenario, int threads)
+    : next_(std::move(next_scenario)), episodes_(count, 0), threads_(std::max(1, threads)) {
+  for (int k = 0; k < count; ++k) {
+    envs_.emplace_back(robot, config);
+    obs_.push_back(envs_[k].reset(next_(k, 0), Rng::derive(k, 0)));
+  }
+}
+
+std::vector<EnvStep> VectorEnv::step(const std::vector<std::vector<Eigen::VectorXf>>& actions) {
+  std::vector<EnvStep> out(envs_.size());
+  auto work = [&](int first, int stride) {
+    for (int k = first; k < size(); k += stride) {
+      out[k] = envs_[k].step(actions.at(k));
+      if (out[k].terminated[0] || out[k].truncated[0]) {
+        ++episodes_[k];
+        obs_[k] = envs_[k].reset(next_(k, episodes_[k]), Rng::derive(k, episodes_[k]));
+      } else {
+        obs_[k] = out[k].observations;
+      }
+    }
+  };
+  if (threads_ == 1) {
+    work(0, 1);
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads_; ++t) pool.emplace_back(work, t, threads_);
+    for (auto& th : pool) th.join();
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +104,29 @@ class MultiAgentEnv {
   std::vector<double> winch_, winch_rate_, tensions_;
   double distance_ = 0.0;
   bool done_ = true;
+};
+
+// Many environments stepped together (training throughput): each one resets itself from
+// `next_scenario` when its episode ends; the steps run on `threads` threads.
+class VectorEnv {
+ public:
+  using ScenarioSource = std::function<Scenario(int env_index, std::uint64_t episode)>;
+  VectorEnv(const RobotParams& robot, int count, EnvConfig config, ScenarioSource next_scenario,
+            int threads = 1);
+  int size() const { return static_cast<int>(envs_.size()); }
+  MultiAgentEnv& env(int k) { return envs_[k]; }
+  // the current observations of every environment: [env][agent]
+  const std::vector<std::vector<Eigen::VectorXf>>& observations() const { return obs_; }
+  // one step of every environment with its agents' actions; an environment whose episode ended
+  // is reset (its EnvStep still reports the ending step; observations() holds the new episode's)
+  std::vector<EnvStep> step(const std::vector<std::vector<Eigen::VectorXf>>& actions);
+
+ private:
+  std::vector<MultiAgentEnv> envs_;
+  std::vector<std::vector<Eigen::VectorXf>> obs_;
+  ScenarioSource next_;
+  std::vector<std::uint64_t> episodes_;
+  int threads_;
 };
 
 // Observation layout (every agent the same content, normalised): platform position / 2.5 and

@@ -159,3 +159,39 @@ TEST(Env, BackendsAgreeOnAShortManoeuvre) {
 
 }  // namespace
 }  // namespace ctap
+
+namespace ctap {
+namespace {
+
+TEST(VectorEnv, StepsManyTogetherAndThreadsChangeNothing) {
+  const Scenario base = realworld_scenario();
+  auto source = [&](int k, std::uint64_t episode) {
+    Scenario s = base;
+    s.obstacles.clear();
+    s.target = base.start + Vec3(0.1 * (k + 1), 0.05 * static_cast<double>(episode % 3), 0.1);
+    return s;
+  };
+  EnvConfig c;
+  c.time_limit = 2.0;  // short episodes: resets happen
+  auto run = [&](int threads) {
+    VectorEnv venv(base.robot, 4, c, source, threads);
+    std::vector<float> trace;
+    int ended = 0;
+    for (int t = 0; t < 50; ++t) {
+      std::vector<std::vector<Eigen::VectorXf>> a(4);
+      for (int k = 0; k < 4; ++k)
+        for (int i = 0; i < venv.env(k).num_agents(); ++i)
+          a[k].push_back(Eigen::VectorXf::Constant(venv.env(k).action_size(i), 0.2f * (k - 1)));
+      for (const EnvStep& st : venv.step(a)) {
+        trace.insert(trace.end(), st.rewards.begin(), st.rewards.end());
+        ended += st.truncated[0] || st.terminated[0];
+      }
+    }
+    EXPECT_GT(ended, 4);
+    return trace;
+  };
+  EXPECT_EQ(run(1), run(2));
+}
+
+}  // namespace
+}  // namespace ctap
