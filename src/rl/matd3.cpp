@@ -608,7 +608,9 @@ void Trainer::restore() {
     throw InputError(dst + ": no checkpoint to resume from (state.json missing)");
   const json st = json::parse(read_text_file(dst + "/state.json"));
   // the same run: only its length may change (training for longer)
-  json saved = st["config"], now = c_.to_json();
+  // (keys added to TrainConfig since the checkpoint take their defaults)
+  json saved = TrainConfig::from_json(st["config"], dst + "/state.json").to_json();
+  json now = c_.to_json();
   saved.erase("total_steps");
   now.erase("total_steps");
   if (saved != now)
