@@ -79,7 +79,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.planner = p;
       opt.seed = spec.seed;
       opt.sim = bench_sim_options(spec, i, s.robot);
-      opt.optimizer.mu_init = spec.mu_init;
+      opt.optimizer.ipopt = spec.ipopt;
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)
@@ -128,7 +128,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   json s;
   s["suite"] = spec.suite;
   s["seed"] = spec.seed;
-  s["mu_init"] = spec.mu_init;
+  s["ipopt"] = json::object();
+  for (const auto& [k, v] : spec.ipopt) s["ipopt"][k] = v;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -330,7 +331,8 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.suite = shards.front()["suite"];
   spec.seed = shards.front()["seed"];
   spec.planners = shards.front()["planner_order"].get<std::vector<std::string>>();
-  spec.mu_init = shards.front().value("mu_init", 0.1);
+  for (const auto& [k, v] : shards.front().value("ipopt", json::object()).items())
+    spec.ipopt.emplace_back(k, v.get<std::string>());
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {

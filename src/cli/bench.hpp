@@ -19,7 +19,8 @@ struct BenchSpec {
   std::uint64_t seed = 1;
   std::vector<std::string> planners{"opt"};
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
-  double mu_init = 0.1;       // Ipopt's initial barrier parameter for every optimizer planner
+  // Ipopt options for every optimizer planner (name, value), e.g. {"mu_init", "0.01"}
+  std::vector<std::pair<std::string, std::string>> ipopt;
 };
 
 // The suite's scenarios (every one, before sharding).

@@ -79,7 +79,7 @@ void add_bench(CLI::App& app) {
   struct Args {
     BenchSpec spec;
     std::string planners = "opt,ompl", out = "bench-out", shard;
-    std::vector<std::string> merge_in;
+    std::vector<std::string> merge_in, ipopt;
     std::string merge_out = "bench-out";
   };
   auto a = std::make_shared<Args>();
@@ -90,8 +90,7 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
-  cmd->add_option("--mu-init", a->spec.mu_init,
-                  "Ipopt's initial barrier parameter for the optimizer planners (default 0.1)");
+  cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
   auto* merge = cmd->add_subcommand("merge", "Join shard outputs into one summary");
@@ -117,6 +116,7 @@ void add_bench(CLI::App& app) {
     BenchSpec& spec = a->spec;
     spec.planners = split(a->planners, ',');
     if (!a->shard.empty()) parse_shard(a->shard, spec);
+    spec.ipopt = ipopt_pairs(a->ipopt);
     std::unique_ptr<Progress> bar;
     const nlohmann::json summary =
         run_bench(spec, [&](int done, int total, const std::string& what) {

@@ -2,10 +2,29 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "model/scenario.hpp"
+
 namespace ctap::cli {
+
+// `--ipopt NAME=VALUE` (repeatable) as (name, value) pairs; the optimizer checks names and values.
+inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
+    const std::vector<std::string>& args) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& a : args) {
+    const size_t eq = a.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == a.size())
+      throw InputError("--ipopt: expected NAME=VALUE (an Ipopt option), got '" + a + "'");
+    out.emplace_back(a.substr(0, eq), a.substr(eq + 1));
+  }
+  return out;
+}
+inline const char* kIpoptHelp =
+    "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 
 void add_check(CLI::App& app);
 void add_suite(CLI::App& app);

@@ -47,6 +47,7 @@ void add_plan(CLI::App& app) {
     std::uint64_t seed = 1;
     std::string svg, png, policy;
     bool lbfgs = false;
+    std::vector<std::string> ipopt;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -58,6 +59,7 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--policy", a->policy,
                   "Learned planners: policy file (default: the shipped one)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
+  cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {
@@ -66,6 +68,7 @@ void add_plan(CLI::App& app) {
     opt.planner = a->planner;
     opt.seed = a->seed;
     opt.optimizer.exact_hessian = !a->lbfgs;
+    opt.optimizer.ipopt = ipopt_pairs(a->ipopt);
     opt.policy = a->policy;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);

@@ -183,19 +183,56 @@ class Adapter : public Ipopt::TNLP {
   int iterations_ = 0;
 };
 
+// Sets an Ipopt option given as text, typed by Ipopt's registry; bad names and values are input
+// errors.
+void set_option(Ipopt::IpoptApplication& app, const std::string& name, const std::string& value) {
+  const auto opt = app.RegOptions()->GetOption(name);
+  const std::string where = "Ipopt option '" + name + "'";
+  if (!Ipopt::IsValid(opt)) throw InputError(where + ": no such option");
+  bool ok = false;
+  try {
+    size_t used = 0;
+    switch (opt->Type()) {
+      case Ipopt::OT_Number: {
+        const double v = std::stod(value, &used);
+        ok = used == value.size() && app.Options()->SetNumericValue(name, v);
+        break;
+      }
+      case Ipopt::OT_Integer: {
+        const long v = std::stol(value, &used);
+        ok = used == value.size() && app.Options()->SetIntegerValue(name, static_cast<int>(v));
+        break;
+      }
+      default:
+        ok = app.Options()->SetStringValue(name, value);
+    }
+  } catch (const std::logic_error&) {
+    ok = false;
+  }
+  if (!ok) throw InputError(where + ": invalid value '" + value + "'");
+}
+
 }  // namespace
 
 OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
                          const std::optional<Trajectory>& guess, const std::string& guess_name,
-                         const Multipliers* multipliers) {
+                         const Multipliers* multipliers, const Eigen::VectorXd* x_start) {
   const auto t_start = std::chrono::steady_clock::now();
   const Transcription tr(scenario, options.transcription);
   OptimizerResult result;
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
-  const Eigen::VectorXd x0 = tr.initial_point(guess ? *guess : tr.straight_line_guess());
+  const Eigen::VectorXd x0 =
+      x_start && x_start->size() == tr.nlp().n
+          ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
+          : tr.initial_point(guess ? *guess : tr.straight_line_guess());
 
-  Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0, multipliers);
+  // multipliers only with a start of this transcription's size (a previous solve of it)
+  const bool use_mult = options.warm_start_multipliers && multipliers && x_start &&
+                        x_start->size() == tr.nlp().n &&
+                        multipliers->z_lower.size() == tr.nlp().n &&
+                        multipliers->constraints.size() == tr.nlp().rows();
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0, use_mult ? multipliers : nullptr);
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -206,19 +243,25 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time);
   app->Options()->SetNumericValue("mu_init", options.mu_init);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  app->Options()->SetStringValue("mu_strategy", options.mu_strategy);
+  app->Options()->SetStringValue("mu_oracle", options.mu_oracle);
   app->Options()->SetStringValue("hessian_approximation",
                                  options.exact_hessian ? "exact" : "limited-memory");
-  if (options.warm_start_multipliers && multipliers) {
+  if (use_mult) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
-    app->Options()->SetNumericValue("warm_start_bound_push", 1e-6);
-    app->Options()->SetNumericValue("warm_start_mult_bound_push", 1e-6);
+    // keep the start where it is: no push of variables or slacks off their bounds
+    for (const char* o :
+         {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
+          "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
+      app->Options()->SetNumericValue(o, 1e-9);
   }
   if (options.derivative_test) {
     app->Options()->SetStringValue("derivative_test", "second-order");
     app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
   }
-  Ipopt::ApplicationReturnStatus st = app->Initialize();
+  for (const auto& [name, value] : options.ipopt) set_option(*app, name, value);
+  // no options file: a stray ipopt.opt in the working directory must not change results
+  Ipopt::ApplicationReturnStatus st = app->Initialize("");
   if (st != Ipopt::Solve_Succeeded) {
     result.ipopt_status = "Initialization_Failed";
     return result;

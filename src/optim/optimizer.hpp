@@ -3,6 +3,8 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -18,9 +20,14 @@ struct OptimizerOptions {
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
-  double max_cpu_time = 10.0;           // [s] bounded time on hopeless problems
-  double mu_init = 0.1;                 // Ipopt's barrier start (smaller suits good warm starts)
-  bool warm_start_multipliers = false;  // use `Multipliers` given to optimize()
+  double max_cpu_time = 10.0;            // [s] bounded time on hopeless problems
+  double mu_init = 0.1;                  // Ipopt's barrier start (smaller suits good warm starts)
+  std::string mu_strategy = "adaptive";  // Ipopt's barrier update: adaptive | monotone
+  std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
+  bool warm_start_multipliers = false;         // use `Multipliers` given to optimize()
+  // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
+  // the wrong type is an InputError.
+  std::vector<std::pair<std::string, std::string>> ipopt;
   int print_level = 0;
   bool derivative_test = false;  // Ipopt's second-order derivative checker (slow)
 };
@@ -49,10 +56,13 @@ struct OptimizerResult {
   bool ok() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 
-// Solve one scenario. `guess` is any trajectory (nullopt: the straight line).
+// Solve one scenario. `guess` is any trajectory (nullopt: the straight line). `x0`, when given
+// with the transcription's size, is the whole initial point instead (tensions and certificates
+// included, e.g. a previous solution); `multipliers` go with it (warm_start_multipliers).
 OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
                          const std::optional<Trajectory>& guess = std::nullopt,
                          const std::string& guess_name = "straight line",
-                         const Multipliers* multipliers = nullptr);
+                         const Multipliers* multipliers = nullptr,
+                         const Eigen::VectorXd* x0 = nullptr);
 
 }  // namespace ctap::optim

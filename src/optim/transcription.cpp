@@ -154,24 +154,72 @@ Eigen::VectorXd Transcription::initial_point(const Trajectory& guess) const {
   return x;
 }
 
+namespace {
+
+// The separating plane of largest margin between points and an axis-aligned box, as a box
+// certificate lambda (rows +x +y +z -x -y -z): maximise m(n) = min_j n.e_j - max_{y in box} n.y
+// over unit n (concave) by supergradient ascent from the best face normal. Interior-point solvers
+// converge much faster from this plane than from a face normal: the optimum's certificates are
+// mostly edge and corner planes.
+Eigen::Matrix<double, 6, 1> box_certificate(const std::vector<Vec3>& pts, const Aabb& box, Vec3 n) {
+  auto margin = [&](const Vec3& d, Vec3* grad) {
+    const Vec3 y = (d.array() > 0).select(box.hi, box.lo);  // the box's support point
+    double m = kInf;
+    for (const Vec3& e : pts)
+      if (d.dot(e) < m) {
+        m = d.dot(e);
+        if (grad) *grad = e - y;
+      }
+    return m - d.dot(y);
+  };
+  Vec3 best = n, g = Vec3::Zero();
+  double best_m = margin(n, nullptr);
+  const double scale = (box.hi - box.lo).norm() + 1.0;
+  for (int it = 0; it < 40; ++it) {
+    margin(n, &g);
+    const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12) * std::min(1.0, scale);
+    if (step.norm() < 1e-12) break;
+    n = step.normalized();
+    const double m = margin(n, nullptr);
+    if (m > best_m) {
+      best_m = m;
+      best = n;
+    }
+  }
+  // just inside |A^T lambda| <= 1, so the solver does not start on that constraint
+  best *= 0.98;
+  Eigen::Matrix<double, 6, 1> lambda;
+  lambda << best.cwiseMax(0.0), (-best).cwiseMax(0.0);
+  return lambda;
+}
+
+}  // namespace
+
 void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
+  std::vector<Vec3> pts;
   for (const SweptBody& s : bodies_) {
-    const Halfspaces& h = scenario_.obstacles[s.obstacle].halfspaces();
+    const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
+    const Halfspaces& h = obstacle.halfspaces();
     const int F = static_cast<int>(h.A.rows());
+    pts.clear();
+    for (const PointRef& e : s.points) pts.push_back(e.eval(x.data()));
     // the face whose plane best separates all points of the body
     int best = 0;
     double best_sep = -kInf;
     for (int f = 0; f < F; ++f) {
       double sep = kInf;
-      for (const PointRef& e : s.points)
-        sep = std::min(sep, h.A.row(f).dot(e.eval(x.data())) - h.b[f]);
+      for (const Vec3& e : pts) sep = std::min(sep, h.A.row(f).dot(e) - h.b[f]);
       if (sep > best_sep) {
         best_sep = sep;
         best = f;
       }
     }
     x.segment(s.dual, F).setZero();
-    x[s.dual + best] = 1.0;
+    if (obstacle.is_cuboid()) {
+      x.segment<6>(s.dual) = box_certificate(pts, obstacle.bounds(), h.A.row(best).transpose());
+    } else {
+      x[s.dual + best] = 1.0;  // convex meshes: the best face's plane
+    }
   }
 }
 

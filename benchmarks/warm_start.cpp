@@ -1,0 +1,232 @@
+// The warm-start study (issue 6): on a paper suite, every initial guess (straight line, OMPL,
+// learned rollout) under every Ipopt warm-start setting; success (solved and re-checked between
+// knots), iterations, solve time and path length. Prints a Markdown table and writes runs.csv and
+// table.md to --out.
+//
+//   build/benchmarks/ctap_warmstart --count 100 --seed 1 --out out/warmstart
+#include <dlfcn.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "cli/api.hpp"
+#include "cli/progress.hpp"
+#include "model/trajectory.hpp"
+#include "optim/planner.hpp"
+#include "rl/marl_planner.hpp"
+#include "sampling/sampler.hpp"
+
+namespace ctap {
+namespace {
+
+struct Setting {
+  std::string name;
+  optim::OptimizerOptions options;
+  bool multipliers = false;  // warm-start the multipliers of a previous solve (re-solve study)
+};
+
+std::vector<Setting> settings() {
+  std::vector<Setting> out;
+  auto add = [&](std::string name, auto edit) {
+    Setting s{std::move(name), {}, false};
+    edit(s.options);
+    out.push_back(std::move(s));
+  };
+  auto zmu = [](double mu) {
+    return [mu](optim::OptimizerOptions& o) {
+      o.mu_init = mu;
+      o.ipopt = {{"bound_mult_init_method", "mu-based"}};
+    };
+  };
+  add("Ipopt default: constant z, mu0 0.1", [](auto& o) {
+    o.ipopt = {{"bound_mult_init_method", "constant"}};
+  });
+  add("monotone, constant z, mu0 1e-3", [](auto& o) {
+    o.mu_strategy = "monotone";
+    o.mu_init = 1e-3;
+    o.ipopt = {{"bound_mult_init_method", "constant"}};
+  });
+  add("mu-based z, mu0 0.1", zmu(0.1));
+  add("mu-based z, mu0 1e-2", zmu(1e-2));
+  add("mu-based z, mu0 1e-3", zmu(1e-3));
+  add("mu-based z, mu0 1e-4", zmu(1e-4));
+  add("monotone, mu-based z, mu0 1e-3", [](auto& o) {
+    o.mu_strategy = "monotone";
+    o.mu_init = 1e-3;
+    o.ipopt = {{"bound_mult_init_method", "mu-based"}};
+  });
+  return out;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct Row {
+  std::string scenario, guess, setting;
+  bool guess_available = false, success = false;
+  int iterations = 0;
+  double guess_s = 0, solve_s = 0, length = NAN;
+};
+
+// A solve's figures; success is the re-checked outcome (between knots too).
+void record(Row& r, const Scenario& sc, const optim::OptimizerResult& res) {
+  const PlanOutcome o = optim::to_outcome(sc, res);
+  r.success = o.ok;
+  r.iterations = res.iterations;
+  r.solve_s = res.solve_time_s;
+  if (o.ok) r.length = path_length(o.plan.platform);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Warm-start study: initial guesses x Ipopt settings on the paper suite"};
+  int count = 100;
+  std::uint64_t seed = 1;
+  std::string out = "out/warmstart", policy_path = default_policy_path();
+  app.add_option("--count", count, "Paper-suite cases (default 100)")->check(CLI::PositiveNumber);
+  app.add_option("--seed", seed, "Suite seed (default 1)");
+  app.add_option("--policy", policy_path, "Policy for the learned rollouts");
+  app.add_option("--out", out, "Output folder (runs.csv, table.md)");
+  std::string only;
+  app.add_option("--only", only, "Only the settings whose name contains this text");
+  CLI11_PARSE(app, argc, argv);
+
+  const Suite suite = generate_paper_suite(count, seed);
+  const rl::Policy policy = rl::load_policy(policy_path);
+  std::vector<Setting> sets;
+  for (Setting& s : settings())
+    if (s.name.find(only) != std::string::npos) sets.push_back(std::move(s));
+  if (sets.empty()) throw InputError("--only: no setting name contains '" + only + "'");
+  std::vector<Row> rows;
+  cli::Progress bar("warm-start study", static_cast<int>(suite.scenarios.size()));
+  int done = 0;
+  for (const Scenario& sc : suite.scenarios) {
+    // the three guesses, computed once per case
+    std::vector<std::pair<std::string, std::optional<Trajectory>>> guesses;
+    std::vector<double> guess_time;
+    guesses.emplace_back("straight", std::nullopt);
+    guess_time.push_back(0.0);
+    sampling::SamplerOptions so;
+    so.seed = seed;
+    const sampling::SamplerResult sr = sampling::sample_path(sc, so);
+    guesses.emplace_back("ompl",
+                         sr.solved ? std::optional<Trajectory>(sr.trajectory) : std::nullopt);
+    guess_time.push_back(sr.time_s);
+    EnvConfig env;
+    env.backend = EnvBackend::kQuasiStatic;
+    env.time_limit = 60.0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const rl::Rollout ro = rl::rollout(policy, sc, env, false, seed);
+    guess_time.push_back(
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    guesses.emplace_back("marl",
+                         ro.last.reached ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
+    // the best a primal guess can be: the cold start's own solution (a diagnostic bound)
+    const optim::OptimizerResult cold = optim::optimize(sc, optim::OptimizerOptions{});
+    guesses.emplace_back("optimum",
+                         cold.ok() ? std::optional<Trajectory>(cold.plan) : std::nullopt);
+    guess_time.push_back(cold.solve_time_s);
+    for (size_t g = 0; g < guesses.size(); ++g) {
+      const bool available = g == 0 || guesses[g].second.has_value();
+      for (const Setting& s : sets) {
+        Row r{sc.name, guesses[g].first, s.name, available};
+        r.guess_s = guess_time[g];
+        if (available) {
+          record(r, sc, optim::optimize(sc, s.options, guesses[g].second, guesses[g].first));
+        }
+        rows.push_back(r);
+      }
+    }
+    // diagnostics: the cold solution's whole point, then with its multipliers too
+    const optim::Transcription tr(sc, {});
+    Eigen::VectorXd geo = cold.x, stat = cold.x;
+    if (cold.ok()) {
+      tr.set_duals_from_geometry(geo);
+      stat = tr.initial_point(cold.plan);
+      stat.tail(stat.size() - tr.layout().duals_begin()) =
+          cold.x.tail(stat.size() - tr.layout().duals_begin());
+    }
+    for (int d = 0; d < 4 && cold.ok(); ++d)
+      for (const Setting& s : sets) {
+        const char* names[] = {"optimum x, geometric duals", "optimum x, statics tensions",
+                               "optimum x", "optimum x+mult"};
+        const Eigen::VectorXd* xs[] = {&geo, &stat, &cold.x, &cold.x};
+        Row r{sc.name, names[d], s.name, true};
+        optim::OptimizerOptions o = s.options;
+        o.warm_start_multipliers = d == 3;
+        record(r, sc, optim::optimize(sc, o, std::nullopt, r.guess, &cold.multipliers, xs[d]));
+        rows.push_back(r);
+      }
+    bar.update(++done, sc.name);
+  }
+
+  // reference path length per case: the cold start under the first setting
+  std::map<std::string, double> ref;
+  for (const Row& r : rows)
+    if (r.guess == "straight" && r.setting == sets.front().name && r.success)
+      ref[r.scenario] = r.length;
+
+  std::filesystem::create_directories(out);
+  std::ofstream csv(out + "/runs.csv");
+  csv << "scenario,guess,setting,guess_available,success,iterations,guess_s,solve_s,path_length\n";
+  for (const Row& r : rows)
+    csv << r.scenario << "," << r.guess << ",\"" << r.setting << "\"," << r.guess_available << ","
+        << r.success << "," << r.iterations << "," << r.guess_s << "," << r.solve_s << ","
+        << r.length << "\n";
+
+  std::ostringstream md;
+  md << "| guess | Ipopt setting | guesses | solved | median iterations | median solve [s] | "
+        "median guess [s] | path / cold path (mean) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const std::string g : {"straight", "ompl", "marl", "optimum", "optimum x, geometric duals",
+                              "optimum x, statics tensions", "optimum x", "optimum x+mult"})
+    for (const Setting& s : sets) {
+      int avail = 0, ok = 0;
+      std::vector<double> it, t, gt, ratio;
+      for (const Row& r : rows) {
+        if (r.guess != g || r.setting != s.name) continue;
+        gt.push_back(r.guess_s);
+        if (!r.guess_available) continue;
+        ++avail;
+        it.push_back(r.iterations);
+        t.push_back(r.solve_s);
+        if (!r.success) continue;
+        ++ok;
+        if (ref.count(r.scenario)) ratio.push_back(r.length / ref[r.scenario]);
+      }
+      double mean_ratio = 0;
+      for (double x : ratio) mean_ratio += x / static_cast<double>(ratio.size());
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %s | %d | %d | %.0f | %.3f | %.3f | %.3f |\n",
+                    g.c_str(), s.name.c_str(), avail, ok, median(it), median(t), median(gt),
+                    mean_ratio);
+      md << line;
+    }
+  std::cout << md.str();
+  std::ofstream(out + "/table.md") << md.str();
+  return 0;
+}
+
+}  // namespace
+}  // namespace ctap
+
+int main(int argc, char** argv) {
+  using SetThreads = void (*)(int);  // single-threaded BLAS, as the ctap command runs
+  if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+  try {
+    return ctap::run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "ctap_warmstart: " << e.what() << "\n";
+    return 2;
+  }
+}
