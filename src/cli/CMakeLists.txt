@@ -1,6 +1,6 @@
 find_package(CLI11 REQUIRED)
 # ctap_api: the library entry point (planner by name, solve), usable from other projects
-add_library(ctap_api api.cpp bench.cpp)
+add_library(ctap_api api.cpp bench.cpp replan.cpp)
 add_library(ctap::ctap ALIAS ctap_api)
 target_link_libraries(ctap_api PUBLIC ctap::model ctap::optim ctap::sampling ctap::rl PRIVATE ctap_warnings)
 target_compile_definitions(ctap_api PRIVATE CTAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -1,5 +1,7 @@
 #include "cli/api.hpp"
 
+#include "cli/replan.hpp"
+
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -72,7 +74,7 @@ std::string default_policy_path() {
 }
 
 std::vector<std::string> planner_names() {
-  return {"opt", "opt-ompl", "ompl", "marl", "hybrid"};
+  return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
 }
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
@@ -100,6 +102,13 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     rl::Policy policy = rl::load_policy(path);
     if (options.planner == "marl") return std::make_unique<rl::MarlPlanner>(std::move(policy));
     return std::make_unique<HybridPlanner>(std::move(policy), options.optimizer, sampler);
+  }
+  if (options.planner == "replan") {
+    // the learned rollout is its second warm start, when a policy is at hand
+    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
+    std::optional<rl::Policy> policy;
+    if (!options.policy.empty() || std::ifstream(path)) policy = rl::load_policy(path);
+    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy));
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

@@ -201,7 +201,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   const auto obstacles = obstacles_at(scenario_.obstacles, scenario_.obstacle_velocity, time_);
   const Configuration q{platform_, aerial_};
   info.clearance = clearance(r, obstacles, q, r.physical);
-  info.collided = info.clearance.value < 0.0;
+  info.collided = info.clearance.value < config_.reward.collision_margin;
   info.tensions = tensions_;
   info.out_of_bounds = !r.workspace.contains(platform_) || platform_.z() < 0.0;
   const double d = (platform_ - scenario_.target).norm();

@@ -29,14 +29,17 @@ struct RewardConfig {
   double reach_bonus = 10.0;
   double step_cost = 0.02;
   double collision_penalty = 10.0;  // and the episode ends
-  double shaping = 0.2;             // per unit of (margin - clearance) / margin, summed
-  double shaping_margin = 0.15;     // [m] beyond the planning radius
-  double slack = 2.0;               // per metre of slack in the agent's own cables
-  double tension = 0.5;             // per cable outside its bounds, by the excess over its
-                                    // rating (capped at 1)
-  double separation = 1.0;          // per metre below the UAV spacing (aerial agents)
-  double blocked_penalty = 0.1;     // per step the command over-stretches a cable (winches slip)
-  double broken_penalty = 10.0;     // the platform leaves the workspace (episode ends)
+  // [m] a collision (penalty, end) already below this clearance over the physical radii: a
+  // training margin (0: the judge's rule)
+  double collision_margin = 0.0;
+  double shaping = 0.2;          // per unit of (margin - clearance) / margin, summed
+  double shaping_margin = 0.15;  // [m] beyond the planning radius
+  double slack = 2.0;            // per metre of slack in the agent's own cables
+  double tension = 0.5;          // per cable outside its bounds, by the excess over its
+                                 // rating (capped at 1)
+  double separation = 1.0;       // per metre below the UAV spacing (aerial agents)
+  double blocked_penalty = 0.1;  // per step the command over-stretches a cable (winches slip)
+  double broken_penalty = 10.0;  // the platform leaves the workspace (episode ends)
 };
 
 struct EnvConfig {

@@ -32,72 +32,86 @@ void record(Trajectory& tr, const SimState& st) {
 
 }  // namespace
 
-PlanResult execute_plan(const Scenario& scenario, const Trajectory& plan, const SimOptions& sim,
-                        double settle_time) {
-  const RobotParams& robot = scenario.robot;
-  PlanResult r;
-  r.scenario_name = scenario.name;
-  r.plan = plan;
-  Simulator simulator(scenario, sim);
+Executor::Executor(const Scenario& scenario, const SimOptions& sim)
+    : scenario_(scenario),
+      simulator_(scenario, sim),
+      executed_(Trajectory::for_robot(scenario.robot)),
+      commanded_(Trajectory::for_robot(scenario.robot)),
+      sq_uav_(scenario.robot.n_aerial(), 0.0),
+      uav_max_(scenario.robot.n_aerial(), 0.0) {
+  record(executed_, simulator_.state());
+  worst_ = simulator_.clearance(scenario.robot.physical);
+}
+
+bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_at_reach) {
+  const RobotParams& robot = scenario_.robot;
   const double dt = robot.control_period;
-  const double t_end = std::min(kTimeLimit, plan.t.back() + settle_time);
-  r.trajectory = Trajectory::for_robot(robot);
-  record(r.trajectory, simulator.state());
-  Clearance worst = simulator.clearance(robot.physical);
-  double sq_platform = 0.0;
-  std::vector<double> sq_uav(robot.n_aerial(), 0.0);
-  r.tracking.uav_max.assign(robot.n_aerial(), 0.0);
-  int samples = 0;
-  bool collided = false;
-  while (simulator.time() < t_end - 1e-9) {
-    const double t_next = simulator.time() + dt;
-    const Configuration want = plan.configuration_at(t_next);
-    const std::vector<double> want_l = plan.winch_lengths_at(t_next);
-    const SimState& now = simulator.state();
+  while (!collided_ && simulator_.time() < until - 1e-9 && !(stop_at_reach && reached())) {
+    const double t_next = simulator_.time() + dt;
+    const Configuration want = plan.configuration_at(t_next - t0);
+    const std::vector<double> want_l = plan.winch_lengths_at(t_next - t0);
+    const SimState& now = simulator_.state();
     std::vector<Vec3> v(robot.n_aerial());
     std::vector<double> rate(robot.n_ground());
     for (int i = 0; i < robot.n_aerial(); ++i) v[i] = (want.aerial[i] - now.aerial[i]) / dt;
     for (int j = 0; j < robot.n_ground(); ++j) rate[j] = (want_l[j] - now.winch_lengths[j]) / dt;
-    simulator.step(v, rate, dt);
-    const SimState& st = simulator.state();
-    record(r.trajectory, st);
+    simulator_.step(v, rate, dt);
+    const SimState& st = simulator_.state();
+    record(executed_, st);
 
     // tracking against the plan at the same instant
-    const Configuration cmd = plan.configuration_at(st.time);
+    const Configuration cmd = plan.configuration_at(st.time - t0);
+    commanded_.push_back(st.time, cmd, plan.winch_lengths_at(st.time - t0));
     const double ep = (st.platform - cmd.platform).norm();
-    sq_platform += ep * ep;
-    r.tracking.platform_max = std::max(r.tracking.platform_max, ep);
+    sq_platform_ += ep * ep;
+    platform_max_ = std::max(platform_max_, ep);
     for (int i = 0; i < robot.n_aerial(); ++i) {
       const double ea = (st.aerial[i] - cmd.aerial[i]).norm();
-      sq_uav[i] += ea * ea;
-      r.tracking.uav_max[i] = std::max(r.tracking.uav_max[i], ea);
+      sq_uav_[i] += ea * ea;
+      uav_max_[i] = std::max(uav_max_[i], ea);
     }
-    ++samples;
+    ++samples_;
 
-    const Clearance c = simulator.clearance(robot.physical);
-    if (c.value < worst.value) worst = c;
-    if (r.reach_time_s < 0 && (st.platform - scenario.target).norm() <= robot.reach_tolerance)
-      r.reach_time_s = st.time;
-    if (c.value < 0.0) {
-      collided = true;
-      break;
-    }
+    const Clearance c = simulator_.clearance(robot.physical);
+    if (c.value < worst_.value) worst_ = c;
+    if (reach_time_ < 0 && (st.platform - scenario_.target).norm() <= robot.reach_tolerance)
+      reach_time_ = st.time;
+    collided_ = c.value < 0.0;
   }
-  if (samples > 0) {
-    r.tracking.platform_rms = std::sqrt(sq_platform / samples);
-    for (double s : sq_uav) r.tracking.uav_rms.push_back(std::sqrt(s / samples));
+  return !collided_;
+}
+
+PlanResult Executor::result(const Trajectory& plan) const {
+  const RobotParams& robot = scenario_.robot;
+  PlanResult r;
+  r.scenario_name = scenario_.name;
+  r.plan = plan;
+  r.trajectory = executed_;
+  r.reach_time_s = reach_time_;
+  r.tracking.uav_max = uav_max_;
+  r.tracking.platform_max = platform_max_;
+  if (samples_ > 0) {
+    r.tracking.platform_rms = std::sqrt(sq_platform_ / samples_);
+    for (double s : sq_uav_) r.tracking.uav_rms.push_back(std::sqrt(s / samples_));
   }
-  const TrajectoryMetrics m = measure(robot, scenario.obstacles, scenario.obstacle_velocity,
-                                      scenario.target, r.trajectory, robot.physical);
+  const TrajectoryMetrics m = measure(robot, scenario_.obstacles, scenario_.obstacle_velocity,
+                                      scenario_.target, executed_, robot.physical);
   r.path_length_m = m.path_length;
   r.planned_path_length_m = path_length(plan.platform);
   r.final_error_m = m.final_error;
-  r.min_clearance_m = worst.value;
-  r.min_clearance_body = worst.body;
-  r.status = collided ? PlanStatus::kCollision
-                      : (r.reach_time_s >= 0 ? PlanStatus::kReached : PlanStatus::kTimeout);
+  r.min_clearance_m = worst_.value;
+  r.min_clearance_body = worst_.body;
+  r.status = collided_ ? PlanStatus::kCollision
+                       : (reached() ? PlanStatus::kReached : PlanStatus::kTimeout);
   r.success = r.status == PlanStatus::kReached;
   return r;
+}
+
+PlanResult execute_plan(const Scenario& scenario, const Trajectory& plan, const SimOptions& sim,
+                        double settle_time) {
+  Executor ex(scenario, sim);
+  ex.track(plan, 0.0, std::min(kTimeLimit, plan.t.back() + settle_time));
+  return ex.result(plan);
 }
 
 PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std::string& planner,

@@ -56,6 +56,37 @@ struct PlanResult {
   Trajectory plan;        // as planned (offline planners)
 };
 
+// Tracks plans in the simulation and keeps the judge's figures: each UAV tracks its commanded
+// position, each winch its commanded length (feed-forward with unit-gain position correction at
+// the control period); the platform moves only through the cables. Shared by execute_plan and
+// online planners that switch plans while the platform moves.
+class Executor {
+ public:
+  Executor(const Scenario& scenario, const SimOptions& sim);
+  // Track `plan`, whose time 0 is simulation time `t0`, until simulation time `until` or a
+  // collision (or, with stop_at_reach, the target reached). False after a collision.
+  bool track(const Trajectory& plan, double t0, double until, bool stop_at_reach = false);
+  const Simulator& simulator() const { return simulator_; }
+  double time() const { return simulator_.time(); }
+  bool collided() const { return collided_; }
+  bool reached() const { return reach_time_ >= 0.0; }
+  // The judged run so far; `plan` is reported as what was planned.
+  PlanResult result(const Trajectory& plan) const;
+  // What was commanded at each control step (the plans as executed, switches included).
+  const Trajectory& commanded() const { return commanded_; }
+
+ private:
+  const Scenario& scenario_;
+  Simulator simulator_;
+  Trajectory executed_, commanded_;
+  Clearance worst_;
+  double sq_platform_ = 0.0;
+  std::vector<double> sq_uav_, uav_max_;
+  double platform_max_ = 0.0, reach_time_ = -1.0;
+  int samples_ = 0;
+  bool collided_ = false;
+};
+
 // Execute a planned trajectory in the simulation: each UAV tracks its planned positions, each
 // winch its planned length (feed-forward with unit-gain position correction at the control
 // period), the platform moves only through the cables. Runs until the plan ends plus

@@ -54,6 +54,7 @@ json TrainConfig::to_json() const {
   j["checkpoint_every"] = checkpoint_every;
   j["obstacle_free"] = obstacle_free;
   j["target_max_distance"] = target_max_distance;
+  j["init_from"] = init_from;
   j["reward"] = {{"goal", reward.goal},
                  {"collision", reward.collision},
                  {"coordination", reward.coordination},
@@ -61,6 +62,7 @@ json TrainConfig::to_json() const {
                  {"reach_bonus", reward.reach_bonus},
                  {"step_cost", reward.step_cost},
                  {"collision_penalty", reward.collision_penalty},
+                 {"collision_margin", reward.collision_margin},
                  {"shaping", reward.shaping},
                  {"shaping_margin", reward.shaping_margin},
                  {"slack", reward.slack},
@@ -117,6 +119,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "curriculum_end", c.curriculum_end, source);
   read_key(j, "episode_time", c.episode_time, source);
   read_key(j, "backend", c.backend, source);
+  read_key(j, "init_from", c.init_from, source);
   read_key(j, "eval_every", c.eval_every, source);
   read_key(j, "eval_episodes", c.eval_episodes, source);
   read_key(j, "checkpoint_every", c.checkpoint_every, source);
@@ -135,6 +138,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
     read_key(r, "reach_bonus", c.reward.reach_bonus, w);
     read_key(r, "step_cost", c.reward.step_cost, w);
     read_key(r, "collision_penalty", c.reward.collision_penalty, w);
+    read_key(r, "collision_margin", c.reward.collision_margin, w);
     read_key(r, "shaping", c.reward.shaping, w);
     read_key(r, "shaping_margin", c.reward.shaping_margin, w);
     read_key(r, "slack", c.reward.slack, w);
@@ -386,6 +390,7 @@ class Trainer {
   }
 
   void run(bool resume, const std::function<void(const TrainProgress&)>& progress);
+  void load_networks(const std::string& checkpoint_dir);
 
  private:
   std::vector<float> act(const Eigen::VectorXf& obs, double noise, bool random);
@@ -602,6 +607,19 @@ void Trainer::checkpoint() {
   fs::remove_all(dst + ".old");
 }
 
+void Trainer::load_networks(const std::string& dir) {
+  for (size_t i = 0; i < agents_.size(); ++i)
+    for_each_part(agents_[i], [&](const std::string& part, auto& x) {
+      const std::string path = dir + "/agent" + std::to_string(i) + "_" + part + ".pt";
+      if (!fs::exists(path)) throw InputError(path + ": missing (not a checkpoint of this robot)");
+      try {
+        torch::load(x, path);
+      } catch (const c10::Error& e) {
+        throw InputError(path + ": does not fit this configuration's networks (hidden sizes?)");
+      }
+    });
+}
+
 void Trainer::restore() {
   const std::string dst = dir_ + "/checkpoint";
   if (!fs::exists(dst + "/state.json"))
@@ -617,10 +635,7 @@ void Trainer::restore() {
     throw InputError(dst +
                      "/state.json: the checkpoint was made with another configuration "
                      "(only total_steps may change on resume)");
-  for (size_t i = 0; i < agents_.size(); ++i)
-    for_each_part(agents_[i], [&](const std::string& part, auto& x) {
-      torch::load(x, dst + "/agent" + std::to_string(i) + "_" + part + ".pt");
-    });
+  load_networks(dst);
   // the replay buffer is large and may be left out of a shipped checkpoint: then it refills
   if (fs::exists(dst + "/replay.bin")) replay_.load(dst + "/replay.bin");
   step_ = st["step"];
@@ -672,7 +687,11 @@ void Trainer::write_plots() {
 
 void Trainer::run(bool resume, const std::function<void(const TrainProgress&)>& progress) {
   fs::create_directories(dir_);
-  if (resume) restore();
+  if (resume) {
+    restore();
+  } else if (!c_.init_from.empty()) {
+    load_networks(c_.init_from + "/checkpoint");
+  }
   t0_ = std::chrono::steady_clock::now();
   write_text_atomic(dir_ + "/config.json", c_.to_json().dump(2) + "\n");
   const bool fresh_log = !resume || !fs::exists(dir_ + "/train_log.csv");

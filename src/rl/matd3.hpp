@@ -44,6 +44,9 @@ struct TrainConfig {
   long checkpoint_every = 50000;
   bool obstacle_free = false;        // train on phase 1 only (the small-task test)
   double target_max_distance = 1e9;  // targets within this of the start [m]
+  // fine-tuning: start from the networks (and optimizer states) of this run folder's checkpoint
+  // instead of a random initialization ("" : random, from `seed`)
+  std::string init_from;
 
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.

@@ -62,6 +62,22 @@ TEST(Planners, OptimizerSeededBySamplingSolvesTheRealWorldCase) {
   EXPECT_EQ(r.initial_guess, "ompl");
 }
 
+// The building drifts 3 cm/s across the real-world path: the one-shot plan, made around where it
+// was, collides; the receding-horizon planner sees it move and gets round it.
+TEST(Planners, ReplanningAvoidsAMovingObstacleThatTheOneShotPlanHits) {
+  Scenario s = realworld_scenario();
+  s.obstacle_velocity = Vec3(0.0, 0.03, 0.0);
+  PlanOptions one_shot;
+  const PlanResult once = solve(s, one_shot);
+  EXPECT_EQ(once.status, PlanStatus::kCollision) << to_string(once.status);
+  PlanOptions online;
+  online.planner = "replan";
+  const PlanResult r = solve(s, online);
+  std::cerr << r.note << "\n";
+  expect_judged_success(r, s);
+  EXPECT_GT(r.min_clearance_m, 0.0);
+}
+
 TEST(Planners, NoSolutionEndsWithAStatusNotASuccess) {
   // the +x winch cable to this target must pass through the wall
   const Scenario s = load_scenario(kData + "no_solution.json");

@@ -81,6 +81,41 @@ TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
   EXPECT_NO_THROW(load_policy(dir + "/policy.ctp"));
 }
 
+// Fine-tuning starts from another run's networks: with no update in between, its exported actors
+// are that run's; networks of another shape or a folder without a checkpoint are bad input.
+TEST(Trainer, InitFromAnotherRunStartsFromItsNetworks) {
+  TrainConfig c;
+  c.hidden = {32, 32};
+  c.batch = 64;
+  c.buffer_size = 20000;
+  c.warmup_steps = 500;
+  c.total_steps = 2000;
+  c.checkpoint_every = 2000;
+  c.eval_every = 2000;
+  c.eval_episodes = 2;
+  c.backend = "quasi_static";
+  const std::string a = fresh_dir("init-a"), b = fresh_dir("init-b");
+  train(c, a, false);
+  TrainConfig ft = c;
+  ft.seed = 2;
+  ft.init_from = a;
+  ft.total_steps = 200;
+  ft.warmup_steps = 1000;  // no update before the end
+  ft.checkpoint_every = ft.eval_every = 200;
+  train(ft, b, false);
+  const Policy pa = load_policy(a + "/policy.ctp"), pb = load_policy(b + "/policy.ctp");
+  ASSERT_EQ(pa.actors.size(), pb.actors.size());
+  for (size_t i = 0; i < pa.actors.size(); ++i)
+    for (size_t l = 0; l < pa.actors[i].weights.size(); ++l)
+      EXPECT_EQ(pa.actors[i].weights[l], pb.actors[i].weights[l]) << "agent " << i;
+  TrainConfig wrong = ft;
+  wrong.hidden = {16};
+  EXPECT_THROW(train(wrong, fresh_dir("init-c"), false), InputError);
+  wrong = ft;
+  wrong.init_from = fresh_dir("init-empty");
+  EXPECT_THROW(train(wrong, fresh_dir("init-d"), false), InputError);
+}
+
 }  // namespace
 }  // namespace ctap::rl
 

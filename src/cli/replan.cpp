@@ -1,0 +1,152 @@
+#include "cli/replan.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "model/env.hpp"
+#include "model/lower_bound.hpp"
+#include "optim/planner.hpp"
+#include "rl/marl_planner.hpp"
+
+namespace ctap {
+
+Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
+                       const std::vector<Vec3>& velocities, double horizon,
+                       const Configuration& q) {
+  Scenario s = scenario;
+  s.start = q.platform;
+  s.start_aerial = q.aerial;
+  s.obstacle_velocity = Vec3::Zero();
+  s.obstacles.clear();
+  for (size_t o = 0; o < obstacles_now.size(); ++o) {
+    const Vec3 travel = velocities[o] * horizon;
+    if (travel.norm() < 1e-9) {
+      s.obstacles.push_back(obstacles_now[o]);
+      continue;
+    }
+    // the box swept by the obstacle (its bounding box, for a mesh) over the horizon
+    const Aabb& b = obstacles_now[o].bounds();
+    const Vec3 lo = b.lo.cwiseMin(b.lo + travel), hi = b.hi.cwiseMax(b.hi + travel);
+    s.obstacles.push_back(
+        Obstacle::cuboid(Vec3(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()), hi - lo));
+  }
+  return s;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The rest of a plan from its time `from` on, starting at time 0.
+Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double from) {
+  Trajectory out = Trajectory::for_robot(robot);
+  out.push_back(0.0, plan.configuration_at(from), plan.winch_lengths_at(from));
+  for (size_t k = 0; k < plan.t.size(); ++k)
+    if (plan.t[k] > from + 1e-9)
+      out.push_back(plan.t[k] - from, plan.configuration_at(plan.t[k]),
+                    plan.winch_lengths_at(plan.t[k]));
+  if (out.t.size() == 1)
+    out.push_back(1.0, plan.configuration_at(from), plan.winch_lengths_at(from));
+  return out;
+}
+
+}  // namespace
+
+PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
+  const RobotParams& robot = scenario.robot;
+  Executor ex(scenario, sim);
+  std::vector<Obstacle> seen = ex.simulator().obstacles();
+  std::vector<Vec3> velocity(seen.size(), Vec3::Zero());
+  double seen_at = 0.0;
+
+  double solve_total = 0.0, solve_max = 0.0;
+  int solves = 0, failed = 0, iterations = 0;
+  std::string last_status;
+  // one solve of the problem seen from q, or nullopt
+  auto plan_from = [&](const Configuration& q, const std::optional<Trajectory>& guess,
+                       const std::string& guess_name) -> std::optional<Trajectory> {
+    const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, q);
+    const auto t0 = std::chrono::steady_clock::now();
+    std::optional<Trajectory> g = guess;
+    std::string name = guess_name;
+    if (!g && policy_) {
+      EnvConfig env;
+      env.backend = EnvBackend::kQuasiStatic;
+      env.time_limit = kTimeLimit;
+      const rl::Rollout ro = rl::rollout(*policy_, local, env, false, sim.seed);
+      if (ro.last.reached) g = ro.trajectory;
+      name = "marl rollout";
+    }
+    const optim::OptimizerResult r = optim::optimize(local, optimizer_, g, name);
+    const PlanOutcome o = optim::to_outcome(local, r);
+    const double s = seconds_since(t0);
+    solve_total += s;
+    solve_max = std::max(solve_max, s);
+    ++solves;
+    iterations += r.iterations;
+    last_status = r.ipopt_status;
+    if (!o.ok) return std::nullopt;
+    return o.plan;
+  };
+
+  // the first plan: from the start, obstacles where they are (their motion not yet seen)
+  const Configuration start{scenario.start, scenario.start_aerial};
+  std::optional<Trajectory> plan = plan_from(start, std::nullopt, "straight line");
+  if (!plan) plan = plan_from(start, std::nullopt, "marl rollout");
+  PlanResult r;
+  if (!plan) {
+    r.scenario_name = scenario.name;
+    r.status = PlanStatus::kSolverFailed;
+    r.solver_status = last_status;
+  } else {
+    double plan_t0 = 0.0;
+    while (true) {
+      const double until = std::min(kTimeLimit, ex.time() + options_.period);
+      if (!ex.track(*plan, plan_t0, until, true) || ex.reached() || ex.time() >= kTimeLimit - 1e-9)
+        break;
+      // what the planner sees now: obstacle velocities from the last period
+      const std::vector<Obstacle> now = ex.simulator().obstacles();
+      for (size_t o = 0; o < now.size(); ++o)
+        velocity[o] = (now[o].bounds().lo - seen[o].bounds().lo) / (ex.time() - seen_at);
+      seen = now;
+      seen_at = ex.time();
+      // re-solve from where the platform is commanded to be (consistent with the cables)
+      const double t_plan = ex.time() - plan_t0;
+      const Configuration q = plan->configuration_at(t_plan);
+      if ((q.platform - scenario.target).norm() < robot.reach_tolerance) continue;
+      std::optional<Trajectory> next =
+          plan_from(q, remainder(robot, *plan, t_plan), "previous plan");
+      if (!next && policy_) next = plan_from(q, std::nullopt, "marl rollout");
+      if (next) {
+        plan = next;
+        plan_t0 = ex.time();
+      } else {
+        ++failed;
+      }
+    }
+    // settle at the end as an offline plan would (the judge's rule: reached and no collision)
+    if (!ex.collided() && ex.reached())
+      ex.track(*plan, plan_t0, std::min(kTimeLimit, ex.time() + 1.0));
+    r = ex.result(ex.commanded());
+    r.solver_status = last_status;
+  }
+  r.planner = name();
+  r.planning_time_s = solve_total;
+  r.iterations = iterations;
+  r.initial_guess = "previous plan";
+  char note[200];
+  std::snprintf(note, sizeof note,
+                "%d solves every %.2f s of motion (%d failed, previous plan kept), solve time mean "
+                "%.3f s, max %.3f s",
+                solves, options_.period, failed, solves ? solve_total / solves : 0.0, solve_max);
+  r.note = note;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
+                                                        scenario.obstacles, robot.planning.platform)
+                                    .length;
+  return r;
+}
+
+}  // namespace ctap
