@@ -42,7 +42,8 @@ class HybridPlanner : public OfflinePlanner {
       guess_name = "ompl";
       if (sr.solved) guess = sr.trajectory;
     }
-    const optim::OptimizerResult r = optim::optimize(scenario, opt_, guess, guess_name);
+    const optim::OptimizerResult r =
+        optim::optimize_with_restart(scenario, opt_, guess, guess_name);
     PlanOutcome o = optim::to_outcome(scenario, r);
     o.planning_time_s += guess_s;
     if (!o.ok && ro.last.reached) {

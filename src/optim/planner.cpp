@@ -44,6 +44,20 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   return o;
 }
 
+OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerOptions& options,
+                                      const std::optional<Trajectory>& guess,
+                                      const std::string& guess_name) {
+  OptimizerResult r = optimize(scenario, options, guess, guess_name);
+  if (r.status != SolveStatus::kIterationLimit && r.status != SolveStatus::kTimeLimit) return r;
+  OptimizerOptions faces = options;
+  faces.transcription.max_margin_certificates = false;
+  OptimizerResult again = optimize(scenario, faces, guess, guess_name);
+  again.solve_time_s += r.solve_time_s;
+  again.iterations += r.iterations;
+  again.initial_guess += " (restarted with face certificates)";
+  return again;
+}
+
 PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   std::optional<Trajectory> guess;
   std::string guess_name = "straight line";
@@ -56,7 +70,7 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
       guess_name = "straight line";
     }
   }
-  const OptimizerResult r = optimize(scenario, options_, guess, guess_name);
+  const OptimizerResult r = optimize_with_restart(scenario, options_, guess, guess_name);
   PlanOutcome o = to_outcome(scenario, r);
   o.planning_time_s += guess_time;
   if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;

@@ -30,6 +30,12 @@ class OptimizationPlanner : public OfflinePlanner {
   std::string name_;
 };
 
+// optimize(), and when that stops at the iteration or time limit, once more from the same guess
+// with face-plane certificates (another start for the duals); times and iterations add up.
+OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerOptions& options,
+                                      const std::optional<Trajectory>& guess,
+                                      const std::string& guess_name);
+
 // The solver result as a planner outcome, re-checked: the plan's knots and the swept motion
 // between them (forward statics of the interpolated actuators) must clear every obstacle with the
 // physical radii, or the outcome is not ok.

@@ -215,7 +215,7 @@ void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
       }
     }
     x.segment(s.dual, F).setZero();
-    if (obstacle.is_cuboid()) {
+    if (obstacle.is_cuboid() && options_.max_margin_certificates) {
       x.segment<6>(s.dual) = box_certificate(pts, obstacle.bounds(), h.A.row(best).transpose());
     } else {
       x[s.dual + best] = 1.0;  // convex meshes: the best face's plane

@@ -20,6 +20,8 @@ struct TranscriptionOptions {
   int min_intervals = 16, max_intervals = 60;
   double speed_margin = 0.85;  // plan at this fraction of the UAV speed and winch rate limits
   double max_time = 120.0;     // upper bound on T [s]
+  // dual certificates of a guess: the largest-margin plane (true) or the best face's plane
+  bool max_margin_certificates = true;
   CostWeights weights;
 };
 
