@@ -40,19 +40,15 @@ std::vector<Setting> settings() {
     edit(s.options);
     out.push_back(std::move(s));
   };
-  auto zmu = [](double mu) {
-    return [mu](optim::OptimizerOptions& o) {
-      o.mu_init = mu;
-      o.ipopt = {{"bound_mult_init_method", "mu-based"}};
-    };
-  };
+  auto zmu = [](double mu) { return [mu](optim::OptimizerOptions& o) { o.mu_init = mu; }; };
   add("Ipopt default: constant z, mu0 0.1", [](auto& o) {
-    o.ipopt = {{"bound_mult_init_method", "constant"}};
+    o.mu_init = 0.1;
+    o.mu_based_bound_multipliers = false;
   });
   add("monotone, constant z, mu0 1e-3", [](auto& o) {
     o.mu_strategy = "monotone";
     o.mu_init = 1e-3;
-    o.ipopt = {{"bound_mult_init_method", "constant"}};
+    o.mu_based_bound_multipliers = false;
   });
   add("mu-based z, mu0 0.1", zmu(0.1));
   add("mu-based z, mu0 1e-2", zmu(1e-2));
@@ -61,7 +57,6 @@ std::vector<Setting> settings() {
   add("monotone, mu-based z, mu0 1e-3", [](auto& o) {
     o.mu_strategy = "monotone";
     o.mu_init = 1e-3;
-    o.ipopt = {{"bound_mult_init_method", "mu-based"}};
   });
   return out;
 }

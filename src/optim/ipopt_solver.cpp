@@ -243,6 +243,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time);
   app->Options()->SetNumericValue("mu_init", options.mu_init);
+  app->Options()->SetStringValue("bound_mult_init_method",
+                                 options.mu_based_bound_multipliers ? "mu-based" : "constant");
   app->Options()->SetStringValue("mu_strategy", options.mu_strategy);
   app->Options()->SetStringValue("mu_oracle", options.mu_oracle);
   app->Options()->SetStringValue("hessian_approximation",

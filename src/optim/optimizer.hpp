@@ -20,9 +20,12 @@ struct OptimizerOptions {
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
-  double max_cpu_time = 10.0;            // [s] bounded time on hopeless problems
-  double mu_init = 0.1;                  // Ipopt's barrier start (smaller suits good warm starts)
-  std::string mu_strategy = "adaptive";  // Ipopt's barrier update: adaptive | monotone
+  double max_cpu_time = 10.0;  // [s] bounded time on hopeless problems
+  // The barrier start and the bound multipliers' start: mu-based (z = mu / slack) with a small mu
+  // won the warm-start study (benchmarks/README.md) for every initial guess, the cold one included
+  double mu_init = 1e-4;
+  bool mu_based_bound_multipliers = true;      // false: Ipopt's default, z = 1
+  std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
   std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
   bool warm_start_multipliers = false;         // use `Multipliers` given to optimize()
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
