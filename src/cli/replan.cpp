@@ -65,14 +65,15 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   double solve_total = 0.0, solve_max = 0.0;
   int solves = 0, failed = 0, iterations = 0;
   std::string last_status;
-  // one solve of the problem seen from q, or nullopt
+  // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
+  // from q (the straight line when there is no policy or the rollout fails)
   auto plan_from = [&](const Configuration& q, const std::optional<Trajectory>& guess,
                        const std::string& guess_name) -> std::optional<Trajectory> {
     const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, q);
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
-    if (!g && policy_) {
+    if (!g && policy_ && guess_name == "marl rollout") {
       EnvConfig env;
       env.backend = EnvBackend::kQuasiStatic;
       env.time_limit = kTimeLimit;
@@ -95,7 +96,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // the first plan: from the start, obstacles where they are (their motion not yet seen)
   const Configuration start{scenario.start, scenario.start_aerial};
   std::optional<Trajectory> plan = plan_from(start, std::nullopt, "straight line");
-  if (!plan) plan = plan_from(start, std::nullopt, "marl rollout");
+  if (!plan && policy_) plan = plan_from(start, std::nullopt, "marl rollout");
   PlanResult r;
   if (!plan) {
     r.scenario_name = scenario.name;
