@@ -21,10 +21,11 @@ struct OptimizerOptions {
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
   double max_cpu_time = 10.0;  // [s] bounded time on hopeless problems
-  // The barrier start and the bound multipliers' start: mu-based (z = mu / slack) with a small mu
-  // won the warm-start study (benchmarks/README.md) for every initial guess, the cold one included
-  double mu_init = 1e-4;
-  bool mu_based_bound_multipliers = true;      // false: Ipopt's default, z = 1
+  // Barrier start and bound-multiplier start. The warm-start study (benchmarks/README.md): a
+  // mu-based start (z = mu / slack) with mu 1e-4 lowers the suite's median but raises its mean
+  // and tail and the real-world case's time, so Ipopt's defaults stay.
+  double mu_init = 0.1;
+  bool mu_based_bound_multipliers = false;     // true: z = mu / slack instead of 1
   std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
   std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
   bool warm_start_multipliers = false;         // use `Multipliers` given to optimize()

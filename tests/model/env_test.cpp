@@ -113,6 +113,35 @@ TEST(Env, CollisionEndsTheEpisodeWithThePenalty) {
   EXPECT_LT(st.reward_groups[2][1], -5.0f);  // the ground agent's collision group
 }
 
+// With a training margin the same manoeuvre ends earlier, still clear by the judge's rule.
+TEST(Env, CollisionMarginEndsTheEpisodeBeforeContact) {
+  Scenario s = realworld_scenario();
+  s.obstacles = {Obstacle::cuboid({0.9, -0.5, 0.0}, {0.1, 0.2, 0.3})};
+  s.target = {0.0, -1.0, 0.5};
+  auto steps_to_end = [&](double margin, EnvInfo& last) {
+    EnvConfig c;
+    c.reward.collision_margin = margin;
+    MultiAgentEnv env(s.robot, c);
+    env.reset(s, 1);
+    std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
+    a[0] = vecf({0, -1, 0});
+    a[1] = vecf({0, -1, 0});
+    for (int k = 0; k < 100; ++k) {
+      const EnvStep st = env.step(a);
+      last = st.info;
+      if (st.terminated[0]) return k;
+    }
+    return 100;
+  };
+  EnvInfo touch, early;
+  const int k_touch = steps_to_end(0.0, touch), k_early = steps_to_end(0.03, early);
+  ASSERT_LT(k_touch, 100);
+  EXPECT_LT(k_early, k_touch);
+  EXPECT_TRUE(early.collided);
+  EXPECT_GE(early.clearance.value, 0.0);
+  EXPECT_LT(early.clearance.value, 0.03);
+}
+
 TEST(Env, EachRewardGroupSwitchesOff) {
   const Scenario s = realworld_scenario();
   for (int g = 0; g < 3; ++g) {
