@@ -67,6 +67,12 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   std::string last_status;
   // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
   // from q (the straight line when there is no policy or the rollout fails)
+  optim::OptimizerOptions resolve = optimizer_;
+  if (options_.mu_based_resolves) {
+    resolve.mu_based_bound_multipliers = true;
+    resolve.mu_init = 1e-4;
+  }
+  const optim::OptimizerOptions* solver = &optimizer_;
   auto plan_from = [&](const Configuration& q, const std::optional<Trajectory>& guess,
                        const std::string& guess_name) -> std::optional<Trajectory> {
     const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, q);
@@ -81,7 +87,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
-    const optim::OptimizerResult r = optim::optimize(local, optimizer_, g, name);
+    const optim::OptimizerResult r = optim::optimize(local, *solver, g, name);
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
     solve_total += s;
@@ -97,6 +103,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   const Configuration start{scenario.start, scenario.start_aerial};
   std::optional<Trajectory> plan = plan_from(start, std::nullopt, "straight line");
   if (!plan && policy_) plan = plan_from(start, std::nullopt, "marl rollout");
+  solver = &resolve;
   PlanResult r;
   if (!plan) {
     r.scenario_name = scenario.name;

@@ -13,6 +13,9 @@ namespace ctap {
 struct ReplanOptions {
   double period = 0.5;   // [s] of simulated time between re-solves
   double horizon = 3.0;  // [s] an obstacle is planned around where it will be over this time
+  // re-solves with mu-based bound multipliers and mu0 1e-4 (faster on these small changes: the
+  // warm-start study in benchmarks/README.md); the first solve uses the given options
+  bool mu_based_resolves = true;
 };
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they
