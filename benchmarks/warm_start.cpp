@@ -40,7 +40,12 @@ std::vector<Setting> settings() {
     edit(s.options);
     out.push_back(std::move(s));
   };
-  auto zmu = [](double mu) { return [mu](optim::OptimizerOptions& o) { o.mu_init = mu; }; };
+  auto zmu = [](double mu) {
+    return [mu](optim::OptimizerOptions& o) {
+      o.mu_init = mu;
+      o.mu_based_bound_multipliers = true;
+    };
+  };
   add("Ipopt default: constant z, mu0 0.1", [](auto& o) {
     o.mu_init = 0.1;
     o.mu_based_bound_multipliers = false;
@@ -57,6 +62,7 @@ std::vector<Setting> settings() {
   add("monotone, mu-based z, mu0 1e-3", [](auto& o) {
     o.mu_strategy = "monotone";
     o.mu_init = 1e-3;
+    o.mu_based_bound_multipliers = true;
   });
   return out;
 }
