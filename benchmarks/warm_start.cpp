@@ -124,11 +124,8 @@ int run(int argc, char** argv) {
     guesses.emplace_back("ompl",
                          sr.solved ? std::optional<Trajectory>(sr.trajectory) : std::nullopt);
     guess_time.push_back(sr.time_s);
-    EnvConfig env;
-    env.backend = EnvBackend::kQuasiStatic;
-    env.time_limit = 60.0;
     const auto t0 = std::chrono::steady_clock::now();
-    const rl::Rollout ro = rl::rollout(policy, sc, env, false, seed);
+    const rl::Rollout ro = rl::planning_rollout(policy, sc, seed);
     guess_time.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     guesses.emplace_back("marl",

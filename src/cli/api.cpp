@@ -24,10 +24,7 @@ class HybridPlanner : public OfflinePlanner {
   std::string name() const override { return "hybrid"; }
   PlanOutcome plan(const Scenario& scenario) override {
     const auto t0 = std::chrono::steady_clock::now();
-    EnvConfig env;
-    env.backend = EnvBackend::kQuasiStatic;
-    env.time_limit = 60.0;
-    const rl::Rollout ro = rl::rollout(policy_, scenario, env, false, sampler_.seed);
+    const rl::Rollout ro = rl::planning_rollout(policy_, scenario, sampler_.seed);
     const double rollout_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::optional<Trajectory> guess;

@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include "model/env.hpp"
 #include "model/lower_bound.hpp"
 #include "optim/planner.hpp"
 #include "rl/marl_planner.hpp"
@@ -72,22 +71,19 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     resolve.mu_based_bound_multipliers = true;
     resolve.mu_init = 1e-4;
   }
-  const optim::OptimizerOptions* solver = &optimizer_;
-  auto plan_from = [&](const Configuration& q, const std::optional<Trajectory>& guess,
+  auto plan_from = [&](const optim::OptimizerOptions& solver, const Configuration& q,
+                       const std::optional<Trajectory>& guess,
                        const std::string& guess_name) -> std::optional<Trajectory> {
     const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, q);
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
     if (!g && policy_ && guess_name == "marl rollout") {
-      EnvConfig env;
-      env.backend = EnvBackend::kQuasiStatic;
-      env.time_limit = kTimeLimit;
-      const rl::Rollout ro = rl::rollout(*policy_, local, env, false, sim.seed);
+      const rl::Rollout ro = rl::planning_rollout(*policy_, local, sim.seed);
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
-    const optim::OptimizerResult r = optim::optimize(local, *solver, g, name);
+    const optim::OptimizerResult r = optim::optimize(local, solver, g, name);
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
     solve_total += s;
@@ -101,9 +97,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
 
   // the first plan: from the start, obstacles where they are (their motion not yet seen)
   const Configuration start{scenario.start, scenario.start_aerial};
-  std::optional<Trajectory> plan = plan_from(start, std::nullopt, "straight line");
-  if (!plan && policy_) plan = plan_from(start, std::nullopt, "marl rollout");
-  solver = &resolve;
+  std::optional<Trajectory> plan = plan_from(optimizer_, start, std::nullopt, "straight line");
+  if (!plan && policy_) plan = plan_from(optimizer_, start, std::nullopt, "marl rollout");
   PlanResult r;
   if (!plan) {
     r.scenario_name = scenario.name;
@@ -126,8 +121,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       const Configuration q = plan->configuration_at(t_plan);
       if ((q.platform - scenario.target).norm() < robot.reach_tolerance) continue;
       std::optional<Trajectory> next =
-          plan_from(q, remainder(robot, *plan, t_plan), "previous plan");
-      if (!next && policy_) next = plan_from(q, std::nullopt, "marl rollout");
+          plan_from(resolve, q, remainder(robot, *plan, t_plan), "previous plan");
+      if (!next && policy_) next = plan_from(resolve, q, std::nullopt, "marl rollout");
       if (next) {
         plan = next;
         plan_t0 = ex.time();

@@ -33,8 +33,7 @@ void record(Trajectory& tr, const SimState& st) {
 }  // namespace
 
 Executor::Executor(const Scenario& scenario, const SimOptions& sim)
-    : scenario_(scenario),
-      simulator_(scenario, sim),
+    : simulator_(scenario, sim),
       executed_(Trajectory::for_robot(scenario.robot)),
       commanded_(Trajectory::for_robot(scenario.robot)),
       sq_uav_(scenario.robot.n_aerial(), 0.0),
@@ -44,7 +43,8 @@ Executor::Executor(const Scenario& scenario, const SimOptions& sim)
 }
 
 bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_at_reach) {
-  const RobotParams& robot = scenario_.robot;
+  const Scenario& scenario = simulator_.scenario();
+  const RobotParams& robot = scenario.robot;
   const double dt = robot.control_period;
   while (!collided_ && simulator_.time() < until - 1e-9 && !(stop_at_reach && reached())) {
     const double t_next = simulator_.time() + dt;
@@ -74,7 +74,7 @@ bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_
 
     const Clearance c = simulator_.clearance(robot.physical);
     if (c.value < worst_.value) worst_ = c;
-    if (reach_time_ < 0 && (st.platform - scenario_.target).norm() <= robot.reach_tolerance)
+    if (reach_time_ < 0 && (st.platform - scenario.target).norm() <= robot.reach_tolerance)
       reach_time_ = st.time;
     collided_ = c.value < 0.0;
   }
@@ -82,9 +82,10 @@ bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_
 }
 
 PlanResult Executor::result(const Trajectory& plan) const {
-  const RobotParams& robot = scenario_.robot;
+  const Scenario& scenario = simulator_.scenario();
+  const RobotParams& robot = scenario.robot;
   PlanResult r;
-  r.scenario_name = scenario_.name;
+  r.scenario_name = scenario.name;
   r.plan = plan;
   r.trajectory = executed_;
   r.reach_time_s = reach_time_;
@@ -94,8 +95,8 @@ PlanResult Executor::result(const Trajectory& plan) const {
     r.tracking.platform_rms = std::sqrt(sq_platform_ / samples_);
     for (double s : sq_uav_) r.tracking.uav_rms.push_back(std::sqrt(s / samples_));
   }
-  const TrajectoryMetrics m = measure(robot, scenario_.obstacles, scenario_.obstacle_velocity,
-                                      scenario_.target, executed_, robot.physical);
+  const TrajectoryMetrics m = measure(robot, scenario.obstacles, scenario.obstacle_velocity,
+                                      scenario.target, executed_, robot.physical);
   r.path_length_m = m.path_length;
   r.planned_path_length_m = path_length(plan.platform);
   r.final_error_m = m.final_error;

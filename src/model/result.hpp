@@ -76,8 +76,7 @@ class Executor {
   const Trajectory& commanded() const { return commanded_; }
 
  private:
-  const Scenario& scenario_;
-  Simulator simulator_;
+  Simulator simulator_;  // holds the scenario
   Trajectory executed_, commanded_;
   Clearance worst_;
   double sq_platform_ = 0.0;

@@ -174,10 +174,9 @@ Eigen::Matrix<double, 6, 1> box_certificate(const std::vector<Vec3>& pts, const 
   };
   Vec3 best = n, g = Vec3::Zero();
   double best_m = margin(n, nullptr);
-  const double scale = (box.hi - box.lo).norm() + 1.0;
   for (int it = 0; it < 40; ++it) {
     margin(n, &g);
-    const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12) * std::min(1.0, scale);
+    const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12);
     if (step.norm() < 1e-12) break;
     n = step.normalized();
     const double m = margin(n, nullptr);

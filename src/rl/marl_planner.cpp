@@ -41,6 +41,13 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   return r;
 }
 
+Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed) {
+  EnvConfig env;
+  env.backend = EnvBackend::kQuasiStatic;
+  env.time_limit = kTimeLimit;
+  return rollout(policy, scenario, env, false, seed);
+}
+
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   EnvConfig env;
   env.backend = EnvBackend::kMuJoCo;

@@ -24,6 +24,10 @@ struct Rollout {
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
                 std::uint64_t seed);
 
+// The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
+// time limit, agents run sequentially.
+Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed);
+
 class MarlPlanner : public Planner {
  public:
   MarlPlanner(Policy policy, MarlOptions options = {})

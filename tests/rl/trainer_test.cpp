@@ -45,17 +45,23 @@ TEST(Trainer, ConfigIsStrict) {
   EXPECT_EQ(TrainConfig::from_json(c.to_json(), "round trip").to_json(), c.to_json());
 }
 
-TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
+// A run small enough for a test: checkpoints and evaluations every 2,000 steps.
+TrainConfig small_run(long total_steps) {
   TrainConfig c;
   c.hidden = {32, 32};
   c.batch = 64;
   c.buffer_size = 20000;
   c.warmup_steps = 500;
-  c.total_steps = 6000;
+  c.total_steps = total_steps;
   c.checkpoint_every = 2000;
   c.eval_every = 2000;
   c.eval_episodes = 2;
   c.backend = "quasi_static";
+  return c;
+}
+
+TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
+  TrainConfig c = small_run(6000);
   const std::string dir = fresh_dir("resume");
   // the run dies at step 4000, after logging it and before its checkpoint
   struct Killed {};
@@ -84,16 +90,7 @@ TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
 // Fine-tuning starts from another run's networks: with no update in between, its exported actors
 // are that run's; networks of another shape or a folder without a checkpoint are bad input.
 TEST(Trainer, InitFromAnotherRunStartsFromItsNetworks) {
-  TrainConfig c;
-  c.hidden = {32, 32};
-  c.batch = 64;
-  c.buffer_size = 20000;
-  c.warmup_steps = 500;
-  c.total_steps = 2000;
-  c.checkpoint_every = 2000;
-  c.eval_every = 2000;
-  c.eval_episodes = 2;
-  c.backend = "quasi_static";
+  const TrainConfig c = small_run(2000);
   const std::string a = fresh_dir("init-a"), b = fresh_dir("init-b");
   train(c, a, false);
   TrainConfig ft = c;
