@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "model/env.hpp"
 #include "model/result.hpp"
 #include "optim/optimizer.hpp"
 #include "sampling/sampler.hpp"
@@ -19,6 +20,8 @@ struct PlanOptions {
   std::string planner = "opt";  // one of planner_names()
   std::string policy;           // learned planners: policy file (default: the shipped one)
   std::uint64_t seed = 1;
+  // learned planners: [m] the agents see obstacles this much larger (EnvConfig)
+  double marl_inflation = kDefaultObstacleInflation;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;

@@ -80,6 +80,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.seed = spec.seed;
       opt.sim = bench_sim_options(spec, i, s.robot);
       opt.optimizer.ipopt = spec.ipopt;
+      opt.marl_inflation = spec.marl_inflation;
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)
@@ -130,6 +131,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["seed"] = spec.seed;
   s["ipopt"] = json::object();
   for (const auto& [k, v] : spec.ipopt) s["ipopt"][k] = v;
+  s["marl_inflation"] = spec.marl_inflation;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -333,6 +335,7 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.planners = shards.front()["planner_order"].get<std::vector<std::string>>();
   for (const auto& [k, v] : shards.front().value("ipopt", json::object()).items())
     spec.ipopt.emplace_back(k, v.get<std::string>());
+  spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {

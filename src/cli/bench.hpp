@@ -21,6 +21,8 @@ struct BenchSpec {
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
   // Ipopt options for every optimizer planner (name, value), e.g. {"mu_init", "0.01"}
   std::vector<std::pair<std::string, std::string>> ipopt;
+  double marl_inflation =
+      kDefaultObstacleInflation;  // learned planners' obstacle margin (PlanOptions)
 };
 
 // The suite's scenarios (every one, before sharding).

@@ -23,6 +23,8 @@ inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
   }
   return out;
 }
+inline const char* kInflationHelp =
+    "Learned planners: the agents see obstacles this many metres larger (default 0.04)";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

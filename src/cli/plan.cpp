@@ -48,6 +48,7 @@ void add_plan(CLI::App& app) {
     std::string svg, png, policy;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
+    double inflation = kDefaultObstacleInflation;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -60,6 +61,7 @@ void add_plan(CLI::App& app) {
                   "Learned planners: policy file (default: the shipped one)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
+  cmd->add_option("--marl-inflation", a->inflation, kInflationHelp);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {
@@ -70,6 +72,7 @@ void add_plan(CLI::App& app) {
     opt.optimizer.exact_hessian = !a->lbfgs;
     opt.optimizer.ipopt = ipopt_pairs(a->ipopt);
     opt.policy = a->policy;
+    opt.marl_inflation = a->inflation;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())

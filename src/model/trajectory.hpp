@@ -23,7 +23,7 @@ struct Trajectory {
 
   // An empty trajectory sized for the robot's UAVs, winches and cables.
   static Trajectory for_robot(const RobotParams& robot);
-  // Append one sample; winch lengths are taken from the platform when not given.
+  // Append one sample (winch_lengths(robot, q.platform) gives the taut winch lengths).
   void push_back(double time, const Configuration& q, const std::vector<double>& winch,
                  const std::vector<double>& cable_tensions = {});
   Configuration configuration(int k) const;

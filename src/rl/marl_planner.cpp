@@ -41,10 +41,12 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   return r;
 }
 
-Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed) {
+Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
+                         double obstacle_inflation) {
   EnvConfig env;
   env.backend = EnvBackend::kQuasiStatic;
   env.time_limit = kTimeLimit;
+  env.obstacle_inflation = obstacle_inflation;
   return rollout(policy, scenario, env, false, seed);
 }
 
@@ -54,6 +56,7 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   env.sim = sim;
   env.observation_noise = sim.sensor_noise;
   env.time_limit = options_.time_limit;
+  env.obstacle_inflation = options_.obstacle_inflation;
   const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed);
 
   PlanResult r;

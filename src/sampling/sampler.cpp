@@ -104,47 +104,78 @@ void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& r
   }
 }
 
+// The configuration space of a scenario with its validity checker (clearance with `radii`).
+struct Problem {
+  Space geo;
+  std::unique_ptr<og::SimpleSetup> ss;
+  std::uint64_t sampler_count = 0;
+  Problem(const Scenario& scenario, const SamplerOptions& options, const BodyRadii& radii)
+      : geo{&scenario.robot, std::make_shared<ob::CompoundStateSpace>(),
+            options.max_polar_deg * M_PI / 180} {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    const RobotParams& robot = scenario.robot;
+    for (const Vec3& a : scenario.start_aerial) {
+      const Vec3 d = (a - scenario.start).normalized();
+      geo.max_polar = std::max(geo.max_polar, std::acos(std::clamp(d.z(), -1.0, 1.0)));
+    }
+    auto pos = std::make_shared<ob::RealVectorStateSpace>(3);
+    ob::RealVectorBounds bounds(3);
+    for (int c = 0; c < 3; ++c) {
+      bounds.setLow(c, robot.workspace.lo[c]);
+      bounds.setHigh(c, robot.workspace.hi[c]);
+    }
+    bounds.setLow(2, std::max(robot.workspace.lo.z(), robot.min_height_platform));
+    pos->setBounds(bounds);
+    geo.space->addSubspace(pos, 1.0);
+    for (int i = 0; i < robot.n_aerial(); ++i) {
+      auto polar = std::make_shared<ob::RealVectorStateSpace>(1);
+      polar->setBounds(0.0, geo.max_polar);
+      const double L = robot.aerial_cable_lengths[i];
+      geo.space->addSubspace(polar, L);  // weights make angles roughly metres of UAV motion
+      geo.space->addSubspace(std::make_shared<ob::SO2StateSpace>(), 0.5 * L);
+    }
+    const std::uint64_t seed = options.seed;
+    geo.space->setStateSamplerAllocator([this, seed](const ob::StateSpace* s) {
+      return std::make_shared<SeededSampler>(s, geo, Rng::derive(seed, sampler_count++));
+    });
+    ss = std::make_unique<og::SimpleSetup>(geo.space);
+    const std::vector<Obstacle>* obstacles = &scenario.obstacles;
+    ss->setStateValidityChecker([this, obstacles, radii](const ob::State* s) {
+      return check_configuration(*geo.robot, *obstacles, geo.to_configuration(s), radii).valid();
+    });
+    ss->getSpaceInformation()->setStateValidityCheckingResolution(options.resolution);
+  }
+  // shortcut, densify, shortcut again (later shortcuts can start from mid-segment points), then
+  // densify to the output spacing and time-parameterise
+  Trajectory finish(og::PathGeometric& path, const SamplerOptions& options, int* states) {
+    const auto& si = ss->getSpaceInformation();
+    Rng rng(Rng::derive(options.seed, 77));
+    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    path.interpolate(std::max<unsigned>(2, static_cast<unsigned>(std::ceil(path.length() / 0.1))));
+    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    path.interpolate(std::max<unsigned>(
+        2, static_cast<unsigned>(std::ceil(path.length() / options.waypoint_spacing))));
+    std::vector<Configuration> configs;
+    for (const ob::State* s : path.getStates()) configs.push_back(geo.to_configuration(s));
+    *states = static_cast<int>(configs.size());
+    return time_parameterize(*geo.robot, configs, options.speed_margin);
+  }
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
 SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
-  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const RobotParams& robot = scenario.robot;
   SamplerResult result;
-
-  Space geo{&robot, std::make_shared<ob::CompoundStateSpace>(), options.max_polar_deg * M_PI / 180};
-  for (const Vec3& a : scenario.start_aerial) {
-    const Vec3 d = (a - scenario.start).normalized();
-    geo.max_polar = std::max(geo.max_polar, std::acos(std::clamp(d.z(), -1.0, 1.0)));
-  }
-  auto pos = std::make_shared<ob::RealVectorStateSpace>(3);
-  ob::RealVectorBounds bounds(3);
-  for (int c = 0; c < 3; ++c) {
-    bounds.setLow(c, robot.workspace.lo[c]);
-    bounds.setHigh(c, robot.workspace.hi[c]);
-  }
-  bounds.setLow(2, std::max(robot.workspace.lo.z(), robot.min_height_platform));
-  pos->setBounds(bounds);
-  geo.space->addSubspace(pos, 1.0);
-  for (int i = 0; i < robot.n_aerial(); ++i) {
-    auto polar = std::make_shared<ob::RealVectorStateSpace>(1);
-    polar->setBounds(0.0, geo.max_polar);
-    const double L = robot.aerial_cable_lengths[i];
-    geo.space->addSubspace(polar, L);  // weights make angles roughly metres of UAV motion
-    geo.space->addSubspace(std::make_shared<ob::SO2StateSpace>(), 0.5 * L);
-  }
-  std::uint64_t sampler_count = 0;
-  geo.space->setStateSamplerAllocator([&geo, &sampler_count, &options](const ob::StateSpace* s) {
-    return std::make_shared<SeededSampler>(s, geo, Rng::derive(options.seed, sampler_count++));
-  });
-
-  og::SimpleSetup ss(geo.space);
+  Problem problem(scenario, options, robot.planning);
+  const Space& geo = problem.geo;
+  og::SimpleSetup& ss = *problem.ss;
   const auto& si = ss.getSpaceInformation();
-  ss.setStateValidityChecker([&](const ob::State* s) {
-    const Configuration q = geo.to_configuration(s);
-    return check_configuration(robot, scenario.obstacles, q, robot.planning).valid();
-  });
-  si->setStateValidityCheckingResolution(options.resolution);
 
   ob::ScopedState<> start(geo.space);
   geo.from_configuration(scenario.start_configuration(), start.get());
@@ -160,7 +191,7 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
   }
   if (!goals->hasStates() || !si->isValid(start.get())) {
     result.status = goals->hasStates() ? "Invalid start" : "Invalid goal";
-    result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    result.time_s = seconds_since(t0);
     return result;
   }
   ss.setGoal(goals);
@@ -180,21 +211,56 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
   result.status = st.asString();
   if (st == ob::PlannerStatus::EXACT_SOLUTION) {
     og::PathGeometric path = ss.getSolutionPath();
-    Rng rng(Rng::derive(options.seed, 77));
-    // shortcut, densify, shortcut again: later shortcuts can start from mid-segment points
-    shortcut(si, path, rng, options.shortcut_attempts / 2);
-    path.interpolate(std::max<unsigned>(2, static_cast<unsigned>(std::ceil(path.length() / 0.1))));
-    shortcut(si, path, rng, options.shortcut_attempts / 2);
-    path.interpolate(std::max<unsigned>(
-        2, static_cast<unsigned>(std::ceil(path.length() / options.waypoint_spacing))));
-    std::vector<Configuration> configs;
-    for (const ob::State* s : path.getStates()) configs.push_back(geo.to_configuration(s));
     // the platform ends exactly at the target (the goal state's position)
-    result.trajectory = time_parameterize(robot, configs, options.speed_margin);
-    result.states = static_cast<int>(configs.size());
+    result.trajectory = problem.finish(path, options, &result.states);
     result.solved = true;
   }
-  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.time_s = seconds_since(t0);
+  return result;
+}
+
+SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
+                            const SamplerOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SamplerResult result;
+  if (path.size() == 0) {
+    result.status = "Empty path";
+    result.time_s = seconds_since(t0);
+    return result;
+  }
+  const RobotParams& robot = scenario.robot;
+  SamplerOptions wide = options;  // the space must hold every state of the path
+  for (int k = 0; k < path.size(); ++k)
+    for (int i = 0; i < robot.n_aerial(); ++i) {
+      const Vec3 d = (path.aerial[i][k] - path.platform[k]).normalized();
+      wide.max_polar_deg =
+          std::max(wide.max_polar_deg, std::acos(std::clamp(d.z(), -1.0, 1.0)) * 180 / M_PI);
+    }
+  Problem problem(scenario, wide, robot.planning);
+  const auto& si = problem.ss->getSpaceInformation();
+  si->setup();  // the motion validator's resolution (solve() does this for sample_path)
+  og::PathGeometric geometric(si);
+  ob::ScopedState<> s(problem.geo.space);
+  for (int k = 0; k < path.size(); ++k) {
+    problem.geo.from_configuration(path.configuration(k), s.get());
+    geometric.append(s.get());
+  }
+  // end exactly at the target: the last configuration carried there, when that motion is valid
+  Configuration end = path.configuration(path.size() - 1);
+  const Vec3 shift = scenario.target - end.platform;
+  end.platform += shift;
+  for (Vec3& a : end.aerial) a += shift;
+  problem.geo.from_configuration(end, s.get());
+  if (!si->isValid(s.get()) || !si->checkMotion(geometric.getStates().back(), s.get())) {
+    result.status = "The path's end cannot be carried to the target";
+    result.time_s = seconds_since(t0);
+    return result;
+  }
+  geometric.append(s.get());
+  result.trajectory = problem.finish(geometric, options, &result.states);
+  result.solved = true;
+  result.status = "Shortcut";
+  result.time_s = seconds_since(t0);
   return result;
 }
 

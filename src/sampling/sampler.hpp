@@ -34,6 +34,13 @@ struct SamplerResult {
 
 SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options);
 
+// A given path (e.g. the learned rollout) carried on to the target and shortcut the way
+// sample_path's own is, keeping every state clear with the physical radii (the judge's rule; the
+// optimizer adds the planning margins). Not solved when the path's end cannot be carried to the
+// target by a valid motion.
+SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
+                            const SamplerOptions& options);
+
 // Ceres least squares onto the feasible set: cable closure, equilibrium with tension bounds, and
 // clearance (planning radii), heights and UAV separation as hinge residuals, staying near `q`.
 struct RepairResult {

@@ -142,6 +142,33 @@ TEST(Env, CollisionMarginEndsTheEpisodeBeforeContact) {
   EXPECT_LT(early.clearance.value, 0.03);
 }
 
+TEST(Env, ObstacleInflationChangesOnlyWhatTheAgentsSee) {
+  const Scenario s = realworld_scenario();
+  ASSERT_FALSE(s.obstacles.empty());
+  EnvConfig plain, inflated;
+  inflated.obstacle_inflation = 0.05;
+  MultiAgentEnv a(s.robot, plain), b(s.robot, inflated);
+  std::vector<Eigen::VectorXf> oa = a.reset(s, 1), ob = b.reset(s, 1);
+  const RobotParams& r = s.robot;
+  const int size = 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 3;  // the obstacle's size
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < a.num_agents(); ++i) {
+      ASSERT_EQ(oa[i].size(), ob[i].size());
+      for (int j = 0; j < oa[i].size(); ++j) {
+        const double grow = j == size || j == size + 1 ? 0.1 : j == size + 2 ? 0.05 : 0.0;
+        EXPECT_NEAR(ob[i][j] - oa[i][j], grow, 1e-6) << "agent " << i << " entry " << j;
+      }
+    }
+    const std::vector<Eigen::VectorXf> act = constant_actions(a, 0.3f);
+    const EnvStep sa = a.step(act), sb = b.step(act);
+    // the judge and the reward use the true obstacle
+    EXPECT_EQ(sa.info.clearance.value, sb.info.clearance.value);
+    EXPECT_EQ(sa.rewards, sb.rewards);
+    oa = sa.observations;
+    ob = sb.observations;
+  }
+}
+
 TEST(Env, EachRewardGroupSwitchesOff) {
   const Scenario s = realworld_scenario();
   for (int g = 0; g < 3; ++g) {

@@ -42,6 +42,37 @@ TEST(Sampler, SameSeedSamePath) {
   EXPECT_FALSE(same);  // another seed, another path
 }
 
+TEST(Sampler, ShortcutsAGivenPathAndCarriesItToTheTarget) {
+  const Scenario s = realworld_scenario();
+  SamplerOptions raw;
+  raw.shortcut_attempts = 0;  // RRT-Connect's own jagged path
+  const SamplerResult r = sample_path(s, raw);
+  ASSERT_TRUE(r.solved) << r.status;
+  // stop short of the target, as a learned rollout does (within the reach tolerance)
+  Trajectory path = Trajectory::for_robot(s.robot);
+  for (int k = 0; k < r.trajectory.size(); ++k) {
+    if ((r.trajectory.platform[k] - s.target).norm() < 0.02) break;
+    path.push_back(r.trajectory.t[k], r.trajectory.configuration(k),
+                   winch_lengths(s.robot, r.trajectory.platform[k]));
+  }
+  const SamplerResult sc = shortcut_path(s, path, SamplerOptions{});
+  ASSERT_TRUE(sc.solved) << sc.status;
+  const Trajectory& tr = sc.trajectory;
+  tr.validate(s.robot);
+  EXPECT_LT((tr.platform.front() - s.start).norm(), 1e-9);
+  EXPECT_LT((tr.platform.back() - s.target).norm(), 1e-9);
+  EXPECT_LT(path_length(tr.platform), 0.8 * path_length(path.platform));
+  for (int k = 0; k < tr.size(); ++k)
+    EXPECT_TRUE(
+        check_configuration(s.robot, s.obstacles, tr.configuration(k), s.robot.planning).valid())
+        << "waypoint " << k;
+  // the start alone: carrying it to the target runs through the building
+  Trajectory start = Trajectory::for_robot(s.robot);
+  start.push_back(0.0, s.start_configuration(), winch_lengths(s.robot, s.start));
+  EXPECT_FALSE(shortcut_path(s, start, SamplerOptions{}).solved);
+  EXPECT_FALSE(shortcut_path(s, Trajectory::for_robot(s.robot), SamplerOptions{}).solved);
+}
+
 TEST(Repair, ProjectsBrokenConfigurationsOntoTheFeasibleSet) {
   const Scenario s = realworld_scenario();
   Rng rng(4);
