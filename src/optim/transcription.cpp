@@ -80,6 +80,11 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   nlp_.x_lo[L.time()] = 0.5;
   nlp_.x_hi[L.time()] = options.max_time;
   for (int v = L.duals_begin(); v < nlp_.n; ++v) nlp_.x_lo[v] = 0.0;
+  // a box's planes all have certificates in [0, 1]^6 (n = lambda+ - lambda-): bounding them cuts
+  // off no plane, only the degenerate growth of opposite pairs
+  for (const SweptBody& s : bodies_)
+    if (scenario.obstacles[s.obstacle].is_cuboid())
+      for (int f = 0; f < 6; ++f) nlp_.x_hi[s.dual + f] = 1.0;
 
   // constraints and costs
   const double margin = options.speed_margin;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <set>
 
 #include "model/random.hpp"
 #include "model/scenario.hpp"
@@ -51,6 +52,7 @@ json TrainConfig::to_json() const {
   j["backend"] = backend;
   j["eval_every"] = eval_every;
   j["eval_episodes"] = eval_episodes;
+  j["keep_snapshots"] = keep_snapshots;
   j["checkpoint_every"] = checkpoint_every;
   j["obstacle_free"] = obstacle_free;
   j["target_max_distance"] = target_max_distance;
@@ -122,6 +124,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "init_from", c.init_from, source);
   read_key(j, "eval_every", c.eval_every, source);
   read_key(j, "eval_episodes", c.eval_episodes, source);
+  read_key(j, "keep_snapshots", c.keep_snapshots, source);
   read_key(j, "checkpoint_every", c.checkpoint_every, source);
   read_key(j, "obstacle_free", c.obstacle_free, source);
   read_key(j, "target_max_distance", c.target_max_distance, source);
@@ -562,6 +565,10 @@ void Trainer::evaluate() {
   last_eval_ = static_cast<double>(ok) / c_.eval_episodes;
   eval_log_ << step_ << "," << st.phase << "," << st.scale << "," << last_eval_ << "\n";
   eval_log_.flush();
+  if (c_.keep_snapshots) {
+    fs::create_directories(dir_ + "/snapshots");
+    export_policy(dir_ + "/snapshots/policy-" + std::to_string(step_) + ".ctp");
+  }
   // keep the best policy of the final stage (curriculum complete); before that, the latest
   if (st.phase < 3 || st.scale < 1.0 || last_eval_ >= best_eval_) {
     if (st.phase == 3 && st.scale >= 1.0) best_eval_ = last_eval_;
@@ -620,21 +627,34 @@ void Trainer::load_networks(const std::string& dir) {
     });
 }
 
+namespace {
+// TrainConfig keys a resumed run may change
+const std::set<std::string> kScheduleKeys = {
+    "total_steps",      "exploration_noise", "exploration_noise_final",
+    "curriculum_start", "curriculum_end",    "eval_every",
+    "eval_episodes",    "checkpoint_every",  "keep_snapshots"};
+}  // namespace
+
 void Trainer::restore() {
   const std::string dst = dir_ + "/checkpoint";
   if (!fs::exists(dst + "/state.json"))
     throw InputError(dst + ": no checkpoint to resume from (state.json missing)");
   const json st = json::parse(read_text_file(dst + "/state.json"));
-  // the same run: only its length may change (training for longer)
-  // (keys added to TrainConfig since the checkpoint take their defaults)
+  // the same run: only its schedule may change (training for longer, with less noise, at the
+  // final obstacle sizes, evaluated and kept differently); networks, rewards, learning and seeds
+  // may not (keys added to TrainConfig since the checkpoint take their defaults)
   json saved = TrainConfig::from_json(st["config"], dst + "/state.json").to_json();
   json now = c_.to_json();
-  saved.erase("total_steps");
-  now.erase("total_steps");
-  if (saved != now)
-    throw InputError(dst +
-                     "/state.json: the checkpoint was made with another configuration "
-                     "(only total_steps may change on resume)");
+  std::string changed;
+  for (const auto& [key, value] : now.items()) {
+    if (saved.contains(key) && saved[key] == value) continue;
+    if (kScheduleKeys.count(key)) continue;
+    changed += (changed.empty() ? "" : ", ") + key;
+  }
+  if (!changed.empty())
+    throw InputError(dst + "/state.json: the checkpoint was made with another " + changed +
+                     " (on resume only the schedule may change: total_steps, exploration noise, "
+                     "curriculum, evaluation, checkpoints, snapshots)");
   load_networks(dst);
   // the replay buffer is large and may be left out of a shipped checkpoint: then it refills
   if (fs::exists(dst + "/replay.bin")) replay_.load(dst + "/replay.bin");

@@ -41,6 +41,9 @@ struct TrainConfig {
   RewardConfig reward;
   long eval_every = 50000;  // transitions between evaluations
   int eval_episodes = 40;   // seeded validation cases (quasi-static)
+  // also export the actors at every evaluation as snapshots/policy-STEP.ctp (to choose among them
+  // on a larger validation suite afterwards)
+  bool keep_snapshots = false;
   long checkpoint_every = 50000;
   bool obstacle_free = false;        // train on phase 1 only (the small-task test)
   double target_max_distance = 1e9;  // targets within this of the start [m]

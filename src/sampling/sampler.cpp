@@ -245,18 +245,46 @@ SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
     problem.geo.from_configuration(path.configuration(k), s.get());
     geometric.append(s.get());
   }
-  // end exactly at the target: the last configuration carried there, when that motion is valid
+  // End exactly at the target. Goals: the last configuration carried there (on its cable spheres,
+  // repaired onto feasible tensions if need be), then sample_path's seeded placements. The path
+  // is cut at its latest valid state with a valid motion to a goal (a rollout's last states may
+  // have slack cables, which the planning model does not allow).
+  std::vector<Configuration> goals;
   Configuration end = path.configuration(path.size() - 1);
   const Vec3 shift = scenario.target - end.platform;
   end.platform += shift;
   for (Vec3& a : end.aerial) a += shift;
   problem.geo.from_configuration(end, s.get());
-  if (!si->isValid(s.get()) || !si->checkMotion(geometric.getStates().back(), s.get())) {
-    result.status = "The path's end cannot be carried to the target";
+  end = problem.geo.to_configuration(s.get());
+  if (check_configuration(robot, scenario.obstacles, end, robot.planning).valid()) {
+    goals.push_back(end);
+  } else if (const RepairResult fixed = repair_configuration(robot, scenario.obstacles, end, true);
+             fixed.valid) {
+    goals.push_back(fixed.q);
+  }
+  for (int g = 0; g < options.goal_placements; ++g)
+    if (const auto place = find_placement(robot, scenario.obstacles, scenario.target,
+                                          Rng::derive(options.seed, 1000 + g), 1500))
+      goals.push_back(*place);
+  bool joined = false;
+  auto& states = geometric.getStates();
+  for (const Configuration& goal : goals) {
+    problem.geo.from_configuration(goal, s.get());
+    if (!si->isValid(s.get())) continue;
+    for (int k = static_cast<int>(states.size()) - 1; k >= 0 && !joined; --k) {
+      if (!si->isValid(states[k]) || !si->checkMotion(states[k], s.get())) continue;
+      for (size_t j = k + 1; j < states.size(); ++j) si->freeState(states[j]);
+      states.resize(k + 1);
+      geometric.append(s.get());
+      joined = true;
+    }
+    if (joined) break;
+  }
+  if (!joined) {
+    result.status = "No valid motion from the path to the target";
     result.time_s = seconds_since(t0);
     return result;
   }
-  geometric.append(s.get());
   result.trajectory = problem.finish(geometric, options, &result.states);
   result.solved = true;
   result.status = "Shortcut";

@@ -34,10 +34,10 @@ struct SamplerResult {
 
 SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options);
 
-// A given path (e.g. the learned rollout) carried on to the target and shortcut the way
-// sample_path's own is, keeping every state clear with the physical radii (the judge's rule; the
-// optimizer adds the planning margins). Not solved when the path's end cannot be carried to the
-// target by a valid motion.
+// A given path (e.g. the learned rollout) joined to the target and shortcut the way
+// sample_path's own is, with the planning radii. The join: from the path's latest valid state by
+// a valid motion to a valid configuration at the target (the path's end carried there, else one
+// of sample_path's placements). Not solved when no such join exists.
 SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
                             const SamplerOptions& options);
 

@@ -75,16 +75,24 @@ TEST(Trainer, ResumeAfterAKillContinuesFromTheCheckpoint) {
   const nlohmann::json st = nlohmann::json::parse(read_text_file(dir + "/checkpoint/state.json"));
   EXPECT_EQ(st["step"], 2000);
 
-  // another configuration is refused; the same one (longer, even) resumes
+  // other networks or rewards are refused; the same run with another schedule (longer, less
+  // noise, snapshots kept) resumes
   TrainConfig other = c;
   other.hidden = {16};
   EXPECT_THROW(train(other, dir, true), InputError);
+  other = c;
+  other.reward.collision_penalty = 5.0;
+  EXPECT_THROW(train(other, dir, true), InputError);
   c.total_steps = 8000;
+  c.exploration_noise = c.exploration_noise_final = 0.05;
+  c.keep_snapshots = true;
   train(c, dir, true);
   EXPECT_EQ(logged_steps(dir), (std::vector<long>{2000, 4000, 6000, 8000}));
   const nlohmann::json end = nlohmann::json::parse(read_text_file(dir + "/checkpoint/state.json"));
   EXPECT_EQ(end["step"], 8000);
   EXPECT_NO_THROW(load_policy(dir + "/policy.ctp"));
+  for (int step : {4000, 6000, 8000})
+    EXPECT_NO_THROW(load_policy(dir + "/snapshots/policy-" + std::to_string(step) + ".ctp"));
 }
 
 // Fine-tuning starts from another run's networks: with no update in between, its exported actors
