@@ -113,7 +113,7 @@ int run(int argc, char** argv) {
   cli::Progress bar("warm-start study", static_cast<int>(suite.scenarios.size()));
   int done = 0;
   for (const Scenario& sc : suite.scenarios) {
-    // the three guesses, computed once per case
+    // the guesses, computed once per case
     std::vector<std::pair<std::string, std::optional<Trajectory>>> guesses;
     std::vector<double> guess_time;
     guesses.emplace_back("straight", std::nullopt);
@@ -130,6 +130,16 @@ int run(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     guesses.emplace_back("marl",
                          ro.last.reached ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
+    // the hybrid's guess: the rollout shortcut and joined to the target
+    std::optional<Trajectory> shortcut;
+    double shortcut_s = guess_time.back();
+    if (ro.last.reached) {
+      const sampling::SamplerResult sh = sampling::shortcut_path(sc, ro.trajectory, so);
+      shortcut_s += sh.time_s;
+      if (sh.solved) shortcut = sh.trajectory;
+    }
+    guesses.emplace_back("marl shortcut", shortcut);
+    guess_time.push_back(shortcut_s);
     // the best a primal guess can be: the cold start's own solution (a diagnostic bound)
     const optim::OptimizerResult cold = optim::optimize(sc, optim::OptimizerOptions{});
     guesses.emplace_back("optimum",
@@ -186,8 +196,9 @@ int run(int argc, char** argv) {
   std::ostringstream md;
   md << "| guess | Ipopt setting | guesses | solved | median iterations | median solve [s] | "
         "median guess [s] | path / cold path (mean) |\n|---|---|---|---|---|---|---|---|\n";
-  for (const std::string g : {"straight", "ompl", "marl", "optimum", "optimum x, geometric duals",
-                              "optimum x, statics tensions", "optimum x", "optimum x+mult"})
+  for (const std::string g :
+       {"straight", "ompl", "marl", "marl shortcut", "optimum", "optimum x, geometric duals",
+        "optimum x, statics tensions", "optimum x", "optimum x+mult"})
     for (const Setting& s : sets) {
       int avail = 0, ok = 0;
       std::vector<double> it, t, gt, ratio;

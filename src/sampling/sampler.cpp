@@ -105,10 +105,13 @@ void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& r
 }
 
 // The configuration space of a scenario with its validity checker (clearance with `radii`).
+// Pinned in memory: its callbacks hold `this`.
 struct Problem {
   Space geo;
   std::unique_ptr<og::SimpleSetup> ss;
   std::uint64_t sampler_count = 0;
+  Problem(const Problem&) = delete;
+  Problem& operator=(const Problem&) = delete;
   Problem(const Scenario& scenario, const SamplerOptions& options, const BodyRadii& radii)
       : geo{&scenario.robot, std::make_shared<ob::CompoundStateSpace>(),
             options.max_polar_deg * M_PI / 180} {

@@ -1,4 +1,6 @@
 // Every planner end to end on real scenarios, judged in the MuJoCo simulation.
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "cli/api.hpp"
@@ -130,6 +132,17 @@ TEST(Planners, UnknownPlannerIsBadInput) {
   PlanOptions opt;
   opt.planner = "astar";
   EXPECT_THROW(make_planner(opt), InputError);
+}
+
+TEST(Planners, BadObstacleInflationIsBadInput) {
+  PlanOptions opt;
+  opt.planner = "marl";
+  for (double m : {-0.01, 1.0, std::nan("")}) {
+    opt.marl_inflation = m;
+    EXPECT_THROW(make_planner(opt), InputError) << m;
+  }
+  opt.marl_inflation = 0.0;
+  EXPECT_NO_THROW(make_planner(opt));
 }
 
 }  // namespace
