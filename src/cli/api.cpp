@@ -19,16 +19,18 @@ namespace {
 // path; a solve that fails returns the learned rollout, marked unrefined.
 class HybridPlanner : public OfflinePlanner {
  public:
-  HybridPlanner(rl::Policy policy, double inflation, optim::OptimizerOptions opt,
-                sampling::SamplerOptions sampler)
+  HybridPlanner(rl::Policy policy, double inflation, double inflation_top,
+                optim::OptimizerOptions opt, sampling::SamplerOptions sampler)
       : policy_(std::move(policy)),
         inflation_(inflation),
+        inflation_top_(inflation_top),
         opt_(std::move(opt)),
         sampler_(std::move(sampler)) {}
   std::string name() const override { return "hybrid"; }
   PlanOutcome plan(const Scenario& scenario) override {
     const auto t0 = std::chrono::steady_clock::now();
-    const rl::Rollout ro = rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_);
+    const rl::Rollout ro =
+        rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_, inflation_top_);
     const double rollout_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::optional<Trajectory> guess;
@@ -73,7 +75,7 @@ class HybridPlanner : public OfflinePlanner {
 
  private:
   rl::Policy policy_;
-  double inflation_;
+  double inflation_, inflation_top_;
   optim::OptimizerOptions opt_;
   sampling::SamplerOptions sampler_;
 };
@@ -112,16 +114,19 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
                        ": no trained policy here; train one with `ctap train` or give "
                        "--policy FILE");
     rl::Policy policy = rl::load_policy(path);
-    if (!(options.marl_inflation >= 0.0 && options.marl_inflation < 1.0))
-      throw InputError("--marl-inflation: expected a margin in [0, 1) m, got " +
-                       std::to_string(options.marl_inflation));
+    for (const auto& [flag, m] : {std::pair{"--marl-inflation", options.marl_inflation},
+                                  std::pair{"--marl-inflation-top", options.marl_inflation_top}})
+      if (!(m >= 0.0 && m < 1.0))
+        throw InputError(std::string(flag) + ": expected a margin in [0, 1) m, got " +
+                         std::to_string(m));
     if (options.planner == "marl") {
       rl::MarlOptions mo;
       mo.obstacle_inflation = options.marl_inflation;
+      mo.obstacle_inflation_top = options.marl_inflation_top;
       return std::make_unique<rl::MarlPlanner>(std::move(policy), mo);
     }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
-                                           options.optimizer, sampler);
+                                           options.marl_inflation_top, options.optimizer, sampler);
   }
   if (options.planner == "replan") {
     // the learned rollout is its second warm start, when a policy is at hand

@@ -20,8 +20,10 @@ struct PlanOptions {
   std::string planner = "opt";  // one of planner_names()
   std::string policy;           // learned planners: policy file (default: the shipped one)
   std::uint64_t seed = 1;
-  // learned planners: [m] the agents see obstacles this much larger (EnvConfig)
+  // learned planners: [m] the agents see obstacles this much larger on the sides, on top
+  // (EnvConfig)
   double marl_inflation = kDefaultObstacleInflation;
+  double marl_inflation_top = kDefaultObstacleInflationTop;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;

@@ -81,6 +81,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.sim = bench_sim_options(spec, i, s.robot);
       opt.optimizer.ipopt = spec.ipopt;
       opt.marl_inflation = spec.marl_inflation;
+      opt.marl_inflation_top = spec.marl_inflation_top;
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)
@@ -132,6 +133,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["ipopt"] = json::object();
   for (const auto& [k, v] : spec.ipopt) s["ipopt"][k] = v;
   s["marl_inflation"] = spec.marl_inflation;
+  s["marl_inflation_top"] = spec.marl_inflation_top;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -336,6 +338,7 @@ json merge_summaries(const std::vector<json>& shards) {
   for (const auto& [k, v] : shards.front().value("ipopt", json::object()).items())
     spec.ipopt.emplace_back(k, v.get<std::string>());
   spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
+  spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {

@@ -21,8 +21,9 @@ struct BenchSpec {
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
   // Ipopt options for every optimizer planner (name, value), e.g. {"mu_init", "0.01"}
   std::vector<std::pair<std::string, std::string>> ipopt;
-  double marl_inflation =
-      kDefaultObstacleInflation;  // learned planners' obstacle margin (PlanOptions)
+  // learned planners' obstacle margins (PlanOptions)
+  double marl_inflation = kDefaultObstacleInflation;
+  double marl_inflation_top = kDefaultObstacleInflationTop;
 };
 
 // The suite's scenarios (every one, before sharding).

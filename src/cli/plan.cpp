@@ -32,8 +32,9 @@ void print_result(const PlanResult& r, std::ostream& os) {
       os << ", reached at t = " << std::setprecision(1) << r.reach_time_s << " s";
     os << std::setprecision(3) << "\n  min clearance   " << r.min_clearance_m << " m ("
        << r.min_clearance_body << ")\n";
-    os << "  tracking        platform rms " << r.tracking.platform_rms << " m, max "
-       << r.tracking.platform_max << " m\n";
+    if (!r.plan.empty())  // learned planners have no plan to track
+      os << "  tracking        platform rms " << r.tracking.platform_rms << " m, max "
+         << r.tracking.platform_max << " m\n";
   }
   if (!r.note.empty()) os << "  note: " << r.note << "\n";
 }
@@ -48,7 +49,7 @@ void add_plan(CLI::App& app) {
     std::string svg, png, policy;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
-    double inflation = kDefaultObstacleInflation;
+    double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -62,6 +63,7 @@ void add_plan(CLI::App& app) {
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp);
+  cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {
@@ -73,6 +75,7 @@ void add_plan(CLI::App& app) {
     opt.optimizer.ipopt = ipopt_pairs(a->ipopt);
     opt.policy = a->policy;
     opt.marl_inflation = a->inflation;
+    opt.marl_inflation_top = a->inflation_top;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())

@@ -92,7 +92,7 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
     const Obstacle o0 = scenario_.obstacles[0].translated(scenario_.obstacle_velocity * time_);
     put_pos(o0.bottom_center(), 2.5);
     const double m = config_.obstacle_inflation;
-    put(o0.size() + Vec3(2 * m, 2 * m, m), 1.0);
+    put(o0.size() + Vec3(2 * m, 2 * m, config_.obstacle_inflation_top), 1.0);
     put(scenario_.obstacle_velocity, va);
   } else {
     for (int c = 0; c < 9; ++c) o[k++] = 0.0f;

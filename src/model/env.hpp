@@ -42,18 +42,19 @@ struct RewardConfig {
   double broken_penalty = 10.0;  // the platform leaves the workspace (episode ends)
 };
 
-// [m] the learned planners' default obstacle_inflation at execution, chosen for the shipped
-// policy on validation suites (seeds 2 and 3, not the reported seed 1; data/policy/README.md)
-constexpr double kDefaultObstacleInflation = 0.04;
+// [m] the learned planners' default obstacle inflation at execution (sides, top), chosen for the
+// shipped policy on validation suites (seeds 2 and 3, not the reported seed 1;
+// data/policy/README.md)
+constexpr double kDefaultObstacleInflation = 0.04, kDefaultObstacleInflationTop = 0.12;
 
 struct EnvConfig {
   EnvBackend backend = EnvBackend::kQuasiStatic;
   RewardConfig reward;
   double time_limit = 40.0;        // [s] simulated; then truncated
   double observation_noise = 0.0;  // std of noise on observed positions [m], per agent
-  // [m] the agents see the obstacle grown by this on each side and on top (a safety margin at
-  // execution; the judge and the reward use the true obstacle)
-  double obstacle_inflation = 0.0;
+  // [m] the agents see the obstacle grown by this on each side and by the second on top (a safety
+  // margin at execution; the judge and the reward use the true obstacle)
+  double obstacle_inflation = 0.0, obstacle_inflation_top = 0.0;
   SimOptions sim;  // MuJoCo backend (and actuator failures for both backends)
 };
 

@@ -42,11 +42,12 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
 }
 
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
-                         double obstacle_inflation) {
+                         double obstacle_inflation, double obstacle_inflation_top) {
   EnvConfig env;
   env.backend = EnvBackend::kQuasiStatic;
   env.time_limit = kTimeLimit;
   env.obstacle_inflation = obstacle_inflation;
+  env.obstacle_inflation_top = obstacle_inflation_top;
   return rollout(policy, scenario, env, false, seed);
 }
 
@@ -57,6 +58,7 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   env.observation_noise = sim.sensor_noise;
   env.time_limit = options_.time_limit;
   env.obstacle_inflation = options_.obstacle_inflation;
+  env.obstacle_inflation_top = options_.obstacle_inflation_top;
   const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed);
 
   PlanResult r;

@@ -10,9 +10,10 @@
 namespace ctap::rl {
 
 struct MarlOptions {
-  bool threaded = true;      // one thread per agent
-  double time_limit = 60.0;  // [s] simulated (interface.md "Success")
-  double obstacle_inflation = kDefaultObstacleInflation;
+  bool threaded = true;                                   // one thread per agent
+  double time_limit = 60.0;                               // [s] simulated (interface.md "Success")
+  double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
+  double obstacle_inflation_top = kDefaultObstacleInflationTop;
 };
 
 // Roll the agents out in an environment until the episode ends; the trajectory of what happened.
@@ -28,7 +29,8 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
 // The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
 // time limit, agents run sequentially.
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
-                         double obstacle_inflation = kDefaultObstacleInflation);
+                         double obstacle_inflation = kDefaultObstacleInflation,
+                         double obstacle_inflation_top = kDefaultObstacleInflationTop);
 
 class MarlPlanner : public Planner {
  public:

@@ -140,8 +140,11 @@ TEST(Planners, BadObstacleInflationIsBadInput) {
   for (double m : {-0.01, 1.0, std::nan("")}) {
     opt.marl_inflation = m;
     EXPECT_THROW(make_planner(opt), InputError) << m;
+    opt.marl_inflation = 0.0;
+    opt.marl_inflation_top = m;
+    EXPECT_THROW(make_planner(opt), InputError) << m;
+    opt.marl_inflation_top = 0.0;
   }
-  opt.marl_inflation = 0.0;
   EXPECT_NO_THROW(make_planner(opt));
 }
 

@@ -147,6 +147,7 @@ TEST(Env, ObstacleInflationChangesOnlyWhatTheAgentsSee) {
   ASSERT_FALSE(s.obstacles.empty());
   EnvConfig plain, inflated;
   inflated.obstacle_inflation = 0.05;
+  inflated.obstacle_inflation_top = 0.07;
   MultiAgentEnv a(s.robot, plain), b(s.robot, inflated);
   std::vector<Eigen::VectorXf> oa = a.reset(s, 1), ob = b.reset(s, 1);
   const RobotParams& r = s.robot;
@@ -155,7 +156,7 @@ TEST(Env, ObstacleInflationChangesOnlyWhatTheAgentsSee) {
     for (int i = 0; i < a.num_agents(); ++i) {
       ASSERT_EQ(oa[i].size(), ob[i].size());
       for (int j = 0; j < oa[i].size(); ++j) {
-        const double grow = j == size || j == size + 1 ? 0.1 : j == size + 2 ? 0.05 : 0.0;
+        const double grow = j == size || j == size + 1 ? 0.1 : j == size + 2 ? 0.07 : 0.0;
         EXPECT_NEAR(ob[i][j] - oa[i][j], grow, 1e-6) << "agent " << i << " entry " << j;
       }
     }
