@@ -37,8 +37,8 @@ class HybridPlanner : public OfflinePlanner {
     std::string guess_name = "marl rollout", note;
     double guess_s = rollout_s;
     if (ro.last.reached) {
-      // the rollout's detours shortcut away (OMPL, planning radii): a start much nearer the
-      // optimum (real-world case: 18 iterations instead of 32)
+      // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
+      // (the warm-start study in benchmarks/README.md)
       const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler_);
       guess_s += sc.time_s;
       if (sc.solved) {
