@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "model/stopwatch.hpp"
 #include "optim/planner.hpp"
 #include "rl/marl_planner.hpp"
 #include "sampling/planner.hpp"
@@ -31,8 +32,7 @@ class HybridPlanner : public OfflinePlanner {
     const auto t0 = std::chrono::steady_clock::now();
     const rl::Rollout ro =
         rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_, inflation_top_);
-    const double rollout_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rollout_s = seconds_since(t0);
     std::optional<Trajectory> guess;
     std::string guess_name = "marl rollout", note;
     double guess_s = rollout_s;
@@ -107,18 +107,28 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     return std::make_unique<optim::OptimizationPlanner>(options.optimizer, guess, "opt-ompl");
   }
   if (options.planner == "ompl") return std::make_unique<sampling::SamplingPlanner>(sampler);
-  if (options.planner == "marl" || options.planner == "hybrid") {
-    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
-    if (options.policy.empty() && !std::ifstream(path))
-      throw InputError(path +
-                       ": no trained policy here; train one with `ctap train` or give "
-                       "--policy FILE");
-    rl::Policy policy = rl::load_policy(path);
+  if (options.planner == "marl" || options.planner == "hybrid" || options.planner == "replan") {
     for (const auto& [flag, m] : {std::pair{"--marl-inflation", options.marl_inflation},
                                   std::pair{"--marl-inflation-top", options.marl_inflation_top}})
       if (!(m >= 0.0 && m < 1.0))
         throw InputError(std::string(flag) + ": expected a margin in [0, 1) m, got " +
                          std::to_string(m));
+    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
+    const bool have_policy = !options.policy.empty() || std::ifstream(path).good();
+    if (options.planner == "replan") {
+      // the learned rollout is its second warm start, when a policy is at hand
+      ReplanOptions ro;
+      ro.obstacle_inflation = options.marl_inflation;
+      ro.obstacle_inflation_top = options.marl_inflation_top;
+      std::optional<rl::Policy> policy;
+      if (have_policy) policy = rl::load_policy(path);
+      return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), ro);
+    }
+    if (!have_policy)
+      throw InputError(path +
+                       ": no trained policy here; train one with `ctap train` or give "
+                       "--policy FILE");
+    rl::Policy policy = rl::load_policy(path);
     if (options.planner == "marl") {
       rl::MarlOptions mo;
       mo.obstacle_inflation = options.marl_inflation;
@@ -127,13 +137,6 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
                                            options.marl_inflation_top, options.optimizer, sampler);
-  }
-  if (options.planner == "replan") {
-    // the learned rollout is its second warm start, when a policy is at hand
-    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
-    std::optional<rl::Policy> policy;
-    if (!options.policy.empty() || std::ifstream(path)) policy = rl::load_policy(path);
-    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy));
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

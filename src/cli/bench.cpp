@@ -1,6 +1,7 @@
 #include "cli/bench.hpp"
 
 #include "model/random.hpp"
+#include "model/stopwatch.hpp"
 
 #include <unistd.h>
 
@@ -89,7 +90,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
                  s.name + " " + p + (r.success ? " ok" : " FAILED"));
     }
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = seconds_since(t0);
   return summarize(spec, std::move(runs), wall);
 }
 

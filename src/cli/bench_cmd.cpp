@@ -91,8 +91,10 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
-  cmd->add_option("--marl-inflation", a->spec.marl_inflation, kInflationHelp);
-  cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp);
+  cmd->add_option("--marl-inflation", a->spec.marl_inflation, kInflationHelp)
+      ->capture_default_str();
+  cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)
+      ->capture_default_str();
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
   auto* merge = cmd->add_subcommand("merge", "Join shard outputs into one summary");

@@ -24,10 +24,8 @@ inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
   return out;
 }
 inline const char* kInflationHelp =
-    "Learned planners: the agents see obstacles this many metres larger on every side (default "
-    "0.04)";
-inline const char* kInflationTopHelp =
-    "Learned planners: ... and this many metres higher (default 0.12)";
+    "Learned planners: the agents see obstacles this many metres larger on every side";
+inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

@@ -62,8 +62,9 @@ void add_plan(CLI::App& app) {
                   "Learned planners: policy file (default: the shipped one)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
-  cmd->add_option("--marl-inflation", a->inflation, kInflationHelp);
-  cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp);
+  cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
+  cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
+      ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "model/lower_bound.hpp"
+#include "model/stopwatch.hpp"
 #include "optim/planner.hpp"
 #include "rl/marl_planner.hpp"
 
@@ -34,10 +35,6 @@ Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& ob
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 // The rest of a plan from its time `from` on, starting at time 0.
 Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double from) {
@@ -79,7 +76,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
     if (!g && policy_ && guess_name == "marl rollout") {
-      const rl::Rollout ro = rl::planning_rollout(*policy_, local, sim.seed);
+      const rl::Rollout ro = rl::planning_rollout(
+          *policy_, local, sim.seed, options_.obstacle_inflation, options_.obstacle_inflation_top);
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }

@@ -4,6 +4,7 @@
 
 #include <optional>
 
+#include "model/env.hpp"
 #include "model/result.hpp"
 #include "optim/optimizer.hpp"
 #include "rl/policy.hpp"
@@ -16,6 +17,9 @@ struct ReplanOptions {
   // re-solves with mu-based bound multipliers and mu0 1e-4 (faster on these small changes: the
   // warm-start study in benchmarks/README.md); the first solve uses the given options
   bool mu_based_resolves = true;
+  // the learned rollout's obstacle margins (EnvConfig)
+  double obstacle_inflation = kDefaultObstacleInflation;
+  double obstacle_inflation_top = kDefaultObstacleInflationTop;
 };
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -17,6 +18,7 @@
 #include <ompl/util/Console.h>
 
 #include "model/random.hpp"
+#include "model/stopwatch.hpp"
 
 namespace ctap::sampling {
 
@@ -165,8 +167,11 @@ struct Problem {
   }
 };
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// Goal placement g of sample_path (seeded): a valid configuration at the target, if found.
+std::optional<Configuration> goal_placement(const Scenario& scenario, const SamplerOptions& options,
+                                            int g) {
+  return find_placement(scenario.robot, scenario.obstacles, scenario.target,
+                        Rng::derive(options.seed, 1000 + g), 1500);
 }
 
 }  // namespace
@@ -185,8 +190,7 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
   ss.setStartState(start);
   auto goals = std::make_shared<ob::GoalStates>(si);
   for (int g = 0; g < options.goal_placements; ++g) {
-    const auto place = find_placement(robot, scenario.obstacles, scenario.target,
-                                      Rng::derive(options.seed, 1000 + g), 1500);
+    const auto place = goal_placement(scenario, options, g);
     if (!place) continue;
     ob::ScopedState<> s(geo.space);
     geo.from_configuration(*place, s.get());
@@ -248,41 +252,36 @@ SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
     problem.geo.from_configuration(path.configuration(k), s.get());
     geometric.append(s.get());
   }
-  // End exactly at the target. Goals: the last configuration carried there (on its cable spheres,
-  // repaired onto feasible tensions if need be), then sample_path's seeded placements. The path
-  // is cut at its latest valid state with a valid motion to a goal (a rollout's last states may
-  // have slack cables, which the planning model does not allow).
-  std::vector<Configuration> goals;
+  // End exactly at the target. Goals, tried in turn: the last configuration carried there (on its
+  // cable spheres, repaired onto feasible tensions if need be), then sample_path's seeded
+  // placements. The path is cut at its latest valid state with a valid motion to the goal (a
+  // rollout's last states may have slack cables, which the planning model does not allow).
+  auto& states = geometric.getStates();
+  auto join = [&](const Configuration& goal) {
+    problem.geo.from_configuration(goal, s.get());
+    if (!si->isValid(s.get())) return false;
+    for (int k = static_cast<int>(states.size()) - 1; k >= 0; --k) {
+      if (!si->isValid(states[k]) || !si->checkMotion(states[k], s.get())) continue;
+      for (size_t j = k + 1; j < states.size(); ++j) si->freeState(states[j]);
+      states.resize(k + 1);
+      geometric.append(s.get());
+      return true;
+    }
+    return false;
+  };
   Configuration end = path.configuration(path.size() - 1);
   const Vec3 shift = scenario.target - end.platform;
   end.platform += shift;
   for (Vec3& a : end.aerial) a += shift;
   problem.geo.from_configuration(end, s.get());
   end = problem.geo.to_configuration(s.get());
-  if (check_configuration(robot, scenario.obstacles, end, robot.planning).valid()) {
-    goals.push_back(end);
-  } else if (const RepairResult fixed = repair_configuration(robot, scenario.obstacles, end, true);
-             fixed.valid) {
-    goals.push_back(fixed.q);
+  if (!check_configuration(robot, scenario.obstacles, end, robot.planning).valid()) {
+    const RepairResult fixed = repair_configuration(robot, scenario.obstacles, end, true);
+    if (fixed.valid) end = fixed.q;
   }
-  for (int g = 0; g < options.goal_placements; ++g)
-    if (const auto place = find_placement(robot, scenario.obstacles, scenario.target,
-                                          Rng::derive(options.seed, 1000 + g), 1500))
-      goals.push_back(*place);
-  bool joined = false;
-  auto& states = geometric.getStates();
-  for (const Configuration& goal : goals) {
-    problem.geo.from_configuration(goal, s.get());
-    if (!si->isValid(s.get())) continue;
-    for (int k = static_cast<int>(states.size()) - 1; k >= 0 && !joined; --k) {
-      if (!si->isValid(states[k]) || !si->checkMotion(states[k], s.get())) continue;
-      for (size_t j = k + 1; j < states.size(); ++j) si->freeState(states[j]);
-      states.resize(k + 1);
-      geometric.append(s.get());
-      joined = true;
-    }
-    if (joined) break;
-  }
+  bool joined = join(end);
+  for (int g = 0; g < options.goal_placements && !joined; ++g)
+    if (const auto place = goal_placement(scenario, options, g)) joined = join(*place);
   if (!joined) {
     result.status = "No valid motion from the path to the target";
     result.time_s = seconds_since(t0);

@@ -135,17 +135,19 @@ TEST(Planners, UnknownPlannerIsBadInput) {
 }
 
 TEST(Planners, BadObstacleInflationIsBadInput) {
-  PlanOptions opt;
-  opt.planner = "marl";
-  for (double m : {-0.01, 1.0, std::nan("")}) {
-    opt.marl_inflation = m;
-    EXPECT_THROW(make_planner(opt), InputError) << m;
-    opt.marl_inflation = 0.0;
-    opt.marl_inflation_top = m;
-    EXPECT_THROW(make_planner(opt), InputError) << m;
-    opt.marl_inflation_top = 0.0;
+  for (const char* planner : {"marl", "hybrid", "replan"}) {
+    PlanOptions opt;
+    opt.planner = planner;
+    for (double m : {-0.01, 1.0, std::nan("")}) {
+      opt.marl_inflation = m;
+      EXPECT_THROW(make_planner(opt), InputError) << planner << " " << m;
+      opt.marl_inflation = 0.0;
+      opt.marl_inflation_top = m;
+      EXPECT_THROW(make_planner(opt), InputError) << planner << " " << m;
+      opt.marl_inflation_top = 0.0;
+    }
+    EXPECT_NO_THROW(make_planner(opt)) << planner;
   }
-  EXPECT_NO_THROW(make_planner(opt));
 }
 
 }  // namespace
