@@ -11,6 +11,7 @@
 #include "model/scenario.hpp"
 #include "model/simulator.hpp"
 #include "model/statics.hpp"
+#include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "rl/policy.hpp"
 #include "rl/team.hpp"
@@ -117,6 +118,36 @@ void BM_NlpHessian(benchmark::State& state) {
   state.counters["nonzeros"] = static_cast<double>(hess.size());
 }
 BENCHMARK(BM_NlpHessian)->Unit(benchmark::kMicrosecond);
+
+// the hybrid's warm-start extras at a collision-free point (the cold plan resampled): centring
+// every body's certificate, then the multiplier estimate
+struct WarmFixture {
+  Scenario s = realworld_scenario();
+  optim::Transcription tr{s, optim::TranscriptionOptions{}};
+  Eigen::VectorXd x = tr.initial_point(optim::optimize(s, optim::OptimizerOptions{}).plan);
+};
+
+void BM_CenterCertificates(benchmark::State& state) {
+  const WarmFixture f;
+  int centred = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd x = f.x;
+    centred = f.tr.center_certificates(x);
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["bodies"] = static_cast<double>(f.tr.swept_bodies().size());
+  state.counters["centred"] = centred;
+}
+BENCHMARK(BM_CenterCertificates)->Unit(benchmark::kMicrosecond);
+
+void BM_EstimateMultipliers(benchmark::State& state) {
+  WarmFixture f;
+  f.tr.center_certificates(f.x);
+  int active = 0;
+  for (auto _ : state) active = optim::estimate_multipliers(f.tr.nlp(), f.x, 1e-4).active;
+  state.counters["active"] = active;
+}
+BENCHMARK(BM_EstimateMultipliers)->Unit(benchmark::kMicrosecond);
 
 void BM_IpoptSolveRealWorld(benchmark::State& state) {
   const Scenario s = realworld_scenario();

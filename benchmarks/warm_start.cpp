@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "cli/api.hpp"
+#include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "model/trajectory.hpp"
 #include "optim/planner.hpp"
@@ -32,6 +33,12 @@ struct Setting {
   optim::OptimizerOptions options;
   bool multipliers = false;  // warm-start the multipliers of a previous solve (re-solve study)
 };
+
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 std::vector<Setting> settings() {
   std::vector<Setting> out;
@@ -64,6 +71,19 @@ std::vector<Setting> settings() {
     o.mu_init = 1e-3;
     o.mu_based_bound_multipliers = true;
   });
+  // warm start of the guess itself: certificates centred, multipliers estimated at the guess
+  for (double mu : {1e-4, 1e-5, 1e-6})
+    add("estimated multipliers, centred certificates, mu0 " + short_number(mu), [mu](auto& o) {
+      o.estimate_multipliers = true;
+      o.estimated_mu = mu;
+    });
+  for (double mu : {1e-4, 1e-5})
+    add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
+        [mu](auto& o) {
+          o.estimate_multipliers = true;
+          o.estimated_mu = mu;
+          o.mu_strategy = "monotone";
+        });
   return out;
 }
 
@@ -100,15 +120,26 @@ int run(int argc, char** argv) {
   app.add_option("--policy", policy_path, "Policy for the learned rollouts");
   app.add_option("--out", out, "Output folder (runs.csv, table.md)");
   std::string only;
-  app.add_option("--only", only, "Only the settings whose name contains this text");
+  app.add_option("--only", only,
+                 "Only the settings whose name contains one of these texts (separated by '|')");
+  std::vector<std::string> ipopt;
+  app.add_option("--ipopt", ipopt, "An Ipopt option NAME=VALUE for every setting (repeatable)");
   CLI11_PARSE(app, argc, argv);
+  const auto extra = cli::ipopt_pairs(ipopt);
 
   const Suite suite = generate_paper_suite(count, seed);
   const rl::Policy policy = rl::load_policy(policy_path);
   std::vector<Setting> sets;
   for (Setting& s : settings())
-    if (s.name.find(only) != std::string::npos) sets.push_back(std::move(s));
-  if (sets.empty()) throw InputError("--only: no setting name contains '" + only + "'");
+    for (size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
+      b = only.find('|', a);
+      if (s.name.find(only.substr(a, b == std::string::npos ? b : b - a)) != std::string::npos) {
+        sets.push_back(std::move(s));
+        break;
+      }
+    }
+  if (sets.empty()) throw InputError("--only: no setting name contains any of '" + only + "'");
+  for (Setting& s : sets) s.options.ipopt = extra;
   std::vector<Row> rows;
   cli::Progress bar("warm-start study", static_cast<int>(suite.scenarios.size()));
   int done = 0;

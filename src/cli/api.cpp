@@ -135,8 +135,16 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
       mo.obstacle_inflation_top = options.marl_inflation_top;
       return std::make_unique<rl::MarlPlanner>(std::move(policy), mo);
     }
+    if (options.hybrid_start != "primal" && options.hybrid_start != "estimated")
+      throw InputError("--hybrid-start: expected primal or estimated, got '" +
+                       options.hybrid_start + "'");
+    optim::OptimizerOptions warm = options.optimizer;
+    if (options.hybrid_start == "estimated") {
+      warm.estimate_multipliers = true;
+      warm.estimated_mu = kHybridEstimatedMu;
+    }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
-                                           options.marl_inflation_top, options.optimizer, sampler);
+                                           options.marl_inflation_top, warm, sampler);
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

@@ -16,6 +16,9 @@
 
 namespace ctap {
 
+inline constexpr const char* kDefaultHybridStart = "primal";
+inline constexpr double kHybridEstimatedMu = 1e-4;
+
 struct PlanOptions {
   std::string planner = "opt";  // one of planner_names()
   std::string policy;           // learned planners: policy file (default: the shipped one)
@@ -24,6 +27,11 @@ struct PlanOptions {
   // (EnvConfig)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
+  // hybrid: how Ipopt starts from the learned guess: "primal" (its point at Ipopt's defaults) or
+  // "estimated" (with centred certificates and multipliers estimated at barrier
+  // kHybridEstimatedMu: a lower median on the paper suite, slower on the real-world case;
+  // benchmarks/README.md)
+  std::string hybrid_start = kDefaultHybridStart;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;

@@ -83,6 +83,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.optimizer.ipopt = spec.ipopt;
       opt.marl_inflation = spec.marl_inflation;
       opt.marl_inflation_top = spec.marl_inflation_top;
+      opt.hybrid_start = spec.hybrid_start;
       const PlanResult r = solve(s, opt);
       runs.push_back(run_record(i, s, r));
       if (progress)
@@ -135,6 +136,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   for (const auto& [k, v] : spec.ipopt) s["ipopt"][k] = v;
   s["marl_inflation"] = spec.marl_inflation;
   s["marl_inflation_top"] = spec.marl_inflation_top;
+  s["hybrid_start"] = spec.hybrid_start;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -340,12 +342,17 @@ json merge_summaries(const std::vector<json>& shards) {
     spec.ipopt.emplace_back(k, v.get<std::string>());
   spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
   spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
+  spec.hybrid_start = shards.front().value("hybrid_start", std::string(kDefaultHybridStart));
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
     if (s["suite"] != shards.front()["suite"] || s["seed"] != shards.front()["seed"] ||
         s["planner_order"] != shards.front()["planner_order"])
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
+    for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start"})
+      if (s.value(key, json()) != shards.front().value(key, json()))
+        throw InputError(std::string("bench merge: shards were run with different '") + key +
+                         "' settings");
     for (const json& r : s["runs"]) runs.push_back(r);
     wall = std::max(wall, s["wall_time_s"].get<double>());
   }

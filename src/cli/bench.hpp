@@ -24,6 +24,7 @@ struct BenchSpec {
   // learned planners' obstacle margins (PlanOptions)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
+  std::string hybrid_start = kDefaultHybridStart;  // PlanOptions
 };
 
 // The suite's scenarios (every one, before sharding).

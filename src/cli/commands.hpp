@@ -26,6 +26,9 @@ inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
 inline const char* kInflationHelp =
     "Learned planners: the agents see obstacles this many metres larger on every side";
 inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";
+inline const char* kHybridStartHelp =
+    "Hybrid: start Ipopt from the learned guess's point (primal) or also with centred "
+    "certificates and multipliers estimated at barrier 1e-4 (estimated)";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

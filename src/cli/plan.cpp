@@ -50,6 +50,7 @@ void add_plan(CLI::App& app) {
     bool lbfgs = false;
     std::vector<std::string> ipopt;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
+    std::string hybrid_start = kDefaultHybridStart;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -65,6 +66,9 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
       ->capture_default_str();
+  cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
+      ->check(CLI::IsMember({"primal", "estimated"}))
+      ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->callback([a] {
@@ -77,6 +81,7 @@ void add_plan(CLI::App& app) {
     opt.policy = a->policy;
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;
+    opt.hybrid_start = a->hybrid_start;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())

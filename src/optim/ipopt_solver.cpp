@@ -4,6 +4,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
+#include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 
 namespace ctap::optim {
@@ -222,7 +223,7 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   OptimizerResult result;
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
-  const Eigen::VectorXd x0 =
+  Eigen::VectorXd x0 =
       x_start && x_start->size() == tr.nlp().n
           ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
           : tr.initial_point(guess ? *guess : tr.straight_line_guess());
@@ -232,7 +233,19 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                         x_start->size() == tr.nlp().n &&
                         multipliers->z_lower.size() == tr.nlp().n &&
                         multipliers->constraints.size() == tr.nlp().rows();
-  Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0, use_mult ? multipliers : nullptr);
+  MultiplierEstimate estimate;
+  const bool estimated = options.estimate_multipliers && !use_mult;
+  if (estimated && !(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
+    throw InputError("optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
+                     std::to_string(options.estimated_mu));
+  if (estimated) {
+    tr.center_certificates(x0);
+    estimate = estimate_multipliers(tr.nlp(), x0, options.estimated_mu);
+  }
+  Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0,
+                                                 use_mult    ? multipliers
+                                                 : estimated ? &estimate.multipliers
+                                                             : nullptr);
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -249,13 +262,15 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   app->Options()->SetStringValue("mu_oracle", options.mu_oracle);
   app->Options()->SetStringValue("hessian_approximation",
                                  options.exact_hessian ? "exact" : "limited-memory");
-  if (use_mult) {
+  if (use_mult || estimated) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
-    // keep the start where it is: no push of variables or slacks off their bounds
+    // a previous solve's point stays where it is; an estimate is pushed as far as its barrier
+    const double push = use_mult ? 1e-9 : options.estimated_mu;
     for (const char* o :
          {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
-      app->Options()->SetNumericValue(o, 1e-9);
+      app->Options()->SetNumericValue(o, push);
+    if (estimated) app->Options()->SetNumericValue("mu_init", options.estimated_mu);
   }
   if (options.derivative_test) {
     app->Options()->SetStringValue("derivative_test", "second-order");

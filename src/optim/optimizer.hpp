@@ -29,6 +29,10 @@ struct OptimizerOptions {
   std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
   std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
   bool warm_start_multipliers = false;         // use `Multipliers` given to optimize()
+  // A guess without multipliers started warm: its certificates centred, multipliers estimated
+  // (optim/multipliers.hpp) and Ipopt started at barrier `estimated_mu` from them.
+  bool estimate_multipliers = false;
+  double estimated_mu = 1e-5;
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Dense>
+
 #include "model/lower_bound.hpp"
 #include "model/statics.hpp"
 
@@ -225,6 +227,82 @@ void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
       x[s.dual + best] = 1.0;  // convex meshes: the best face's plane
     }
   }
+}
+
+int Transcription::center_certificates(Eigen::VectorXd& x) const {
+  int centered = 0;
+  std::vector<Eigen::VectorXd> c;
+  for (const SweptBody& s : bodies_) {
+    const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
+    const Halfspaces& h = obstacle.halfspaces();
+    const int F = static_cast<int>(h.A.rows());
+    const bool boxed = obstacle.is_cuboid();  // certificates also <= 1
+    c.clear();
+    for (const PointRef& e : s.points) c.push_back(h.A * e.eval(x.data()) - h.b);
+    const Eigen::MatrixXd M = h.A * h.A.transpose();
+    // the barrier of the set {lambda > 0 (< 1), |A^T lambda|^2 < 1, c_q . lambda > margin}
+    auto barrier = [&](const Eigen::VectorXd& l, Eigen::VectorXd* grad, Eigen::MatrixXd* hess) {
+      if ((l.array() <= 0.0).any() || (boxed && (l.array() >= 1.0).any())) return kInf;
+      const Eigen::VectorXd Ml = M * l;
+      const double q = 1.0 - l.dot(Ml);
+      if (q <= 0.0) return kInf;
+      double phi = -std::log(q);
+      for (const Eigen::VectorXd& cq : c) {
+        const double sq = cq.dot(l) - s.margin;
+        if (sq <= 0.0) return kInf;
+        phi -= std::log(sq);
+      }
+      for (int f = 0; f < F; ++f) phi -= std::log(l[f]) + (boxed ? std::log(1.0 - l[f]) : 0.0);
+      if (grad) {
+        *grad = 2.0 * Ml / q;
+        *hess = 2.0 * M / q + 4.0 * Ml * Ml.transpose() / (q * q);
+        for (const Eigen::VectorXd& cq : c) {
+          const double sq = cq.dot(l) - s.margin;
+          *grad -= cq / sq;
+          *hess += cq * cq.transpose() / (sq * sq);
+        }
+        for (int f = 0; f < F; ++f) {
+          (*grad)[f] -= 1.0 / l[f];
+          (*hess)(f, f) += 1.0 / (l[f] * l[f]);
+          if (boxed) {
+            (*grad)[f] += 1.0 / (1.0 - l[f]);
+            (*hess)(f, f) += 1.0 / ((1.0 - l[f]) * (1.0 - l[f]));
+          }
+        }
+      }
+      return phi;
+    };
+    // a strictly feasible start: x's plane shrunk a little, every component lifted a little
+    Eigen::VectorXd l;
+    double phi = kInf;
+    for (double shrink : {0.95, 0.99, 0.999})
+      for (double lift : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+        if (phi < kInf) break;
+        l = (shrink * x.segment(s.dual, F)).array() + lift;
+        phi = barrier(l, nullptr, nullptr);
+      }
+    if (phi >= kInf) continue;
+    // damped Newton on the barrier (smooth, strictly convex on the set)
+    Eigen::VectorXd grad;
+    Eigen::MatrixXd hess;
+    for (int it = 0; it < 50; ++it) {
+      barrier(l, &grad, &hess);
+      const Eigen::VectorXd d = -hess.ldlt().solve(grad);
+      const double decrement = -grad.dot(d);
+      if (!(decrement > 1e-12)) break;
+      double a = 1.0, trial = kInf;
+      for (; a > 1e-8; a *= 0.5) {
+        trial = barrier(l + a * d, nullptr, nullptr);
+        if (trial <= phi - 0.25 * a * decrement) break;
+      }
+      if (a <= 1e-8) break;
+      l += a * d;
+      phi = trial;
+    }
+    x.segment(s.dual, F) = l;
+    ++centered;
+  }
+  return centered;
 }
 
 Trajectory Transcription::trajectory(const Eigen::VectorXd& x) const {

@@ -41,6 +41,11 @@ class Transcription {
   Trajectory straight_line_guess() const;
   // Dual certificates for the bodies at x (overwrites the dual part of x).
   void set_duals_from_geometry(Eigen::VectorXd& x) const;
+  // Moves each body's certificate to the analytic centre of its feasible set at x's points (where
+  // the barrier solution puts the certificates of a body that does not touch, whatever the
+  // barrier parameter). Starts from x's certificate; a body whose certificate set has no strictly
+  // feasible point near it keeps its certificate. Returns the number of bodies centred.
+  int center_certificates(Eigen::VectorXd& x) const;
 
   // The plan at the knots as a Trajectory (times k T / N, winch lengths |g - p|).
   Trajectory trajectory(const Eigen::VectorXd& x) const;

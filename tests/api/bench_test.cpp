@@ -56,6 +56,8 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
     EXPECT_TRUE(e.contains(k)) << k;
   EXPECT_EQ(e["success_rate"], 1.0);
   EXPECT_GE(s["runs"][0]["path_length_ratio"].get<double>(), 1.0);
+  EXPECT_EQ(s["hybrid_start"], "primal");  // the run's settings are recorded
+  EXPECT_TRUE(s.contains("marl_inflation"));
 }
 
 TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
@@ -64,6 +66,15 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   a.count = b.count = 1;
   b.seed = 2;
   EXPECT_THROW(merge_summaries({run_bench(a), run_bench(b)}), InputError);
+  // same cases, different settings
+  const nlohmann::json sa = run_bench(a);
+  nlohmann::json sb = sa;
+  sb["hybrid_start"] = "estimated";
+  EXPECT_THROW(merge_summaries({sa, sb}), InputError);
+  sb = sa;
+  sb["ipopt"]["mu_init"] = "0.01";
+  EXPECT_THROW(merge_summaries({sa, sb}), InputError);
+  EXPECT_NO_THROW(merge_summaries({sa, sa}));
 }
 
 }  // namespace

@@ -134,6 +134,24 @@ TEST(Planners, UnknownPlannerIsBadInput) {
   EXPECT_THROW(make_planner(opt), InputError);
 }
 
+// The hybrid with either warm start (the default's guess point alone, or with estimated
+// multipliers) on a paper case with the shipped policy, judged in simulation; an unknown start is
+// bad input.
+TEST(Planners, HybridSolvesAPaperCaseWithEitherWarmStart) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  PlanOptions opt;
+  opt.planner = "hybrid";
+  EXPECT_EQ(opt.hybrid_start, "primal");
+  expect_judged_success(solve(s, opt), s);
+  opt.hybrid_start = "estimated";
+  const PlanResult r = solve(s, opt);
+  expect_judged_success(r, s);
+  EXPECT_EQ(r.initial_guess, "marl rollout, shortcut");
+  EXPECT_EQ(r.solver_status, "Solve_Succeeded");
+  opt.hybrid_start = "dual";
+  EXPECT_THROW(make_planner(opt), InputError);
+}
+
 TEST(Planners, BadObstacleInflationIsBadInput) {
   for (const char* planner : {"marl", "hybrid", "replan"}) {
     PlanOptions opt;

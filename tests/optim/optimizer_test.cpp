@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "model/scenario.hpp"
+#include "optim/multipliers.hpp"
 #include "optim/transcription.hpp"
 
 namespace ctap::optim {
@@ -72,12 +73,78 @@ TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
   EXPECT_NEAR(r.objective, cold.objective, 1e-3 * std::abs(cold.objective));
 }
 
+// At a solve's own point the estimated multipliers satisfy the KKT conditions with the right
+// signs, and a warm start from the point and the estimate (no multipliers from the solve) needs
+// a fraction of the cold start's iterations.
+TEST(Optimizer, EstimatedMultipliersAtAnOptimumAreKktMultipliers) {
+  const Scenario s = realworld_scenario();
+  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(cold.ok());
+  const Transcription tr(s, {});
+  const MultiplierEstimate e = estimate_multipliers(tr.nlp(), cold.x, 1e-9);
+  EXPECT_GT(e.active, 0);
+  EXPECT_LT(e.residual, 1e-4);
+  Eigen::VectorXd g(tr.nlp().rows()), lo, hi;
+  tr.nlp().constraints(cold.x.data(), g.data());
+  tr.nlp().bounds(lo, hi);
+  for (int i = 0; i < g.size(); ++i) {
+    if (hi[i] == lo[i]) continue;
+    if (g[i] - lo[i] < 1e-3) {
+      EXPECT_LE(e.multipliers.constraints[i], 0.0);
+    }
+    if (hi[i] - g[i] < 1e-3) {
+      EXPECT_GE(e.multipliers.constraints[i], 0.0);
+    }
+  }
+  EXPECT_GE(e.multipliers.z_lower.minCoeff(), 0.0);
+  EXPECT_GE(e.multipliers.z_upper.minCoeff(), 0.0);
+  OptimizerOptions warm;
+  warm.estimate_multipliers = true;
+  warm.estimated_mu = 1e-6;
+  const OptimizerResult r = optimize(s, warm, std::nullopt, "optimum", nullptr, &cold.x);
+  ASSERT_TRUE(r.ok()) << r.ipopt_status;
+  std::cerr << "warm from the optimum and estimated multipliers: " << r.iterations
+            << " iterations, cold " << cold.iterations << "\n";
+  EXPECT_LE(4 * r.iterations, cold.iterations);
+  EXPECT_NEAR(r.objective, cold.objective, 1e-4 * std::abs(cold.objective));
+}
+
+// Centred certificates are strictly inside their sets (every avoidance row strictly satisfied
+// where the body is clear) and centring is idempotent (the centre of the centre).
+TEST(Optimizer, CentredCertificatesAreStrictlyFeasibleAndCentral) {
+  const Scenario s = realworld_scenario();
+  const Transcription tr(s, {});
+  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(cold.ok());
+  Eigen::VectorXd x = tr.initial_point(cold.plan);
+  const int centred = tr.center_certificates(x);
+  EXPECT_GT(centred, static_cast<int>(tr.swept_bodies().size()) / 2);
+  for (const SweptBody& b : tr.swept_bodies()) {
+    const Halfspaces& h = s.obstacles[b.obstacle].halfspaces();
+    const Eigen::VectorXd lambda = x.segment(b.dual, h.A.rows());
+    double margin = 1e9;
+    for (const PointRef& p : b.points)
+      margin = std::min(margin, (h.A * p.eval(x.data()) - h.b).dot(lambda));
+    if (margin <= b.margin + 1e-3) continue;  // may be left: no strictly feasible start near it
+    EXPECT_GT(lambda.minCoeff(), 0.0);
+    EXPECT_LT(lambda.maxCoeff(), 1.0);
+    EXPECT_LT((h.A.transpose() * lambda).squaredNorm(), 1.0);
+  }
+  Eigen::VectorXd again = x;
+  tr.center_certificates(again);
+  EXPECT_LT((again - x).cwiseAbs().maxCoeff(), 1e-4);
+}
+
 TEST(Optimizer, BadIpoptOptionIsBadInput) {
   OptimizerOptions o;
   o.ipopt = {{"no_such_option", "1"}};
   EXPECT_THROW(optimize(realworld_scenario(), o), InputError);
   o.ipopt = {{"mu_init", "fast"}};
   EXPECT_THROW(optimize(realworld_scenario(), o), InputError);
+  OptimizerOptions e;
+  e.estimate_multipliers = true;
+  e.estimated_mu = 0.0;
+  EXPECT_THROW(optimize(realworld_scenario(), e), InputError);
 }
 
 }  // namespace
