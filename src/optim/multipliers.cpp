@@ -69,6 +69,7 @@ MultiplierEstimate estimate_multipliers(const Nlp& nlp, const Eigen::VectorXd& x
     for (int i = 0; i < m; ++i)
       if (role[i] != 0) rows.push_back(i);
     const int k = static_cast<int>(rows.size());
+    if (k == 0) break;  // nothing active: every multiplier is on the central path
     std::vector<Eigen::Triplet<double>> b;
     for (int a = 0; a < k; ++a)
       for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(J, rows[a]); it; ++it)
