@@ -129,15 +129,16 @@ int run(int argc, char** argv) {
 
   const Suite suite = generate_paper_suite(count, seed);
   const rl::Policy policy = rl::load_policy(policy_path);
+  std::vector<std::string> wanted;
+  for (size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
+    b = only.find('|', a);
+    wanted.push_back(only.substr(a, b == std::string::npos ? b : b - a));
+  }
   std::vector<Setting> sets;
   for (Setting& s : settings())
-    for (size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
-      b = only.find('|', a);
-      if (s.name.find(only.substr(a, b == std::string::npos ? b : b - a)) != std::string::npos) {
-        sets.push_back(std::move(s));
-        break;
-      }
-    }
+    if (std::any_of(wanted.begin(), wanted.end(),
+                    [&](const std::string& w) { return s.name.find(w) != std::string::npos; }))
+      sets.push_back(std::move(s));
   if (sets.empty()) throw InputError("--only: no setting name contains any of '" + only + "'");
   for (Setting& s : sets) s.options.ipopt = extra;
   std::vector<Row> rows;

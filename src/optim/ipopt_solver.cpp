@@ -235,10 +235,11 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                         multipliers->constraints.size() == tr.nlp().rows();
   MultiplierEstimate estimate;
   const bool estimated = options.estimate_multipliers && !use_mult;
-  if (estimated && !(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
-    throw InputError("optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
-                     std::to_string(options.estimated_mu));
   if (estimated) {
+    if (!(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
+      throw InputError(
+          "optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
+          std::to_string(options.estimated_mu));
     tr.center_certificates(x0);
     estimate = estimate_multipliers(tr.nlp(), x0, options.estimated_mu);
   }
