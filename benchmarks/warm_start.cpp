@@ -77,6 +77,14 @@ std::vector<Setting> settings() {
       o.estimate_multipliers = true;
       o.estimated_mu = mu;
     });
+  // ... after the guess's UAV placements, tensions and T are re-chosen with its platform path
+  // held (optim/redundancy.hpp; not applied to a whole point)
+  for (double mu : {1e-4, 1e-5})
+    add("resolved redundancy, estimated multipliers, mu0 " + short_number(mu), [mu](auto& o) {
+      o.resolve_redundancy = true;
+      o.estimate_multipliers = true;
+      o.estimated_mu = mu;
+    });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
         [mu](auto& o) {

@@ -2,6 +2,7 @@
 
 #include "cli/replan.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -87,6 +88,10 @@ std::string default_policy_path() {
   return std::string(CTAP_DATA_DIR) + "/policy/policy.ctp";
 }
 
+std::vector<std::string> hybrid_start_names() {
+  return {"primal", "estimated", "resolved"};
+}
+
 std::vector<std::string> planner_names() {
   return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
 }
@@ -135,13 +140,15 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
       mo.obstacle_inflation_top = options.marl_inflation_top;
       return std::make_unique<rl::MarlPlanner>(std::move(policy), mo);
     }
-    if (options.hybrid_start != "primal" && options.hybrid_start != "estimated")
-      throw InputError("--hybrid-start: expected primal or estimated, got '" +
+    const std::vector<std::string> starts = hybrid_start_names();
+    if (std::find(starts.begin(), starts.end(), options.hybrid_start) == starts.end())
+      throw InputError("--hybrid-start: expected primal, estimated or resolved, got '" +
                        options.hybrid_start + "'");
     optim::OptimizerOptions warm = options.optimizer;
-    if (options.hybrid_start == "estimated") {
+    if (options.hybrid_start != "primal") {
       warm.estimate_multipliers = true;
       warm.estimated_mu = kHybridEstimatedMu;
+      warm.resolve_redundancy = options.hybrid_start == "resolved";
     }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
                                            options.marl_inflation_top, warm, sampler);

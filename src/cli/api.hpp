@@ -19,6 +19,9 @@ namespace ctap {
 inline constexpr const char* kDefaultHybridStart = "primal";
 inline constexpr double kHybridEstimatedMu = 1e-4;
 
+// The values of PlanOptions::hybrid_start.
+std::vector<std::string> hybrid_start_names();
+
 struct PlanOptions {
   std::string planner = "opt";  // one of planner_names()
   std::string policy;           // learned planners: policy file (default: the shipped one)
@@ -27,10 +30,10 @@ struct PlanOptions {
   // (EnvConfig)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
-  // hybrid: how Ipopt starts from the learned guess: "primal" (its point at Ipopt's defaults) or
-  // "estimated" (with centred certificates and multipliers estimated at barrier
-  // kHybridEstimatedMu: a lower median on the paper suite, slower on the real-world case;
-  // benchmarks/README.md)
+  // hybrid: how Ipopt starts from the learned guess (one of hybrid_start_names()): "primal" (its
+  // point at Ipopt's defaults), "estimated" (with centred certificates and multipliers estimated
+  // at barrier kHybridEstimatedMu) or "resolved" (its UAV placements, tensions and T re-chosen
+  // with the platform path held, optim/redundancy.hpp, then estimated); benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;

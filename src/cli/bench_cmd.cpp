@@ -96,7 +96,7 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)
       ->capture_default_str();
   cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
-      ->check(CLI::IsMember({"primal", "estimated"}))
+      ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");

@@ -27,8 +27,10 @@ inline const char* kInflationHelp =
     "Learned planners: the agents see obstacles this many metres larger on every side";
 inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";
 inline const char* kHybridStartHelp =
-    "Hybrid: start Ipopt from the learned guess's point (primal) or also with centred "
-    "certificates and multipliers estimated at barrier 1e-4 (estimated)";
+    "Hybrid: start Ipopt from the learned guess's point (primal), also with centred "
+    "certificates and multipliers estimated at barrier 1e-4 (estimated), or with its UAV "
+    "placements, tensions and duration first re-chosen for the optimizer's cost, the platform "
+    "path held (resolved)";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

@@ -67,7 +67,7 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
       ->capture_default_str();
   cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
-      ->check(CLI::IsMember({"primal", "estimated"}))
+      ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");

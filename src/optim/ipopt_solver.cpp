@@ -6,6 +6,7 @@
 
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
+#include "optim/redundancy.hpp"
 
 namespace ctap::optim {
 
@@ -223,14 +224,18 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   OptimizerResult result;
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
+  const bool whole_point = x_start && x_start->size() == tr.nlp().n;
   Eigen::VectorXd x0 =
-      x_start && x_start->size() == tr.nlp().n
-          ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
-          : tr.initial_point(guess ? *guess : tr.straight_line_guess());
+      whole_point ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
+                  : tr.initial_point(guess ? *guess : tr.straight_line_guess());
+  if (options.resolve_redundancy && !whole_point) {
+    resolve_redundancy(tr, x0);
+    x0 = x0.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
+    tr.set_duals_from_geometry(x0);  // the UAVs and cables moved
+  }
 
   // multipliers only with a start of this transcription's size (a previous solve of it)
-  const bool use_mult = options.warm_start_multipliers && multipliers && x_start &&
-                        x_start->size() == tr.nlp().n &&
+  const bool use_mult = options.warm_start_multipliers && multipliers && whole_point &&
                         multipliers->z_lower.size() == tr.nlp().n &&
                         multipliers->constraints.size() == tr.nlp().rows();
   MultiplierEstimate estimate;

@@ -33,6 +33,9 @@ struct OptimizerOptions {
   // (optim/multipliers.hpp) and Ipopt started at barrier `estimated_mu` from them.
   bool estimate_multipliers = false;
   double estimated_mu = 1e-5;
+  // A guess's UAV placements, tensions and T re-chosen with its platform path held
+  // (optim/redundancy.hpp) before the start; not applied to a whole initial point x0.
+  bool resolve_redundancy = false;
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;

@@ -30,6 +30,8 @@ class Transcription {
   Transcription(const Scenario& scenario, const TranscriptionOptions& options);
 
   const Nlp& nlp() const { return nlp_; }
+  const Scenario& scenario() const { return scenario_; }
+  const TranscriptionOptions& options() const { return options_; }
   const Layout& layout() const { return layout_; }
   const std::vector<SweptBody>& swept_bodies() const { return bodies_; }
 

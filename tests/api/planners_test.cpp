@@ -134,20 +134,29 @@ TEST(Planners, UnknownPlannerIsBadInput) {
   EXPECT_THROW(make_planner(opt), InputError);
 }
 
-// The hybrid with either warm start (the default's guess point alone, or with estimated
-// multipliers) on a paper case with the shipped policy, judged in simulation; an unknown start is
-// bad input.
-TEST(Planners, HybridSolvesAPaperCaseWithEitherWarmStart) {
+// The hybrid with every warm start (the default's guess point alone, with estimated multipliers,
+// with the redundancy resolved first) on a paper case with the shipped policy, judged in
+// simulation; an unknown start is bad input.
+TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   PlanOptions opt;
   opt.planner = "hybrid";
   EXPECT_EQ(opt.hybrid_start, "primal");
-  expect_judged_success(solve(s, opt), s);
-  opt.hybrid_start = "estimated";
-  const PlanResult r = solve(s, opt);
-  expect_judged_success(r, s);
-  EXPECT_EQ(r.initial_guess, "marl rollout, shortcut");
-  EXPECT_EQ(r.solver_status, "Solve_Succeeded");
+  EXPECT_EQ(hybrid_start_names().size(), 3u);
+  int previous = 0;
+  for (const std::string& start : hybrid_start_names()) {
+    opt.hybrid_start = start;
+    const PlanResult r = solve(s, opt);
+    expect_judged_success(r, s);
+    EXPECT_EQ(r.initial_guess, "marl rollout, shortcut") << start;
+    EXPECT_EQ(r.solver_status, "Solve_Succeeded") << start;
+    std::cerr << start << ": " << r.iterations << " iterations\n";
+    // each start is nearer the optimum than the one before it on this case (9, 7, 4)
+    if (previous > 0) {
+      EXPECT_LT(r.iterations, previous) << start;
+    }
+    previous = r.iterations;
+  }
   opt.hybrid_start = "dual";
   EXPECT_THROW(make_planner(opt), InputError);
 }

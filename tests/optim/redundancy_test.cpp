@@ -1,0 +1,172 @@
+#include "optim/redundancy.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "model/scenario.hpp"
+#include "model/statics.hpp"
+#include "optim/optimizer.hpp"
+
+namespace ctap::optim {
+namespace {
+
+double tension_cost(const RobotParams& robot, const Eigen::VectorXd& t) {
+  double f = 0.0;
+  for (int c = 0; c < robot.n_cables(); ++c) {
+    const double mid = 0.5 * (robot.tension_min + robot.tension_max(c));
+    const double half = 0.5 * (robot.tension_max(c) - robot.tension_min);
+    f += (t[c] - mid) * (t[c] - mid) / (half * half);
+  }
+  return f;
+}
+
+// At configurations along a paper case's straight line: the regular tensions are in equilibrium,
+// within the bounds, and no feasible tension distribution (the segment of four cables, sampled
+// densely) has a lower regularity cost.
+TEST(Redundancy, RegularTensionsMinimiseTheCostAmongFeasibleTensions) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const RobotParams& robot = s.robot;
+  ASSERT_EQ(robot.n_cables(), 4);
+  int checked = 0;
+  for (double u = 0.0; u <= 1.0; u += 0.125) {
+    const Vec3 p = s.start + u * (s.target - s.start);
+    std::vector<Vec3> a;
+    for (const Vec3& a0 : s.start_aerial) a.push_back(p + (a0 - s.start));
+    bool feasible = false;
+    const Eigen::VectorXd t = regular_tensions(robot, p, a, &feasible);
+    const TensionSolution ts = solve_tensions(robot, p, a);
+    EXPECT_EQ(feasible, ts.feasible);
+    if (!feasible) continue;
+    ++checked;
+    const Matrix3X W = cable_directions(robot, p, a);
+    EXPECT_LT((W * t - Vec3(0, 0, robot.weight())).norm(), 1e-9);
+    for (int c = 0; c < 4; ++c) {
+      EXPECT_GE(t[c], robot.tension_min - 1e-12);
+      EXPECT_LE(t[c], robot.tension_max(c) + 1e-12);
+    }
+    const double f = tension_cost(robot, t);
+    for (int j = 0; j <= 200; ++j) {
+      const double lambda = ts.lambda_lo + (ts.lambda_hi - ts.lambda_lo) * j / 200.0;
+      EXPECT_GE(tension_cost(robot, ts.t0 + lambda * ts.null_vector), f - 1e-12);
+    }
+  }
+  EXPECT_GT(checked, 5);
+}
+
+// The reduced problem's gradient against central differences of its cost, in random tangent
+// directions, with the UAV speed penalty active (short T) and inactive (long T).
+TEST(Redundancy, GradientMatchesFiniteDifferences) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const Transcription tr(s, {});
+  const Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
+  const RedundancyProblem problem(tr, x);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal;
+  // the speed limit binds below the start's T (what the straight line needs); T_min is the winches'
+  const double T_short = 0.5 * (problem.min_duration() + problem.start().T);
+  ASSERT_GT(problem.start().T, 1.05 * problem.min_duration());
+  for (double T : {T_short, 10.0 * problem.start().T}) {
+    RedundancyProblem::State st = problem.start();
+    // a state off the straight line, so that the tension and motion terms are not at a minimum
+    Eigen::VectorXd shake(problem.dimension());
+    for (int j = 0; j < shake.size(); ++j) shake[j] = 0.05 * normal(rng);
+    shake[shake.size() - 1] = 0.0;
+    st = problem.retract(st, shake);
+    st.T = T;
+    Eigen::VectorXd g;
+    std::vector<Eigen::Triplet<double>> h;
+    problem.linearize(st, g, h);
+    // d cost / dT: the time weight alone where no UAV step exceeds the limit, less where some do
+    const double w_time = tr.options().weights.time;
+    if (T == T_short)
+      EXPECT_LT(g[g.size() - 1], w_time);
+    else
+      EXPECT_DOUBLE_EQ(g[g.size() - 1], w_time);
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd d(problem.dimension());
+      for (int j = 0; j < d.size(); ++j) d[j] = normal(rng);
+      const double eps = 1e-6;
+      const double fd = (problem.cost(problem.retract(st, eps * d)) -
+                         problem.cost(problem.retract(st, -eps * d))) /
+                        (2 * eps);
+      EXPECT_NEAR(g.dot(d), fd, 1e-5 * std::max(1.0, std::abs(fd)))
+          << "T " << T << " trial " << trial;
+    }
+  }
+}
+
+// From the shortcut-free learned stand-in (the straight line here, whose UAVs translate with the
+// platform), resolving lowers the reduced cost, keeps the tensions feasible where they were, and
+// moves the UAVs towards the cold optimum's placements.
+TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(cold.ok());
+  const Transcription tr(s, {});
+  const Layout& L = tr.layout();
+  // the optimum's platform path with the UAVs carried rigidly, as a guess would have them
+  Eigen::VectorXd x = cold.x;
+  for (int k = 0; k <= L.intervals; ++k)
+    for (int i = 0; i < L.n_aerial; ++i)
+      x.segment<3>(L.a(i, k)) = Vec3(cold.x.segment<3>(L.p(k))) + (s.start_aerial[i] - s.start);
+  auto uav_gap = [&](const Eigen::VectorXd& y) {
+    double gap = 0.0;
+    for (int k = 0; k <= L.intervals; ++k)
+      for (int i = 0; i < L.n_aerial; ++i)
+        gap = std::max(gap, (y.segment<3>(L.a(i, k)) - cold.x.segment<3>(L.a(i, k))).norm());
+    return gap;
+  };
+  const double before = uav_gap(x);
+  const RedundancyResult r = resolve_redundancy(tr, x);
+  std::cerr << "LM steps " << r.iterations << ", cost " << r.cost_before << " -> " << r.cost_after
+            << ", UAV gap to the optimum " << before << " -> " << uav_gap(x) << " m\n";
+  EXPECT_GT(r.iterations, 0);
+  EXPECT_LT(r.cost_after, r.cost_before);
+  EXPECT_LT(uav_gap(x), 0.5 * before);
+  // UAVs stay on their cable spheres, tensions in equilibrium at every knot
+  for (int k = 0; k <= L.intervals; ++k) {
+    const Vec3 p = x.segment<3>(L.p(k));
+    std::vector<Vec3> a;
+    for (int i = 0; i < L.n_aerial; ++i) {
+      a.push_back(x.segment<3>(L.a(i, k)));
+      EXPECT_NEAR((a.back() - p).norm(), s.robot.aerial_cable_lengths[i], 1e-9);
+    }
+    Eigen::VectorXd t(s.robot.n_cables());
+    for (int c = 0; c < t.size(); ++c) t[c] = x[L.t(c, k)];
+    EXPECT_LT((cable_directions(s.robot, p, a) * t - Vec3(0, 0, s.robot.weight())).norm(), 1e-6)
+        << "knot " << k;
+  }
+}
+
+// The option in the optimizer: the resolved and estimated start solves the same problem from a
+// guess in fewer iterations than the estimated start alone, to the same optimum.
+TEST(Redundancy, ResolvedStartTakesFewerIterations) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(cold.ok());
+  // the guess: the optimum's platform path, UAVs translated rigidly, a longer duration
+  Trajectory guess = Trajectory::for_robot(s.robot);
+  for (int k = 0; k < cold.plan.size(); ++k) {
+    Configuration q = cold.plan.configuration(k);
+    for (size_t i = 0; i < q.aerial.size(); ++i)
+      q.aerial[i] = q.platform + (s.start_aerial[i] - s.start);
+    guess.push_back(1.2 * cold.plan.t[k], q, winch_lengths(s.robot, q.platform));
+  }
+  OptimizerOptions estimated;
+  estimated.estimate_multipliers = true;
+  estimated.estimated_mu = 1e-4;
+  OptimizerOptions resolved = estimated;
+  resolved.resolve_redundancy = true;
+  const OptimizerResult a = optimize(s, estimated, guess, "rigid UAVs");
+  const OptimizerResult b = optimize(s, resolved, guess, "rigid UAVs");
+  std::cerr << "cold " << cold.iterations << ", estimated " << a.iterations << ", resolved "
+            << b.iterations << " iterations\n";
+  ASSERT_TRUE(a.ok());
+  ASSERT_TRUE(b.ok());
+  EXPECT_LT(b.iterations, a.iterations);
+  EXPECT_NEAR(b.objective, cold.objective, 1e-4 * std::abs(cold.objective));
+}
+
+}  // namespace
+}  // namespace ctap::optim
