@@ -13,6 +13,7 @@
 #include "model/statics.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
+#include "optim/redundancy.hpp"
 #include "rl/policy.hpp"
 #include "rl/team.hpp"
 
@@ -148,6 +149,25 @@ void BM_EstimateMultipliers(benchmark::State& state) {
   state.counters["active"] = active;
 }
 BENCHMARK(BM_EstimateMultipliers)->Unit(benchmark::kMicrosecond);
+
+// The hybrid's resolve (optim/redundancy.hpp) on the real-world case from the straight line,
+// platform held (0) or moving (1).
+void BM_ResolveRedundancy(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  const optim::Transcription tr(s, {});
+  const Eigen::VectorXd x0 = tr.initial_point(tr.straight_line_guess());
+  optim::RedundancyOptions options;
+  options.move_platform = state.range(0) == 1;
+  int steps = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd x = x0;
+    steps = optim::resolve_redundancy(tr, x, options).iterations;
+    benchmark::DoNotOptimize(x.data());
+  }
+  state.counters["LM steps"] = steps;
+  state.counters["knots"] = tr.layout().knots();
+}
+BENCHMARK(BM_ResolveRedundancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_IpoptSolveRealWorld(benchmark::State& state) {
   const Scenario s = realworld_scenario();

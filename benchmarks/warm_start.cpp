@@ -77,14 +77,27 @@ std::vector<Setting> settings() {
       o.estimate_multipliers = true;
       o.estimated_mu = mu;
     });
-  // ... after the guess's UAV placements, tensions and T are re-chosen with its platform path
-  // held (optim/redundancy.hpp; not applied to a whole point)
-  for (double mu : {1e-4, 1e-5})
-    add("resolved redundancy, estimated multipliers, mu0 " + short_number(mu), [mu](auto& o) {
-      o.resolve_redundancy = true;
-      o.estimate_multipliers = true;
-      o.estimated_mu = mu;
-    });
+  // ... after the guess's positions, tensions and T are re-chosen for the transcription's cost
+  // (optim/redundancy.hpp; not applied to a whole point): with the platform held or moving, and
+  // the hybrid's `resolved` start (moving, mu0 1e-6, Ipopt's defaults from the guess's own point
+  // where the estimate's KKT residual exceeds 0.05)
+  add("resolved redundancy (platform held), estimated multipliers, mu0 1e-4", [](auto& o) {
+    o.resolve_redundancy = true;
+    o.redundancy.move_platform = false;
+    o.estimate_multipliers = true;
+    o.estimated_mu = 1e-4;
+  });
+  add("resolved redundancy, estimated multipliers, mu0 1e-6", [](auto& o) {
+    o.resolve_redundancy = true;
+    o.estimate_multipliers = true;
+    o.estimated_mu = 1e-6;
+  });
+  add("resolved redundancy, estimated multipliers, mu0 1e-6, residual switch 0.05", [](auto& o) {
+    o.resolve_redundancy = true;
+    o.estimate_multipliers = true;
+    o.estimated_mu = 1e-6;
+    o.estimate_max_residual = 0.05;
+  });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
         [mu](auto& o) {

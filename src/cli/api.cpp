@@ -21,12 +21,16 @@ namespace {
 // path; a solve that fails returns the learned rollout, marked unrefined.
 class HybridPlanner : public OfflinePlanner {
  public:
+  // `warm` starts from the learned guess, `cold` from the sampling seed (the warm-start study:
+  // estimated multipliers do not pay from OMPL's paths)
   HybridPlanner(rl::Policy policy, double inflation, double inflation_top,
-                optim::OptimizerOptions opt, sampling::SamplerOptions sampler)
+                optim::OptimizerOptions warm, optim::OptimizerOptions cold,
+                sampling::SamplerOptions sampler)
       : policy_(std::move(policy)),
         inflation_(inflation),
         inflation_top_(inflation_top),
-        opt_(std::move(opt)),
+        warm_(std::move(warm)),
+        cold_(std::move(cold)),
         sampler_(std::move(sampler)) {}
   std::string name() const override { return "hybrid"; }
   PlanOutcome plan(const Scenario& scenario) override {
@@ -56,7 +60,7 @@ class HybridPlanner : public OfflinePlanner {
       if (sr.solved) guess = sr.trajectory;
     }
     const optim::OptimizerResult r =
-        optim::optimize_with_restart(scenario, opt_, guess, guess_name);
+        optim::optimize_with_restart(scenario, ro.last.reached ? warm_ : cold_, guess, guess_name);
     PlanOutcome o = optim::to_outcome(scenario, r);
     o.planning_time_s += guess_s;
     if (!o.ok && ro.last.reached) {
@@ -77,7 +81,7 @@ class HybridPlanner : public OfflinePlanner {
  private:
   rl::Policy policy_;
   double inflation_, inflation_top_;
-  optim::OptimizerOptions opt_;
+  optim::OptimizerOptions warm_, cold_;
   sampling::SamplerOptions sampler_;
 };
 
@@ -147,11 +151,13 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     optim::OptimizerOptions warm = options.optimizer;
     if (options.hybrid_start != "primal") {
       warm.estimate_multipliers = true;
-      warm.estimated_mu = kHybridEstimatedMu;
       warm.resolve_redundancy = options.hybrid_start == "resolved";
+      warm.estimated_mu = warm.resolve_redundancy ? kHybridResolvedMu : kHybridEstimatedMu;
+      if (warm.resolve_redundancy) warm.estimate_max_residual = kHybridResolvedMaxResidual;
     }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
-                                           options.marl_inflation_top, warm, sampler);
+                                           options.marl_inflation_top, warm, options.optimizer,
+                                           sampler);
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

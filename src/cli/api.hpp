@@ -16,8 +16,10 @@
 
 namespace ctap {
 
-inline constexpr const char* kDefaultHybridStart = "primal";
+inline constexpr const char* kDefaultHybridStart = "resolved";
 inline constexpr double kHybridEstimatedMu = 1e-4;
+inline constexpr double kHybridResolvedMu = 1e-6;
+inline constexpr double kHybridResolvedMaxResidual = 0.05;
 
 // The values of PlanOptions::hybrid_start.
 std::vector<std::string> hybrid_start_names();
@@ -32,8 +34,11 @@ struct PlanOptions {
   double marl_inflation_top = kDefaultObstacleInflationTop;
   // hybrid: how Ipopt starts from the learned guess (one of hybrid_start_names()): "primal" (its
   // point at Ipopt's defaults), "estimated" (with centred certificates and multipliers estimated
-  // at barrier kHybridEstimatedMu) or "resolved" (its UAV placements, tensions and T re-chosen
-  // with the platform path held, optim/redundancy.hpp, then estimated); benchmarks/README.md
+  // at barrier kHybridEstimatedMu) or "resolved", the default (its positions, tensions and T
+  // first re-chosen for the optimizer's cost, optim/redundancy.hpp, then estimated at
+  // kHybridResolvedMu, or the primal start where the estimate's KKT residual exceeds
+  // kHybridResolvedMaxResidual); the sampling fallback always takes the primal start;
+  // benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;

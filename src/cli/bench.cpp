@@ -342,7 +342,8 @@ json merge_summaries(const std::vector<json>& shards) {
     spec.ipopt.emplace_back(k, v.get<std::string>());
   spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
   spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
-  spec.hybrid_start = shards.front().value("hybrid_start", std::string(kDefaultHybridStart));
+  // shards written before the key existed ran the primal start
+  spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {

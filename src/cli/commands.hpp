@@ -27,10 +27,11 @@ inline const char* kInflationHelp =
     "Learned planners: the agents see obstacles this many metres larger on every side";
 inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";
 inline const char* kHybridStartHelp =
-    "Hybrid: start Ipopt from the learned guess's point (primal), also with centred "
-    "certificates and multipliers estimated at barrier 1e-4 (estimated), or with its UAV "
-    "placements, tensions and duration first re-chosen for the optimizer's cost, the platform "
-    "path held (resolved)";
+    "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
+    "duration and platform path first re-chosen for the optimizer's cost, then multipliers "
+    "estimated at barrier 1e-6; the primal start where the estimate's KKT residual exceeds 0.05), "
+    "primal (the guess's point at Ipopt's defaults) or estimated (the point with multipliers "
+    "estimated at barrier 1e-4)";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

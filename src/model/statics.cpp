@@ -83,38 +83,50 @@ std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const 
   return vertices;
 }
 
+TensionSegment tension_segment(const Eigen::Matrix<double, 3, 4>& W, double weight,
+                               const Eigen::Vector4d& lo, const Eigen::Vector4d& hi) {
+  TensionSegment seg;
+  const Eigen::Matrix3d G = W * W.transpose();
+  if (std::abs(G.determinant()) <= 1e-10) return seg;
+  seg.valid = true;
+  seg.t0 = W.transpose() * G.ldlt().solve(Vec3(0.0, 0.0, weight));
+  seg.n = null_vector_3x4(W).normalized();
+  seg.lambda_lo = -std::numeric_limits<double>::infinity();
+  seg.lambda_hi = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    const double nk = seg.n[k], tk = seg.t0[k];
+    if (std::abs(nk) < 1e-12) {
+      if (tk < lo[k] - kTol || tk > hi[k] + kTol) {  // this cable's tension cannot change
+        seg.lambda_lo = std::numeric_limits<double>::infinity();
+        seg.lambda_hi = -std::numeric_limits<double>::infinity();
+      }
+      continue;
+    }
+    double a = (lo[k] - tk) / nk, b = (hi[k] - tk) / nk;
+    if (a > b) std::swap(a, b);
+    seg.lambda_lo = std::max(seg.lambda_lo, a);
+    seg.lambda_hi = std::min(seg.lambda_hi, b);
+  }
+  return seg;
+}
+
 TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::VectorXd& lo,
                                const Eigen::VectorXd& hi) {
   TensionSolution s;
   const Vec3 f(0.0, 0.0, weight);
   const Eigen::VectorXd mid = 0.5 * (lo + hi);
   if (W.cols() == 4) {
-    const Eigen::Matrix<double, 3, 4> W4 = W;
-    const Eigen::Matrix3d G = W4 * W4.transpose();
-    if (std::abs(G.determinant()) > 1e-10) {
+    const TensionSegment seg = tension_segment(W, weight, lo, hi);
+    if (seg.valid) {
       s.closed_form = true;
-      s.t0 = W4.transpose() * G.ldlt().solve(f);
-      s.null_vector = null_vector_3x4(W4).normalized();
-      double lam_lo = -std::numeric_limits<double>::infinity();
-      double lam_hi = std::numeric_limits<double>::infinity();
-      bool ok = true;
-      for (int k = 0; k < 4; ++k) {
-        const double nk = s.null_vector[k], tk = s.t0[k];
-        if (std::abs(nk) < 1e-12) {
-          ok = ok && tk >= lo[k] - kTol && tk <= hi[k] + kTol;
-          continue;
-        }
-        double a = (lo[k] - tk) / nk, b = (hi[k] - tk) / nk;
-        if (a > b) std::swap(a, b);
-        lam_lo = std::max(lam_lo, a);
-        lam_hi = std::min(lam_hi, b);
-      }
-      s.lambda_lo = lam_lo;
-      s.lambda_hi = lam_hi;
-      s.feasible = ok && lam_lo <= lam_hi;
+      s.t0 = seg.t0;
+      s.null_vector = seg.n;
+      s.lambda_lo = seg.lambda_lo;
+      s.lambda_hi = seg.lambda_hi;
+      s.feasible = seg.feasible();
       if (s.feasible) {
         // closest to mid-range on the feasible segment (n has unit length)
-        const double lam = std::clamp(s.null_vector.dot(mid - s.t0), lam_lo, lam_hi);
+        const double lam = std::clamp(seg.n.dot(mid - seg.t0), seg.lambda_lo, seg.lambda_hi);
         s.tensions = s.t0 + lam * s.null_vector;
         s.slack = slack_of(s.tensions, lo, hi);
       }

@@ -25,6 +25,18 @@ struct TensionSolution {
   double lambda_lo = 0.0, lambda_hi = 0.0;
 };
 
+// Four cables with a rank-3 W: the tensions in equilibrium, W t = weight * e_z, are the line
+// t0 + lambda n (n of unit length); those within [lo, hi] have lambda in [lambda_lo, lambda_hi]
+// (an empty range: none). Fixed-size, no allocation. `valid` is false for a rank-deficient W.
+struct TensionSegment {
+  bool valid = false;
+  Eigen::Vector4d t0 = Eigen::Vector4d::Zero(), n = Eigen::Vector4d::Zero();
+  double lambda_lo = 0.0, lambda_hi = 0.0;
+  bool feasible() const { return valid && lambda_lo <= lambda_hi; }
+};
+TensionSegment tension_segment(const Eigen::Matrix<double, 3, 4>& W, double weight,
+                               const Eigen::Vector4d& lo, const Eigen::Vector4d& hi);
+
 // Tensions t with W t = weight * e_z and lo <= t <= hi. For four cables with rank-3 W the
 // feasible set is a segment found in closed form; otherwise the vertices of the feasible polytope
 // are enumerated (exact, for the small m of a CTAP).

@@ -1,5 +1,6 @@
 // The Ipopt adapter: the only file that includes Ipopt.
 #include <chrono>
+#include <sstream>
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
@@ -228,10 +229,11 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   Eigen::VectorXd x0 =
       whole_point ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
                   : tr.initial_point(guess ? *guess : tr.straight_line_guess());
+  const Eigen::VectorXd guess_point = x0;  // before the resolve: the primal start's point
   if (options.resolve_redundancy && !whole_point) {
-    resolve_redundancy(tr, x0);
+    resolve_redundancy(tr, x0, options.redundancy);
     x0 = x0.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
-    tr.set_duals_from_geometry(x0);  // the UAVs and cables moved
+    tr.set_duals_from_geometry(x0);  // the bodies moved
   }
 
   // multipliers only with a start of this transcription's size (a previous solve of it)
@@ -239,14 +241,26 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                         multipliers->z_lower.size() == tr.nlp().n &&
                         multipliers->constraints.size() == tr.nlp().rows();
   MultiplierEstimate estimate;
-  const bool estimated = options.estimate_multipliers && !use_mult;
+  bool estimated = options.estimate_multipliers && !use_mult;
   if (estimated) {
     if (!(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
       throw InputError(
           "optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
           std::to_string(options.estimated_mu));
-    tr.center_certificates(x0);
-    estimate = estimate_multipliers(tr.nlp(), x0, options.estimated_mu);
+    Eigen::VectorXd centred = x0;
+    tr.center_certificates(centred);
+    estimate = estimate_multipliers(tr.nlp(), centred, options.estimated_mu);
+    if (options.estimate_max_residual > 0.0 && estimate.residual > options.estimate_max_residual) {
+      // far from a KKT point: the estimate would mislead Ipopt; its defaults from the guess's
+      // own point (the resolve's point starts them no better: benchmarks/README.md)
+      estimated = false;
+      x0 = guess_point;
+      std::ostringstream note;
+      note << " (estimate's KKT residual " << estimate.residual << ": primal start)";
+      result.initial_guess += note.str();
+    } else {
+      x0 = std::move(centred);
+    }
   }
   Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0,
                                                  use_mult    ? multipliers

@@ -10,6 +10,7 @@
 
 #include "model/scenario.hpp"
 #include "model/trajectory.hpp"
+#include "optim/redundancy.hpp"
 #include "optim/transcription.hpp"
 
 namespace ctap::optim {
@@ -33,9 +34,13 @@ struct OptimizerOptions {
   // (optim/multipliers.hpp) and Ipopt started at barrier `estimated_mu` from them.
   bool estimate_multipliers = false;
   double estimated_mu = 1e-5;
+  // > 0: a guess whose estimate leaves a KKT residual (max |grad L|) above this starts at Ipopt's
+  // defaults instead (the estimate pays only near an optimum; benchmarks/README.md)
+  double estimate_max_residual = 0.0;
   // A guess's UAV placements, tensions and T re-chosen with its platform path held
   // (optim/redundancy.hpp) before the start; not applied to a whole initial point x0.
   bool resolve_redundancy = false;
+  RedundancyOptions redundancy;
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;

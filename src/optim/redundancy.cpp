@@ -1,6 +1,7 @@
 #include "optim/redundancy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -20,12 +21,85 @@ double half_range(const RobotParams& robot, int c) {
   return 0.5 * (robot.tension_max(c) - robot.tension_min);
 }
 
+// Four cables with no feasible tensions: the point of t0 + lambda n nearest the bounds (least
+// squared violation; convex and piecewise quadratic in lambda, so the root of its derivative on
+// the piece where it changes sign).
+Eigen::Vector4d least_violation(const TensionSegment& seg, const Eigen::Vector4d& lo,
+                                const Eigen::Vector4d& hi) {
+  const Eigen::Vector4d &t0 = seg.t0, &n = seg.n;
+  std::array<double, 8> breaks;
+  int nb = 0;
+  for (int c = 0; c < 4; ++c)
+    if (std::abs(n[c]) > 1e-12) {
+      breaks[nb++] = (lo[c] - t0[c]) / n[c];
+      breaks[nb++] = (hi[c] - t0[c]) / n[c];
+    }
+  for (int j = 1; j < nb; ++j)  // insertion sort of at most 8
+    for (int q = j; q > 0 && breaks[q] < breaks[q - 1]; --q) std::swap(breaks[q], breaks[q - 1]);
+  auto violation = [&](double lambda) {
+    const Eigen::Vector4d t = t0 + lambda * n;
+    return ((lo - t).cwiseMax(0.0) + (t - hi).cwiseMax(0.0)).squaredNorm();
+  };
+  if (nb == 0) return t0;  // n = 0 cannot be: W has rank 3
+  double best = breaks[0], best_v = violation(best);
+  for (int j = 0; j <= nb; ++j) {
+    const double a = j == 0 ? breaks[0] - 1e6 : breaks[j - 1];
+    const double b = j == nb ? breaks[nb - 1] + 1e6 : breaks[j];
+    const Eigen::Vector4d tm = t0 + 0.5 * (a + b) * n;  // the piece's active bounds
+    double num = 0.0, den = 0.0;
+    for (int c = 0; c < 4; ++c) {
+      if (tm[c] >= lo[c] && tm[c] <= hi[c]) continue;
+      num += n[c] * (t0[c] - (tm[c] < lo[c] ? lo[c] : hi[c]));
+      den += n[c] * n[c];
+    }
+    if (den <= 0.0) continue;
+    const double lambda = std::clamp(-num / den, a, b);
+    const double v = violation(lambda);
+    if (v < best_v) {
+      best_v = v;
+      best = lambda;
+    }
+  }
+  return t0 + best * n;
+}
+
+// Four cables, fixed-size (the resolve evaluates these thousands of times); false: W is
+// rank-deficient, use the general path.
+bool regular_tensions4(const RobotParams& robot, const Vec3& platform,
+                       const std::vector<Vec3>& aerial, Eigen::Vector4d& t, bool* feasible) {
+  Eigen::Matrix<double, 3, 4> W;
+  Eigen::Vector4d lo, hi, mid, w;
+  const int na = robot.n_aerial();
+  for (int c = 0; c < 4; ++c) {
+    const Vec3 anchor = c < na ? aerial[c] : robot.ground_anchors[c - na];
+    W.col(c) = (anchor - platform).normalized();
+    lo[c] = robot.tension_min;
+    hi[c] = robot.tension_max(c);
+    mid[c] = mid_tension(robot, c);
+    w[c] = 1.0 / (half_range(robot, c) * half_range(robot, c));
+  }
+  const TensionSegment seg = tension_segment(W, robot.weight(), lo, hi);
+  if (!seg.valid) return false;
+  *feasible = seg.feasible();
+  if (!*feasible) {
+    t = least_violation(seg, lo, hi);
+    return true;
+  }
+  // minimise sum w (t0 + lambda n - mid)^2 over the feasible segment
+  const double lambda = -seg.n.cwiseProduct(w).dot(seg.t0 - mid) / seg.n.cwiseProduct(w).dot(seg.n);
+  t = seg.t0 + std::clamp(lambda, seg.lambda_lo, seg.lambda_hi) * seg.n;
+  return true;
+}
+
 }  // namespace
 
 Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
                                  const std::vector<Vec3>& aerial, bool* feasible) {
   const int m = robot.n_cables();
-  const Matrix3X W = cable_directions(robot, platform, aerial);
+  if (m == 4) {
+    Eigen::Vector4d t;
+    if (regular_tensions4(robot, platform, aerial, t, feasible)) return t;
+  }
   Eigen::VectorXd mid(m), w(m);  // w: the cost's weights 1 / half^2
   for (int c = 0; c < m; ++c) {
     mid[c] = mid_tension(robot, c);
@@ -33,13 +107,8 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
   }
   const TensionSolution ts = solve_tensions(robot, platform, aerial);
   *feasible = ts.feasible;
-  if (ts.feasible && ts.closed_form) {
-    // minimise sum w (t0 + lambda n - mid)^2 over the feasible segment
-    const Eigen::VectorXd& n = ts.null_vector;
-    const double lambda = -n.cwiseProduct(w).dot(ts.t0 - mid) / n.cwiseProduct(w).dot(n);
-    return ts.t0 + std::clamp(lambda, ts.lambda_lo, ts.lambda_hi) * n;
-  }
   // unconstrained: t = mid + D W^T (W D W^T)^-1 (f - W mid), D = diag(1 / w)
+  const Matrix3X W = cable_directions(robot, platform, aerial);
   const Eigen::VectorXd d = w.cwiseInverse();
   const Vec3 f(0.0, 0.0, robot.weight());
   const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
@@ -50,13 +119,43 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
   return t;
 }
 
-RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x)
-    : tr_(tr), robot_(tr.scenario().robot) {
+double* RedundancyProblem::Residuals::begin(int rows) {
+  blocks.push_back({static_cast<int>(r.size()), rows, static_cast<int>(cols.size()), 0,
+                    static_cast<int>(J.size())});
+  r.resize(r.size() + rows);
+  return &r[blocks.back().row0];
+}
+
+double* RedundancyProblem::Residuals::column(int col) {
+  Block& b = blocks.back();
+  cols.push_back(col);
+  ++b.ncols;
+  J.resize(J.size() + b.rows);
+  return &J[J.size() - b.rows];
+}
+
+RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x,
+                                     const RedundancyOptions& options)
+    : tr_(tr), options_(options), robot_(tr.scenario().robot) {
   const Layout& L = tr.layout();
   const TranscriptionOptions& opt = tr.options();
   N_ = L.intervals;
   n_aerial_ = L.n_aerial;
   m_ = robot_.n_cables();
+  offset_.assign(N_ + 1, -1);
+  for (int k = 1; k <= N_; ++k) {
+    offset_[k] = dimension_;
+    dimension_ += (platform_moves(k) ? 3 : 0) + 2 * n_aerial_;
+  }
+  ++dimension_;  // T
+  // the separating planes of x's certificates, n . e >= offset for each body's points
+  for (const SweptBody& body : tr.swept_bodies()) {
+    const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
+    const Eigen::VectorXd lambda = x.segment(body.dual, hs.A.rows());
+    plane_normal_.push_back((hs.A.transpose() * lambda).transpose());
+    plane_offset_.push_back(hs.b.dot(lambda) + body.margin);
+  }
+  path_scale_ = std::sqrt(opt.weights.path * N_);
   motion_scale_ = std::sqrt(opt.weights.aerial * N_);
   tension_scale_.resize(m_);
   mid_.resize(m_);
@@ -65,29 +164,32 @@ RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::Vecto
     tension_scale_[c] = std::sqrt(opt.weights.tension / (m_ * L.knots())) / half_range(robot_, c);
   }
   time_weight_ = opt.weights.time;
-  step_per_second_ = opt.speed_margin * robot_.max_speed_aerial / N_;
+  uav_step_per_second_ = opt.speed_margin * robot_.max_speed_aerial / N_;
+  winch_step_per_second_ = opt.speed_margin * robot_.max_rate_winch / N_;
+  start_.p.resize(N_ + 1);
   start_.u.assign(N_ + 1, std::vector<Vec3>(n_aerial_));
   for (int k = 0; k <= N_; ++k) {
-    platform_.push_back(x.segment<3>(L.p(k)));
+    start_.p[k] = x.segment<3>(L.p(k));
     for (int i = 0; i < n_aerial_; ++i) {
-      const Vec3 d = Vec3(x.segment<3>(L.a(i, k))) - platform_[k];
+      const Vec3 d = Vec3(x.segment<3>(L.a(i, k))) - start_.p[k];
       start_.u[k][i] = d.norm() > 1e-9 ? Vec3(d.normalized()) : Vec3::UnitZ();
     }
   }
-  // the winches follow the platform path, so their rate limit bounds T from below
   T_min_ = tr.nlp().x_lo[L.time()];
   T_max_ = tr.nlp().x_hi[L.time()];
-  const double winch_rate = opt.speed_margin * robot_.max_rate_winch;
-  for (int k = 0; k < N_; ++k)
-    for (const Vec3& g : robot_.ground_anchors)
-      T_min_ = std::max(
-          T_min_,
-          N_ * std::abs((g - platform_[k + 1]).norm() - (g - platform_[k]).norm()) / winch_rate);
-  start_.T = std::clamp(x[L.time()], T_min_, std::max(T_min_, T_max_));
+  // a held platform path fixes the winch steps, whose rate limit then bounds T from below
+  if (!options_.move_platform)
+    for (int k = 0; k < N_; ++k)
+      for (const Vec3& g : robot_.ground_anchors)
+        T_min_ =
+            std::max(T_min_, std::abs((g - start_.p[k + 1]).norm() - (g - start_.p[k]).norm()) /
+                                 winch_step_per_second_);
+  T_max_ = std::max(T_min_, T_max_);
+  start_.T = std::clamp(x[L.time()], T_min_, T_max_);
 }
 
 Vec3 RedundancyProblem::aerial(const State& s, int k, int i) const {
-  return platform_[k] + robot_.aerial_cable_lengths[i] * s.u[k][i];
+  return s.p[k] + robot_.aerial_cable_lengths[i] * s.u[k][i];
 }
 
 void RedundancyProblem::tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const {
@@ -95,123 +197,185 @@ void RedundancyProblem::tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const {
   b2 = u.cross(b1);
 }
 
-Eigen::VectorXd RedundancyProblem::tension_residuals(int k, const std::vector<Vec3>& uk) const {
+Eigen::VectorXd RedundancyProblem::tension_residuals(const Vec3& p,
+                                                     const std::vector<Vec3>& uk) const {
   std::vector<Vec3> a(n_aerial_);
-  for (int i = 0; i < n_aerial_; ++i) a[i] = platform_[k] + robot_.aerial_cable_lengths[i] * uk[i];
+  for (int i = 0; i < n_aerial_; ++i) a[i] = p + robot_.aerial_cable_lengths[i] * uk[i];
   bool feasible = false;
-  const Eigen::VectorXd t = regular_tensions(robot_, platform_[k], a, &feasible);
-  return tension_scale_.cwiseProduct(t - mid_);
+  const Eigen::VectorXd t = regular_tensions(robot_, p, a, &feasible);
+  Eigen::VectorXd r(2 * m_);
+  r.head(m_) = tension_scale_.cwiseProduct(t - mid_);
+  for (int c = 0; c < m_; ++c)
+    r[m_ + c] = tension_penalty_ * (std::max(0.0, robot_.tension_min - t[c]) +
+                                    std::max(0.0, t[c] - robot_.tension_max(c)));
+  return r;
 }
 
 RedundancyProblem::State RedundancyProblem::retract(const State& s,
                                                     const Eigen::VectorXd& d) const {
   State out = s;
-  for (int k = 1; k <= N_; ++k)
+  for (int k = 1; k <= N_; ++k) {
+    if (platform_moves(k)) out.p[k] += d.segment<3>(p_column(k));
     for (int i = 0; i < n_aerial_; ++i) {
       Vec3 b1, b2;
       tangent_basis(s.u[k][i], b1, b2);
-      const int c = column(k, i);
+      const int c = u_column(k, i);
       out.u[k][i] = (s.u[k][i] + d[c] * b1 + d[c + 1] * b2).normalized();
     }
-  out.T = std::clamp(s.T + d[dimension() - 1], T_min_, std::max(T_min_, T_max_));
+  }
+  out.T = std::clamp(s.T + d[dimension_ - 1], T_min_, T_max_);
   return out;
 }
 
-double RedundancyProblem::cost(const State& s) const {
-  double f = time_weight_ * s.T;
-  for (int k = 0; k < N_; ++k)
-    for (int i = 0; i < n_aerial_; ++i) {
-      const double step = (aerial(s, k + 1, i) - aerial(s, k, i)).norm();
-      const double over = std::max(0.0, step - step_per_second_ * s.T);
-      f += motion_scale_ * motion_scale_ * step * step +
-           speed_penalty_ * speed_penalty_ * over * over;
+void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians) const {
+  const Layout& L = tr_.layout();
+  const int tcol = dimension_ - 1;
+  out.clear();
+  out.linear = time_weight_ * s.T;
+  std::vector<std::array<Vec3, 2>> basis((N_ + 1) * n_aerial_);
+  for (int k = 1; k <= N_; ++k)
+    for (int i = 0; i < n_aerial_; ++i)
+      tangent_basis(s.u[k][i], basis[k * n_aerial_ + i][0], basis[k * n_aerial_ + i][1]);
+  // Columns of the newest block from its derivative D (rows x 3) with respect to one point: the
+  // platform (i < 0) or UAV i at knot k, chained to the tangent coordinates.
+  using D3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+  auto chain = [&](const D3& D, int k, int i) {
+    const int rows = static_cast<int>(D.rows());
+    if (platform_moves(k))
+      for (int j = 0; j < 3; ++j)
+        Eigen::Map<Eigen::VectorXd>(out.column(p_column(k) + j), rows) = D.col(j);
+    if (i >= 0 && k >= 1)
+      for (int j = 0; j < 2; ++j)
+        Eigen::Map<Eigen::VectorXd>(out.column(u_column(k, i) + j), rows) =
+            robot_.aerial_cable_lengths[i] * D * basis[k * n_aerial_ + i][j];
+  };
+  auto scalar = [&](double value) { *out.begin(1) = value; };
+  auto vec3 = [&](const Vec3& value) { Eigen::Map<Vec3>(out.begin(3)) = value; };
+  const D3 I = Eigen::Matrix3d::Identity();
+  for (int k = 0; k < N_; ++k) {
+    if (options_.move_platform) {
+      vec3(path_scale_ * (s.p[k + 1] - s.p[k]));
+      if (jacobians) {
+        chain(-path_scale_ * I, k, -1);
+        chain(path_scale_ * I, k + 1, -1);
+      }
+      for (const Vec3& g : robot_.ground_anchors) {
+        const double dl = (g - s.p[k + 1]).norm() - (g - s.p[k]).norm();
+        const double over = std::abs(dl) - winch_step_per_second_ * s.T;
+        if (over <= 0.0) continue;
+        scalar(speed_penalty_ * over);
+        if (jacobians) {
+          const double sg = dl > 0 ? 1.0 : -1.0;
+          chain(speed_penalty_ * sg * (s.p[k + 1] - g).normalized().transpose(), k + 1, -1);
+          chain(-speed_penalty_ * sg * (s.p[k] - g).normalized().transpose(), k, -1);
+          *out.column(tcol) = -speed_penalty_ * winch_step_per_second_;
+        }
+      }
     }
-  for (int k = 1; k <= N_; ++k) f += tension_residuals(k, s.u[k]).squaredNorm();
+    for (int i = 0; i < n_aerial_; ++i) {
+      const Vec3 step = aerial(s, k + 1, i) - aerial(s, k, i);
+      vec3(motion_scale_ * step);
+      if (jacobians) {
+        chain(-motion_scale_ * I, k, i);
+        chain(motion_scale_ * I, k + 1, i);
+      }
+      const double len = step.norm(), over = len - uav_step_per_second_ * s.T;
+      if (over <= 0.0 || len < 1e-12) continue;
+      scalar(speed_penalty_ * over);
+      if (jacobians) {
+        const Eigen::RowVector3d e = speed_penalty_ * (step / len).transpose();
+        chain(-e, k, i);
+        chain(e, k + 1, i);
+        *out.column(tcol) = -speed_penalty_ * uav_step_per_second_;
+      }
+    }
+  }
+  // tension regularity and bounds per knot: central differences in the knot's coordinates (the
+  // regular tensions have no closed-form derivative where a bound is active)
+  const double h = 1e-6;
+  for (int k = 1; k <= N_; ++k) {
+    const int rows = 2 * m_;
+    Eigen::Map<Eigen::VectorXd>(out.begin(rows), rows) = tension_residuals(s.p[k], s.u[k]);
+    if (!jacobians) continue;
+    if (platform_moves(k))
+      for (int j = 0; j < 3; ++j) {
+        const Vec3 e = h * Vec3::Unit(j);
+        Eigen::Map<Eigen::VectorXd>(out.column(p_column(k) + j), rows) =
+            (tension_residuals(s.p[k] + e, s.u[k]) - tension_residuals(s.p[k] - e, s.u[k])) /
+            (2 * h);
+      }
+    for (int i = 0; i < n_aerial_; ++i)
+      for (int j = 0; j < 2; ++j) {
+        std::vector<Vec3> plus = s.u[k], minus = s.u[k];
+        plus[i] = (s.u[k][i] + h * basis[k * n_aerial_ + i][j]).normalized();
+        minus[i] = (s.u[k][i] - h * basis[k * n_aerial_ + i][j]).normalized();
+        Eigen::Map<Eigen::VectorXd>(out.column(u_column(k, i) + j), rows) =
+            (tension_residuals(s.p[k], plus) - tension_residuals(s.p[k], minus)) / (2 * h);
+      }
+  }
+  // separating planes: every listed point of a body on the far side of its certificate's plane
+  // by the body's margin, (A e - b)^T lambda >= margin
+  for (size_t j = 0; j < tr_.swept_bodies().size(); ++j) {
+    const SweptBody& body = tr_.swept_bodies()[j];
+    const Eigen::RowVector3d& n = plane_normal_[j];
+    for (const PointRef& e : body.points) {
+      if (e.var < 0) continue;
+      const int k = e.var / L.stride(), local = e.var % L.stride();
+      const int i = local == 0 ? -1 : (local - 3) / 3;
+      const Vec3 point = i < 0 ? s.p[k] : aerial(s, k, i);
+      const double short_by = plane_offset_[j] - n.dot(point);
+      if (short_by <= 0.0) continue;
+      scalar(plane_penalty_ * short_by);
+      if (jacobians) chain(-plane_penalty_ * n, k, i);
+    }
+  }
+}
+
+double RedundancyProblem::cost(const State& s) const {
+  evaluate(s, scratch_, false);
+  double f = scratch_.linear;
+  for (double r : scratch_.r) f += r * r;
   return f;
 }
 
 void RedundancyProblem::linearize(const State& s, Eigen::VectorXd& gradient,
                                   std::vector<Eigen::Triplet<double>>& hessian) const {
-  const int n = dimension(), tcol = n - 1;
-  gradient = Eigen::VectorXd::Zero(n);
+  evaluate(s, scratch_, true);
+  gradient = Eigen::VectorXd::Zero(dimension_);
+  gradient[dimension_ - 1] += time_weight_;
   hessian.clear();
-  std::vector<std::vector<Vec3>> basis(N_ + 1, std::vector<Vec3>(2 * n_aerial_));
-  for (int k = 1; k <= N_; ++k)
-    for (int i = 0; i < n_aerial_; ++i)
-      tangent_basis(s.u[k][i], basis[k][2 * i], basis[k][2 * i + 1]);
-  // adds residuals r with Jacobian J (columns `cols`, -1 for fixed) as 2 J^T r, 2 J^T J
-  auto add = [&](const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const std::vector<int>& cols) {
-    for (size_t a = 0; a < cols.size(); ++a) {
-      if (cols[a] < 0) continue;
-      gradient[cols[a]] += 2.0 * J.col(a).dot(r);
-      for (size_t b = 0; b < cols.size(); ++b)
-        if (cols[b] >= 0) hessian.emplace_back(cols[a], cols[b], 2.0 * J.col(a).dot(J.col(b)));
+  // 2 J^T r and 2 J^T J of each block
+  for (const Residuals::Block& b : scratch_.blocks) {
+    const Eigen::Map<const Eigen::VectorXd> r(&scratch_.r[b.row0], b.rows);
+    const Eigen::Map<const Eigen::MatrixXd> J(&scratch_.J[b.j0], b.rows, b.ncols);
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd Jtr = J.transpose() * r;
+    for (int a = 0; a < b.ncols; ++a) {
+      const int ca = scratch_.cols[b.col0 + a];
+      gradient[ca] += 2.0 * Jtr[a];
+      for (int c = 0; c < b.ncols; ++c)
+        hessian.emplace_back(ca, scratch_.cols[b.col0 + c], 2.0 * JtJ(a, c));
     }
-  };
-  gradient[tcol] += time_weight_;
-  // UAV motion and the speed penalty, per UAV and interval: columns (k: 2, k+1: 2, T)
-  for (int k = 0; k < N_; ++k)
-    for (int i = 0; i < n_aerial_; ++i) {
-      const double Li = robot_.aerial_cable_lengths[i];
-      const Vec3 step = aerial(s, k + 1, i) - aerial(s, k, i);
-      std::vector<int> cols{k >= 1 ? column(k, i) : -1, k >= 1 ? column(k, i) + 1 : -1,
-                            column(k + 1, i), column(k + 1, i) + 1, tcol};
-      Eigen::Matrix<double, 3, 5> dstep = Eigen::Matrix<double, 3, 5>::Zero();
-      if (k >= 1) {
-        dstep.col(0) = -Li * basis[k][2 * i];
-        dstep.col(1) = -Li * basis[k][2 * i + 1];
-      }
-      dstep.col(2) = Li * basis[k + 1][2 * i];
-      dstep.col(3) = Li * basis[k + 1][2 * i + 1];
-      add(motion_scale_ * step, motion_scale_ * dstep, cols);
-      const double len = step.norm(), over = len - step_per_second_ * s.T;
-      if (over > 0.0 && len > 1e-12) {
-        Eigen::Matrix<double, 1, 5> J = (step / len).transpose() * dstep;
-        J[4] = -step_per_second_;
-        add(Eigen::VectorXd::Constant(1, speed_penalty_ * over), speed_penalty_ * J, cols);
-      }
-    }
-  // tension regularity per knot: central differences along the knot's tangent coordinates (the
-  // regular tensions have no closed-form derivative where a bound is active)
-  const double h = 1e-6;
-  for (int k = 1; k <= N_; ++k) {
-    const Eigen::VectorXd r = tension_residuals(k, s.u[k]);
-    Eigen::MatrixXd J(m_, 2 * n_aerial_);
-    std::vector<int> cols;
-    for (int i = 0; i < n_aerial_; ++i)
-      for (int j = 0; j < 2; ++j) {
-        std::vector<Vec3> plus = s.u[k], minus = s.u[k];
-        plus[i] = (s.u[k][i] + h * basis[k][2 * i + j]).normalized();
-        minus[i] = (s.u[k][i] - h * basis[k][2 * i + j]).normalized();
-        J.col(2 * i + j) = (tension_residuals(k, plus) - tension_residuals(k, minus)) / (2 * h);
-        cols.push_back(column(k, i) + j);
-      }
-    add(r, J, cols);
   }
-}
-
-std::vector<char> RedundancyProblem::feasible_knots(const State& s) const {
-  std::vector<char> ok(N_ + 1);
-  for (int k = 0; k <= N_; ++k) {
-    std::vector<Vec3> a(n_aerial_);
-    for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
-    ok[k] = solve_tensions(robot_, platform_[k], a).feasible;
-  }
-  return ok;
 }
 
 void RedundancyProblem::write(const State& s, Eigen::VectorXd& x) const {
   const Layout& L = tr_.layout();
-  double need = T_min_;
+  double need = tr_.nlp().x_lo[L.time()];
   for (int k = 0; k <= N_; ++k) {
+    x.segment<3>(L.p(k)) = s.p[k];
     std::vector<Vec3> a(n_aerial_);
     for (int i = 0; i < n_aerial_; ++i) {
       a[i] = aerial(s, k, i);
       x.segment<3>(L.a(i, k)) = a[i];
-      if (k > 0) need = std::max(need, (a[i] - aerial(s, k - 1, i)).norm() / step_per_second_);
+      if (k > 0) need = std::max(need, (a[i] - aerial(s, k - 1, i)).norm() / uav_step_per_second_);
     }
+    if (k > 0)
+      for (const Vec3& g : robot_.ground_anchors)
+        need = std::max(
+            need, std::abs((g - s.p[k]).norm() - (g - s.p[k - 1]).norm()) / winch_step_per_second_);
     bool feasible = false;
-    Eigen::VectorXd t = regular_tensions(robot_, platform_[k], a, &feasible);
+    Eigen::VectorXd t = regular_tensions(robot_, s.p[k], a, &feasible);
     for (int c = 0; c < m_; ++c)
       x[L.t(c, k)] = std::clamp(t[c], robot_.tension_min, robot_.tension_max(c));
   }
@@ -219,10 +383,9 @@ void RedundancyProblem::write(const State& s, Eigen::VectorXd& x) const {
 }
 
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
-                                    int max_iterations) {
-  const RedundancyProblem problem(tr, x);
+                                    const RedundancyOptions& options) {
+  const RedundancyProblem problem(tr, x, options);
   RedundancyProblem::State s = problem.start();
-  const std::vector<char> feasible0 = problem.feasible_knots(s);
   RedundancyResult result;
   double f = problem.cost(s), damping = 1e-3;
   result.cost_before = f;
@@ -230,26 +393,21 @@ RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   const int n = problem.dimension();
-  for (int it = 0; it < max_iterations; ++it) {
+  for (int it = 0; it < options.max_iterations; ++it) {
     problem.linearize(s, g, entries);
+    for (int j = 0; j < n; ++j) entries.emplace_back(j, j, 0.0);  // the damping's entries
     Eigen::SparseMatrix<double> H(n, n);
     H.setFromTriplets(entries.begin(), entries.end());
     const Eigen::VectorXd diag = H.diagonal();
+    ldlt.analyzePattern(H);
     bool accepted = false;
     for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
       Eigen::SparseMatrix<double> A = H;
       for (int j = 0; j < n; ++j) A.coeffRef(j, j) += damping * (1.0 + diag[j]);
-      ldlt.compute(A);
-      if (ldlt.info() != Eigen::Success) {
-        damping *= 4.0;
-        continue;
-      }
-      const RedundancyProblem::State trial = problem.retract(s, -ldlt.solve(g));
-      // a knot with feasible tensions keeps them: the solve's equilibrium stays satisfiable
-      const std::vector<char> feasible = problem.feasible_knots(trial);
-      bool keeps = true;
-      for (size_t k = 0; k < feasible.size(); ++k) keeps = keeps && (feasible[k] || !feasible0[k]);
-      const double ft = keeps ? problem.cost(trial) : f;
+      ldlt.factorize(A);
+      const bool solved = ldlt.info() == Eigen::Success;
+      const RedundancyProblem::State trial = solved ? problem.retract(s, -ldlt.solve(g)) : s;
+      const double ft = solved ? problem.cost(trial) : f;
       if (ft < f) {
         accepted = true;
         const double decrease = (f - ft) / f;
@@ -257,7 +415,7 @@ RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
         f = ft;
         damping = std::max(damping / 3.0, 1e-9);
         ++result.iterations;
-        if (decrease < 1e-6) it = max_iterations;
+        if (decrease < 1e-6) it = options.max_iterations;
       } else {
         damping *= 4.0;
       }

@@ -1,9 +1,10 @@
-// Resolving the actuation redundancy of a guess before the solve. With the platform path fixed,
-// a CTAP's UAVs can still move on their cable spheres and its tensions along the equilibrium's
+// Resolving the actuation redundancy of a guess before the solve. Along a platform path a
+// CTAP's UAVs can still move on their cable spheres and its tensions along the equilibrium's
 // null space; a learned rollout resolves that freedom its own way, the optimizer another
-// (benchmarks/README.md, "Warm starts"). This pass moves the UAVs and picks the tensions and T
-// that minimise the transcription's own UAV-motion, tension-regularity and time cost with the
-// platform path held, so that a warm start begins near the optimizer's choice.
+// (benchmarks/README.md, "Warm starts"). This pass re-chooses the UAV placements, tensions and T
+// (and, by default, nudges the platform path) to minimise the transcription's own cost, with its
+// constraints as penalties, so that a warm start with estimated multipliers begins near the
+// optimizer's choice. A cheap Gauss-Newton pass, not a solve: Ipopt makes the result exact.
 #pragma once
 
 #include <vector>
@@ -20,27 +21,42 @@ namespace ctap::optim {
 // The tensions that minimise the tension-regularity cost, mean ((t - mid) / half-range)^2, among
 // those in equilibrium with the platform's weight and within the bounds: exact for four cables
 // (a segment), otherwise the unconstrained minimiser when it is within the bounds and the
-// statics' choice when not. `feasible` is false when no tensions within the bounds exist.
+// statics' choice when not. `feasible` is false when no tensions within the bounds exist; then
+// the tensions returned are in equilibrium but out of bounds: for four cables those of least
+// squared bound violation (continuous with the feasible case), else the unconstrained minimiser.
 Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
                                  const std::vector<Vec3>& aerial, bool* feasible);
 
+struct RedundancyOptions {
+  // Also move the platform path (knots 1..N-1, its path-length term and winch-rate limits join
+  // the cost); false: only the UAVs and T move.
+  bool move_platform = true;
+  int max_iterations = 30;  // Levenberg-Marquardt steps
+};
+
 // The reduced problem at a transcription point x: UAV directions u_{i,k} on their cable spheres
-// for knots 1..N (knot 0 is the fixed start) and the duration T, with the platform path of x
-// held. Cost: the transcription's UAV-motion term, its tension regularity at regular_tensions,
-// its time term, and a quadratic penalty on UAV steps beyond the speed limit at T.
+// for knots 1..N (knot 0 is the fixed start), optionally the platform positions of knots 1..N-1,
+// and the duration T. Cost: the transcription's UAV-motion, tension-regularity (at
+// regular_tensions) and time terms, with a moving platform its path term; quadratic penalties on
+// UAV steps beyond the speed limit at T, on winch steps beyond theirs (moving platform), on
+// tensions out of bounds where none are feasible, and on points on the wrong side of the
+// separating planes that x's certificates define (held fixed: a smooth stand-in for obstacle
+// avoidance that the solve then makes exact).
 class RedundancyProblem {
  public:
-  RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x);
+  RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x,
+                    const RedundancyOptions& options = {});
 
   struct State {
+    std::vector<Vec3> p;               // [knot]
     std::vector<std::vector<Vec3>> u;  // [knot][uav], unit vectors
     double T = 0.0;
   };
   const State& start() const { return start_; }
-  // Tangent coordinates: two per UAV and knot 1..N (a basis of the tangent plane at the state's
-  // u), then T.
-  int dimension() const { return 2 * n_aerial_ * N_ + 1; }
-  double min_duration() const { return T_min_; }  // T's lower bound, the winch rates' need included
+  // Tangent coordinates: per knot 1..N, three for the platform (when it moves, knots < N) and two
+  // per UAV (a basis of the tangent plane at the state's u); then T.
+  int dimension() const { return dimension_; }
+  double min_duration() const { return T_min_; }  // T's lower bound
   State retract(const State& s, const Eigen::VectorXd& d) const;
 
   double cost(const State& s) const;
@@ -48,28 +64,54 @@ class RedundancyProblem {
   // their neighbours and T).
   void linearize(const State& s, Eigen::VectorXd& gradient,
                  std::vector<Eigen::Triplet<double>>& hessian) const;
-  // Knots whose UAV placement admits tensions within the bounds.
-  std::vector<char> feasible_knots(const State& s) const;
-  // Writes the state into x: UAV positions, regular tensions (the statics' choice or clamped
-  // where none are feasible) and T (what the speed limits need at the new placements).
+  // Writes the state into x: positions, regular tensions (clamped where none are feasible) and T
+  // (what the speed limits need at the new positions). Not the certificates.
   void write(const State& s, Eigen::VectorXd& x) const;
 
  private:
+  // Residuals with their Jacobians in tangent coordinates, in flat arrays reused between
+  // evaluations: block b has residuals r[row0, row0 + rows) and columns cols[col0, col0 + ncols),
+  // column c's values at J[j0 + c * rows].
+  struct Residuals {
+    struct Block {
+      int row0, rows, col0, ncols, j0;
+    };
+    std::vector<double> r, J;
+    std::vector<int> cols;
+    std::vector<Block> blocks;
+    double linear = 0.0;  // the time term, w T
+    void clear() {
+      r.clear();
+      J.clear();
+      cols.clear();
+      blocks.clear();
+    }
+    double* begin(int rows);  // a new block of `rows` residuals, to fill
+    double* column(int col);  // a column of the newest block, to fill
+  };
+  void evaluate(const State& s, Residuals& out, bool jacobians) const;
   Vec3 aerial(const State& s, int k, int i) const;
-  Eigen::VectorXd tension_residuals(int k, const std::vector<Vec3>& uk) const;
+  Eigen::VectorXd tension_residuals(const Vec3& p, const std::vector<Vec3>& uk) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
-  int column(int k, int i) const { return 2 * (n_aerial_ * (k - 1) + i); }  // k >= 1
+  bool platform_moves(int k) const { return options_.move_platform && k >= 1 && k < N_; }
+  int p_column(int k) const { return offset_[k]; }  // platform_moves(k)
+  int u_column(int k, int i) const { return offset_[k] + (platform_moves(k) ? 3 : 0) + 2 * i; }
 
   const Transcription& tr_;
+  RedundancyOptions options_;
   RobotParams robot_;
   int N_, n_aerial_, m_;
-  std::vector<Vec3> platform_;
-  double motion_scale_;  // sqrt(weight * N) of the UAV-motion term
+  std::vector<int> offset_;  // first tangent coordinate of knot k (k >= 1)
+  int dimension_ = 0;
+  std::vector<Eigen::RowVector3d> plane_normal_;  // per swept body, from x's certificates
+  std::vector<double> plane_offset_;
+  mutable Residuals scratch_;
+  double path_scale_, motion_scale_;  // sqrt(weight * N) of the path and UAV-motion terms
   Eigen::VectorXd tension_scale_, mid_;
   double time_weight_;
-  double step_per_second_;  // UAV step per interval allowed per second of T
-  double speed_penalty_ = 30.0;
-  double T_min_, T_max_;  // T's bounds, the winch rates' need included
+  double uav_step_per_second_, winch_step_per_second_;  // per interval, per second of T
+  double speed_penalty_ = 30.0, plane_penalty_ = 100.0, tension_penalty_ = 30.0;  // [1/m], [1/N]
+  double T_min_, T_max_;
   State start_;
 };
 
@@ -78,9 +120,9 @@ struct RedundancyResult {
   double cost_before = 0.0, cost_after = 0.0;
 };
 
-// Levenberg-Marquardt on RedundancyProblem from x's UAV placements; knots that admit feasible
-// tensions keep admitting them. Overwrites x's UAVs, tensions and T (not its certificates).
+// Levenberg-Marquardt on RedundancyProblem from x. Overwrites x's positions, tensions and T (not
+// its certificates: re-derive them for the new positions).
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
-                                    int max_iterations = 30);
+                                    const RedundancyOptions& options = {});
 
 }  // namespace ctap::optim

@@ -56,7 +56,7 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
     EXPECT_TRUE(e.contains(k)) << k;
   EXPECT_EQ(e["success_rate"], 1.0);
   EXPECT_GE(s["runs"][0]["path_length_ratio"].get<double>(), 1.0);
-  EXPECT_EQ(s["hybrid_start"], "primal");  // the run's settings are recorded
+  EXPECT_EQ(s["hybrid_start"], "resolved");  // the run's settings are recorded
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
 
@@ -75,6 +75,10 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   sb["ipopt"]["mu_init"] = "0.01";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   EXPECT_NO_THROW(merge_summaries({sa, sa}));
+  // a shard from before the setting was recorded ran the primal start
+  nlohmann::json old = sa;
+  old.erase("hybrid_start");
+  EXPECT_EQ(merge_summaries({old})["hybrid_start"], "primal");
 }
 
 }  // namespace

@@ -141,7 +141,7 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   PlanOptions opt;
   opt.planner = "hybrid";
-  EXPECT_EQ(opt.hybrid_start, "primal");
+  EXPECT_EQ(opt.hybrid_start, "resolved");
   EXPECT_EQ(hybrid_start_names().size(), 3u);
   int previous = 0;
   for (const std::string& start : hybrid_start_names()) {

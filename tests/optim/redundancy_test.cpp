@@ -54,51 +54,104 @@ TEST(Redundancy, RegularTensionsMinimiseTheCostAmongFeasibleTensions) {
   EXPECT_GT(checked, 5);
 }
 
+// Where no tensions within the bounds exist (UAVs tilted far from the platform's vertical), the
+// regular tensions are still in equilibrium and of least squared bound violation on the line of
+// equilibrium tensions.
+TEST(Redundancy, RegularTensionsOfInfeasiblePlacementsViolateTheBoundsLeast) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const RobotParams& robot = s.robot;
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(4, robot.tension_min), hi(4);
+  for (int c = 0; c < 4; ++c) hi[c] = robot.tension_max(c);
+  auto violation = [&](const Eigen::VectorXd& t) {
+    return ((lo - t).cwiseMax(0.0) + (t - hi).cwiseMax(0.0)).squaredNorm();
+  };
+  int checked = 0;
+  for (double tilt = 0.2; tilt < 1.5; tilt += 0.1) {
+    const Vec3 p = s.start;
+    std::vector<Vec3> a;
+    for (size_t i = 0; i < s.start_aerial.size(); ++i) {
+      const double side = i == 0 ? 1.0 : -1.0;
+      a.push_back(p + robot.aerial_cable_lengths[i] *
+                          Vec3(side * std::sin(tilt), 0.3 * std::sin(tilt), std::cos(tilt)));
+    }
+    bool feasible = true;
+    const Eigen::VectorXd t = regular_tensions(robot, p, a, &feasible);
+    const TensionSolution ts = solve_tensions(robot, p, a);
+    if (feasible || !ts.closed_form) continue;
+    ++checked;
+    EXPECT_LT((cable_directions(robot, p, a) * t - Vec3(0, 0, robot.weight())).norm(), 1e-9);
+    const double v = violation(t);
+    EXPECT_GT(v, 0.0);
+    const double lambda = ts.null_vector.dot(t - ts.t0);
+    for (int j = -200; j <= 200; ++j)
+      EXPECT_GE(violation(ts.t0 + (lambda + 0.01 * j) * ts.null_vector), v - 1e-12) << tilt;
+  }
+  EXPECT_GT(checked, 2);
+}
+
 // The reduced problem's gradient against central differences of its cost, in random tangent
-// directions, with the UAV speed penalty active (short T) and inactive (long T).
+// directions, with the platform held and moving, and with the speed penalties active (short T)
+// and inactive (long T). The shaken states put bodies across their separating planes and
+// tensions out of bounds, so every penalty is exercised.
 TEST(Redundancy, GradientMatchesFiniteDifferences) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const Transcription tr(s, {});
   const Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
-  const RedundancyProblem problem(tr, x);
   std::mt19937 rng(7);
   std::normal_distribution<double> normal;
-  // the speed limit binds below the start's T (what the straight line needs); T_min is the winches'
-  const double T_short = 0.5 * (problem.min_duration() + problem.start().T);
-  ASSERT_GT(problem.start().T, 1.05 * problem.min_duration());
-  for (double T : {T_short, 10.0 * problem.start().T}) {
-    RedundancyProblem::State st = problem.start();
-    // a state off the straight line, so that the tension and motion terms are not at a minimum
-    Eigen::VectorXd shake(problem.dimension());
-    for (int j = 0; j < shake.size(); ++j) shake[j] = 0.05 * normal(rng);
-    shake[shake.size() - 1] = 0.0;
-    st = problem.retract(st, shake);
-    st.T = T;
-    Eigen::VectorXd g;
-    std::vector<Eigen::Triplet<double>> h;
-    problem.linearize(st, g, h);
-    // d cost / dT: the time weight alone where no UAV step exceeds the limit, less where some do
-    const double w_time = tr.options().weights.time;
-    if (T == T_short)
-      EXPECT_LT(g[g.size() - 1], w_time);
-    else
-      EXPECT_DOUBLE_EQ(g[g.size() - 1], w_time);
-    for (int trial = 0; trial < 5; ++trial) {
-      Eigen::VectorXd d(problem.dimension());
-      for (int j = 0; j < d.size(); ++j) d[j] = normal(rng);
-      const double eps = 1e-6;
-      const double fd = (problem.cost(problem.retract(st, eps * d)) -
-                         problem.cost(problem.retract(st, -eps * d))) /
-                        (2 * eps);
-      EXPECT_NEAR(g.dot(d), fd, 1e-5 * std::max(1.0, std::abs(fd)))
-          << "T " << T << " trial " << trial;
+  for (bool moving : {false, true}) {
+    RedundancyOptions options;
+    options.move_platform = moving;
+    const RedundancyProblem problem(tr, x, options);
+    // the speed limit binds below the start's T (what the straight line needs)
+    const double T_short = 0.5 * (problem.min_duration() + problem.start().T);
+    ASSERT_GT(problem.start().T, 1.05 * problem.min_duration());
+    int infeasible = 0;  // knots without feasible tensions among the shaken states
+    for (double T : {T_short, 30.0 * problem.start().T}) {
+      for (double size : {0.03, 0.3}) {
+        // a state off the straight line, so that no term is at its minimum
+        Eigen::VectorXd shake(problem.dimension());
+        for (int j = 0; j < shake.size(); ++j) shake[j] = size * normal(rng);
+        shake[shake.size() - 1] = 0.0;
+        RedundancyProblem::State st = problem.retract(problem.start(), shake);
+        st.T = T;
+        for (size_t k = 0; k < st.p.size(); ++k) {
+          std::vector<Vec3> a;
+          for (size_t i = 0; i < st.u[k].size(); ++i)
+            a.push_back(st.p[k] + s.robot.aerial_cable_lengths[i] * st.u[k][i]);
+          infeasible += !solve_tensions(s.robot, st.p[k], a).feasible;
+        }
+        Eigen::VectorXd g;
+        std::vector<Eigen::Triplet<double>> h;
+        problem.linearize(st, g, h);
+        // d cost / dT: the time weight alone where no step exceeds its limit (the small shake at
+        // the long T), less where some do
+        const double w_time = tr.options().weights.time;
+        if (T == T_short) {
+          EXPECT_LT(g[g.size() - 1], w_time);
+        } else if (size < 0.1) {
+          EXPECT_DOUBLE_EQ(g[g.size() - 1], w_time) << (moving ? "moving" : "held");
+        }
+        for (int trial = 0; trial < 5; ++trial) {
+          Eigen::VectorXd d(problem.dimension());
+          for (int j = 0; j < d.size(); ++j) d[j] = normal(rng);
+          const double eps = 1e-6;
+          const double fd = (problem.cost(problem.retract(st, eps * d)) -
+                             problem.cost(problem.retract(st, -eps * d))) /
+                            (2 * eps);
+          EXPECT_NEAR(g.dot(d), fd, 1e-5 * std::max(1.0, std::abs(fd)))
+              << (moving ? "moving" : "held") << " T " << T << " shake " << size << " trial "
+              << trial;
+        }
+      }
     }
+    EXPECT_GT(infeasible, 0);
   }
 }
 
-// From the shortcut-free learned stand-in (the straight line here, whose UAVs translate with the
-// platform), resolving lowers the reduced cost, keeps the tensions feasible where they were, and
-// moves the UAVs towards the cold optimum's placements.
+// With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
+// guess might have them), resolving lowers the reduced cost and recovers the optimum's UAV
+// placements; the UAVs stay on their cable spheres and the tensions in equilibrium.
 TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const OptimizerResult cold = optimize(s, OptimizerOptions{});
@@ -118,7 +171,9 @@ TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
     return gap;
   };
   const double before = uav_gap(x);
-  const RedundancyResult r = resolve_redundancy(tr, x);
+  RedundancyOptions held;
+  held.move_platform = false;
+  const RedundancyResult r = resolve_redundancy(tr, x, held);
   std::cerr << "LM steps " << r.iterations << ", cost " << r.cost_before << " -> " << r.cost_after
             << ", UAV gap to the optimum " << before << " -> " << uav_gap(x) << " m\n";
   EXPECT_GT(r.iterations, 0);
@@ -166,6 +221,30 @@ TEST(Redundancy, ResolvedStartTakesFewerIterations) {
   ASSERT_TRUE(b.ok());
   EXPECT_LT(b.iterations, a.iterations);
   EXPECT_NEAR(b.objective, cold.objective, 1e-4 * std::abs(cold.objective));
+}
+
+// The residual switch: where the estimate at the resolved point leaves a KKT residual above the
+// threshold, the solve starts at Ipopt's defaults from the guess's own point (the same solve as
+// without the warm start, and the result says so); below it, the warm start is used.
+TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const Trajectory guess = Transcription(s, {}).straight_line_guess();
+  const OptimizerResult plain = optimize(s, OptimizerOptions{}, guess, "line");
+  OptimizerOptions resolved;
+  resolved.resolve_redundancy = true;
+  resolved.estimate_multipliers = true;
+  resolved.estimated_mu = 1e-6;
+  resolved.estimate_max_residual = 1e-12;
+  const OptimizerResult skipped = optimize(s, resolved, guess, "line");
+  ASSERT_TRUE(skipped.ok());
+  EXPECT_NE(skipped.initial_guess.find("primal start"), std::string::npos) << skipped.initial_guess;
+  EXPECT_EQ(skipped.iterations, plain.iterations);
+  EXPECT_NEAR(skipped.objective, plain.objective, 1e-9);
+  resolved.estimate_max_residual = 1e9;
+  const OptimizerResult warm = optimize(s, resolved, guess, "line");
+  ASSERT_TRUE(warm.ok());
+  EXPECT_EQ(warm.initial_guess, "line");
+  EXPECT_NE(warm.iterations, plain.iterations);
 }
 
 }  // namespace
