@@ -229,8 +229,9 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   Eigen::VectorXd x0 =
       whole_point ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
                   : tr.initial_point(guess ? *guess : tr.straight_line_guess());
-  const Eigen::VectorXd guess_point = x0;  // before the resolve: the primal start's point
+  Eigen::VectorXd unresolved;  // the guess's own point, kept for the primal start
   if (options.resolve_redundancy && !whole_point) {
+    unresolved = x0;
     resolve_redundancy(tr, x0, options.redundancy);
     x0 = x0.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
     tr.set_duals_from_geometry(x0);  // the bodies moved
@@ -254,7 +255,7 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
       // far from a KKT point: the estimate would mislead Ipopt; its defaults from the guess's
       // own point (the resolve's point starts them no better: benchmarks/README.md)
       estimated = false;
-      x0 = guess_point;
+      if (unresolved.size() > 0) x0 = unresolved;
       std::ostringstream note;
       note << " (estimate's KKT residual " << estimate.residual << ": primal start)";
       result.initial_guess += note.str();
