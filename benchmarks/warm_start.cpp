@@ -92,12 +92,14 @@ std::vector<Setting> settings() {
     o.estimate_multipliers = true;
     o.estimated_mu = 1e-6;
   });
-  add("resolved redundancy, estimated multipliers, mu0 1e-6, residual switch 0.05", [](auto& o) {
-    o.resolve_redundancy = true;
-    o.estimate_multipliers = true;
-    o.estimated_mu = 1e-6;
-    o.estimate_max_residual = 0.05;
-  });
+  add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
+          ", residual switch " + short_number(kHybridResolvedMaxResidual),
+      [](auto& o) {  // the hybrid's
+        o.resolve_redundancy = true;
+        o.estimate_multipliers = true;
+        o.estimated_mu = kHybridResolvedMu;
+        o.estimate_max_residual = kHybridResolvedMaxResidual;
+      });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
         [mu](auto& o) {

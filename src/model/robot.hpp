@@ -41,6 +41,9 @@ struct RobotParams {
   double tension_max(int cable) const {
     return cable < n_aerial() ? tension_max_aerial : tension_max_ground;
   }
+  // the middle and half the width of a cable's tension range
+  double tension_mid(int cable) const { return 0.5 * (tension_min + tension_max(cable)); }
+  double tension_half_range(int cable) const { return 0.5 * (tension_max(cable) - tension_min); }
 
   // Throws std::invalid_argument naming the parameter when a value is out of its domain.
   void validate() const;

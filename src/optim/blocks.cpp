@@ -419,8 +419,8 @@ class TensionCost : public CostTerm {
       : CostTerm("tension regularity"), lay_(lay) {
     const int m = robot.n_cables();
     for (int c = 0; c < m; ++c) {
-      mid_.push_back(0.5 * (robot.tension_min + robot.tension_max(c)));
-      const double half = 0.5 * (robot.tension_max(c) - robot.tension_min);
+      mid_.push_back(robot.tension_mid(c));
+      const double half = robot.tension_half_range(c);
       inv2_.push_back(weight / (half * half * m * lay.knots()));
     }
   }

@@ -37,8 +37,9 @@ struct OptimizerOptions {
   // > 0: a guess whose estimate leaves a KKT residual (max |grad L|) above this starts at Ipopt's
   // defaults instead (the estimate pays only near an optimum; benchmarks/README.md)
   double estimate_max_residual = 0.0;
-  // A guess's UAV placements, tensions and T re-chosen with its platform path held
-  // (optim/redundancy.hpp) before the start; not applied to a whole initial point x0.
+  // A guess's UAV placements, tensions, T and (redundancy.move_platform) platform path re-chosen
+  // for the transcription's cost (optim/redundancy.hpp) before the start; not applied to a whole
+  // initial point x0.
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of

@@ -14,13 +14,6 @@ namespace ctap::optim {
 
 namespace {
 
-double mid_tension(const RobotParams& robot, int c) {
-  return 0.5 * (robot.tension_min + robot.tension_max(c));
-}
-double half_range(const RobotParams& robot, int c) {
-  return 0.5 * (robot.tension_max(c) - robot.tension_min);
-}
-
 // Four cables with no feasible tensions: the point of t0 + lambda n nearest the bounds (least
 // squared violation; convex and piecewise quadratic in lambda, so the root of its derivative on
 // the piece where it changes sign).
@@ -75,8 +68,8 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform,
     W.col(c) = (anchor - platform).normalized();
     lo[c] = robot.tension_min;
     hi[c] = robot.tension_max(c);
-    mid[c] = mid_tension(robot, c);
-    w[c] = 1.0 / (half_range(robot, c) * half_range(robot, c));
+    mid[c] = robot.tension_mid(c);
+    w[c] = 1.0 / (robot.tension_half_range(c) * robot.tension_half_range(c));
   }
   const TensionSegment seg = tension_segment(W, robot.weight(), lo, hi);
   if (!seg.valid) return false;
@@ -100,22 +93,22 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
     Eigen::Vector4d t;
     if (regular_tensions4(robot, platform, aerial, t, feasible)) return t;
   }
-  Eigen::VectorXd mid(m), w(m);  // w: the cost's weights 1 / half^2
+  // the unconstrained minimiser t = mid + D W^T (W D W^T)^-1 (f - W mid), D = diag(half^2)
+  Eigen::VectorXd mid(m), d(m), lo(m), hi(m);
   for (int c = 0; c < m; ++c) {
-    mid[c] = mid_tension(robot, c);
-    w[c] = 1.0 / (half_range(robot, c) * half_range(robot, c));
+    mid[c] = robot.tension_mid(c);
+    d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
+    lo[c] = robot.tension_min;
+    hi[c] = robot.tension_max(c);
   }
-  const TensionSolution ts = solve_tensions(robot, platform, aerial);
-  *feasible = ts.feasible;
-  // unconstrained: t = mid + D W^T (W D W^T)^-1 (f - W mid), D = diag(1 / w)
   const Matrix3X W = cable_directions(robot, platform, aerial);
-  const Eigen::VectorXd d = w.cwiseInverse();
+  const TensionSolution ts = solve_tensions(W, robot.weight(), lo, hi);
+  *feasible = ts.feasible;
   const Vec3 f(0.0, 0.0, robot.weight());
   const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
   const Eigen::VectorXd t = mid + d.asDiagonal() * W.transpose() * S.ldlt().solve(f - W * mid);
   if (!ts.feasible) return t;
-  for (int c = 0; c < m; ++c)
-    if (t[c] < robot.tension_min || t[c] > robot.tension_max(c)) return ts.tensions;
+  if ((t.array() < lo.array()).any() || (t.array() > hi.array()).any()) return ts.tensions;
   return t;
 }
 
@@ -160,8 +153,9 @@ RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::Vecto
   tension_scale_.resize(m_);
   mid_.resize(m_);
   for (int c = 0; c < m_; ++c) {
-    mid_[c] = mid_tension(robot_, c);
-    tension_scale_[c] = std::sqrt(opt.weights.tension / (m_ * L.knots())) / half_range(robot_, c);
+    mid_[c] = robot_.tension_mid(c);
+    tension_scale_[c] =
+        std::sqrt(opt.weights.tension / (m_ * L.knots())) / robot_.tension_half_range(c);
   }
   time_weight_ = opt.weights.time;
   uav_step_per_second_ = opt.speed_margin * robot_.max_speed_aerial / N_;

@@ -99,7 +99,7 @@ class RedundancyProblem {
 
   const Transcription& tr_;
   RedundancyOptions options_;
-  RobotParams robot_;
+  const RobotParams& robot_;  // tr_'s
   int N_, n_aerial_, m_;
   std::vector<int> offset_;  // first tangent coordinate of knot k (k >= 1)
   int dimension_ = 0;

@@ -137,8 +137,7 @@ Eigen::VectorXd Transcription::initial_point(const Trajectory& guess) const {
     for (int i = 0; i < L.n_aerial; ++i) x.segment<3>(L.a(i, k)) = q.aerial[i];
     const TensionSolution ts = solve_tensions(robot, q.platform, q.aerial);
     for (int c = 0; c < robot.n_cables(); ++c) {
-      const double mid = 0.5 * (robot.tension_min + robot.tension_max(c));
-      x[L.t(c, k)] = ts.feasible ? ts.tensions[c] : mid;
+      x[L.t(c, k)] = ts.feasible ? ts.tensions[c] : robot.tension_mid(c);
     }
   }
   // T: the guess's duration, but no less than the speed limits need for these knots

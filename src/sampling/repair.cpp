@@ -126,8 +126,7 @@ RepairResult repair_configuration(const RobotParams& robot, const std::vector<Ob
   std::vector<double> p(q0.platform.data(), q0.platform.data() + 3), a, t(m);
   for (const Vec3& v : q0.aerial) a.insert(a.end(), v.data(), v.data() + 3);
   const TensionSolution ts = solve_tensions(robot, q0.platform, q0.aerial);
-  for (int c = 0; c < m; ++c)
-    t[c] = ts.feasible ? ts.tensions[c] : 0.5 * (robot.tension_min + robot.tension_max(c));
+  for (int c = 0; c < m; ++c) t[c] = ts.feasible ? ts.tensions[c] : robot.tension_mid(c);
   const std::vector<double*> blocks{p.data(), a.data(), t.data()};
   const std::vector<int> sizes{3, 3 * na, m};
 
