@@ -232,9 +232,7 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   Eigen::VectorXd unresolved;  // the guess's own point, kept for the primal start
   if (options.resolve_redundancy && !whole_point) {
     unresolved = x0;
-    resolve_redundancy(tr, x0, options.redundancy);
-    x0 = x0.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
-    tr.set_duals_from_geometry(x0);  // the bodies moved
+    resolve_redundancy(tr, x0, options.redundancy);  // certificates re-derived too
   }
 
   // multipliers only with a start of this transcription's size (a previous solve of it)

@@ -376,48 +376,95 @@ void RedundancyProblem::write(const State& s, Eigen::VectorXd& x) const {
   x[L.time()] = std::min(need, T_max_);
 }
 
-RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
-                                    const RedundancyOptions& options) {
-  const RedundancyProblem problem(tr, x, options);
+namespace {
+
+// One round: Levenberg-Marquardt steps on `problem` from its start; returns the state reached. A
+// Gauss-Newton step that does not lower the cost is first shortened (the hinge penalties'
+// curvature switches on and off across a step, so the model is often right in direction and
+// wrong in length), then damped harder.
+RedundancyProblem::State levenberg_marquardt(const RedundancyProblem& problem, int max_iterations,
+                                             RedundancyResult& result) {
+  constexpr int kDampingAttempts = 20, kHalvings = 4;
   RedundancyProblem::State s = problem.start();
-  RedundancyResult result;
   double f = problem.cost(s), damping = 1e-3;
-  result.cost_before = f;
+  result.cost_after = f;
   Eigen::VectorXd g;
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   const int n = problem.dimension();
-  for (int it = 0; it < options.max_iterations; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     problem.linearize(s, g, entries);
     for (int j = 0; j < n; ++j) entries.emplace_back(j, j, 0.0);  // the damping's entries
     Eigen::SparseMatrix<double> H(n, n);
     H.setFromTriplets(entries.begin(), entries.end());
     const Eigen::VectorXd diag = H.diagonal();
     ldlt.analyzePattern(H);
-    bool accepted = false;
-    for (int attempt = 0; attempt < 8 && !accepted; ++attempt) {
+    bool accepted = false, converged = false;
+    for (int attempt = 0; attempt < kDampingAttempts && !accepted; ++attempt) {
       Eigen::SparseMatrix<double> A = H;
       for (int j = 0; j < n; ++j) A.coeffRef(j, j) += damping * (1.0 + diag[j]);
       ldlt.factorize(A);
-      const bool solved = ldlt.info() == Eigen::Success;
-      const RedundancyProblem::State trial = solved ? problem.retract(s, -ldlt.solve(g)) : s;
-      const double ft = solved ? problem.cost(trial) : f;
-      if (ft < f) {
-        accepted = true;
-        const double decrease = (f - ft) / f;
-        s = trial;
-        f = ft;
-        damping = std::max(damping / 3.0, 1e-9);
-        ++result.iterations;
-        if (decrease < 1e-6) it = options.max_iterations;
-      } else {
-        damping *= 4.0;
+      if (ldlt.info() == Eigen::Success) {
+        const Eigen::VectorXd step = -ldlt.solve(g);
+        double length = 1.0;
+        for (int h = 0; h <= kHalvings && !accepted; ++h, length *= 0.5) {
+          const RedundancyProblem::State trial = problem.retract(s, length * step);
+          const double ft = problem.cost(trial);
+          if (!(ft < f)) continue;
+          accepted = true;
+          converged = (f - ft) / f < 1e-6;
+          s = trial;
+          f = ft;
+          damping = std::max(damping / 3.0, 1e-9);
+          ++result.iterations;
+        }
       }
+      if (!accepted) damping *= 4.0;
     }
-    if (!accepted) break;
+    if (!accepted || converged) break;
   }
   result.cost_after = f;
-  problem.write(s, x);
+  return s;
+}
+
+}  // namespace
+
+namespace {
+
+// Certificates from the geometry for the next round, except for a body that its new plane does
+// not separate from the obstacle (the penalties let it in): that body keeps its plane, so that it
+// is pushed back out the way it came rather than through the obstacle.
+void refresh_planes(const Transcription& tr, Eigen::VectorXd& x) {
+  const Eigen::VectorXd before = x;
+  tr.set_duals_from_geometry(x);
+  for (const SweptBody& body : tr.swept_bodies()) {
+    const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
+    const int F = static_cast<int>(hs.A.rows());
+    const Eigen::VectorXd lambda = x.segment(body.dual, F);
+    const Vec3 normal = hs.A.transpose() * lambda;
+    const double offset = hs.b.dot(lambda);  // the obstacle's side of the plane, margin aside
+    for (const PointRef& e : body.points)
+      if (normal.dot(e.eval(x.data())) < offset) {
+        x.segment(body.dual, F) = before.segment(body.dual, F);
+        break;
+      }
+  }
+}
+
+}  // namespace
+
+RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
+                                    const RedundancyOptions& options) {
+  RedundancyResult result;
+  const int rounds = std::max(1, options.plane_rounds);
+  for (int round = 0; round < rounds; ++round) {
+    const RedundancyProblem problem(tr, x, options);  // planes from x's certificates
+    if (round == 0) result.cost_before = problem.cost(problem.start());
+    problem.write(levenberg_marquardt(problem, options.max_iterations, result), x);
+    x = x.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
+    if (round + 1 < rounds) refresh_planes(tr, x);
+  }
+  tr.set_duals_from_geometry(x);  // the solve's start: every certificate from the geometry
   return result;
 }
 

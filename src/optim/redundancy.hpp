@@ -31,7 +31,11 @@ struct RedundancyOptions {
   // Also move the platform path (knots 1..N-1, its path-length term and winch-rate limits join
   // the cost); false: only the UAVs and T move.
   bool move_platform = true;
-  int max_iterations = 30;  // Levenberg-Marquardt steps
+  // The separating planes are re-derived from the moved bodies this many times (rounds of at most
+  // max_iterations steps each): a fixed plane lets a body slide along an obstacle's face but not
+  // round its edge.
+  int plane_rounds = 3;
+  int max_iterations = 10;  // Levenberg-Marquardt steps per round
 };
 
 // The reduced problem at a transcription point x: UAV directions u_{i,k} on their cable spheres
@@ -116,12 +120,14 @@ class RedundancyProblem {
 };
 
 struct RedundancyResult {
-  int iterations = 0;  // accepted Levenberg-Marquardt steps
-  double cost_before = 0.0, cost_after = 0.0;
+  int iterations = 0;        // accepted Levenberg-Marquardt steps, all rounds
+  double cost_before = 0.0;  // the first round's cost at x
+  double cost_after = 0.0;   // the last round's at the result
 };
 
-// Levenberg-Marquardt on RedundancyProblem from x. Overwrites x's positions, tensions and T (not
-// its certificates: re-derive them for the new positions).
+// Levenberg-Marquardt on RedundancyProblem from x, in options.plane_rounds rounds. Overwrites x's
+// positions, tensions and T (within the variable bounds) and its certificates (re-derived from
+// the geometry after each round, as Transcription::set_duals_from_geometry does).
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
                                     const RedundancyOptions& options = {});
 

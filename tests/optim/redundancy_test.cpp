@@ -4,9 +4,15 @@
 
 #include <random>
 
+#include "cli/api.hpp"
+#include "model/env.hpp"
 #include "model/scenario.hpp"
 #include "model/statics.hpp"
+#include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
+#include "rl/marl_planner.hpp"
+#include "rl/policy.hpp"
+#include "sampling/sampler.hpp"
 
 namespace ctap::optim {
 namespace {
@@ -192,6 +198,43 @@ TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
     EXPECT_LT((cable_directions(s.robot, p, a) * t - Vec3(0, 0, s.robot.weight())).norm(), 1e-6)
         << "knot " << k;
   }
+}
+
+// From the hybrid's own guess (the shipped policy's rollout, shortcut) on a paper case where the
+// learned path passes an obstacle away from the optimum's: one round against the guess's planes
+// stops about 1 % above the optimum's cost (a plane lets a body slide along a face, not round an
+// edge); rounds with re-derived planes come within 0.1 % of it and leave the estimate a KKT
+// residual below the hybrid's switch.
+TEST(Redundancy, PlaneRoundsBringALearnedGuessNearTheOptimum) {
+  const Scenario s = generate_paper_suite(36, 1).scenarios[35];
+  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(cold.ok());
+  const rl::Policy policy = rl::load_policy(default_policy_path());
+  const rl::Rollout rollout =
+      rl::planning_rollout(policy, s, 1, kDefaultObstacleInflation, kDefaultObstacleInflationTop);
+  ASSERT_TRUE(rollout.last.reached);
+  const sampling::SamplerResult guess =
+      sampling::shortcut_path(s, rollout.trajectory, sampling::SamplerOptions{});
+  ASSERT_TRUE(guess.solved);
+  const Transcription tr(s, {});
+  const Eigen::VectorXd x0 = tr.initial_point(guess.trajectory);
+  auto gap = [&](const Eigen::VectorXd& x) { return tr.nlp().cost(x.data()) / cold.objective - 1; };
+  RedundancyOptions single;  // as many steps, one set of planes
+  single.plane_rounds = 1;
+  single.max_iterations = RedundancyOptions{}.plane_rounds * RedundancyOptions{}.max_iterations;
+  Eigen::VectorXd one = x0, rounds = x0;
+  resolve_redundancy(tr, one, single);
+  const RedundancyResult r = resolve_redundancy(tr, rounds);
+  Eigen::VectorXd centred = rounds;
+  tr.center_certificates(centred);
+  const double residual = estimate_multipliers(tr.nlp(), centred, kHybridResolvedMu).residual;
+  std::cerr << "cost above the optimum's: guess " << gap(x0) << ", one round " << gap(one) << ", "
+            << RedundancyOptions{}.plane_rounds << " rounds " << gap(rounds) << " (" << r.iterations
+            << " steps); the estimate's KKT residual " << residual << "\n";
+  EXPECT_GT(gap(x0), 0.05);
+  EXPECT_GT(gap(one), 0.005);
+  EXPECT_LT(gap(rounds), 1e-3);
+  EXPECT_LT(residual, kHybridResolvedMaxResidual);
 }
 
 // The option in the optimizer: the resolved and estimated start solves the same problem from a
