@@ -387,7 +387,6 @@ RedundancyProblem::State levenberg_marquardt(const RedundancyProblem& problem, i
   constexpr int kDampingAttempts = 20, kHalvings = 4;
   RedundancyProblem::State s = problem.start();
   double f = problem.cost(s), damping = 1e-3;
-  result.cost_after = f;
   Eigen::VectorXd g;
   std::vector<Eigen::Triplet<double>> entries;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
@@ -426,10 +425,6 @@ RedundancyProblem::State levenberg_marquardt(const RedundancyProblem& problem, i
   result.cost_after = f;
   return s;
 }
-
-}  // namespace
-
-namespace {
 
 // Certificates from the geometry for the next round, except for a body that its new plane does
 // not separate from the obstacle (the penalties let it in): that body keeps its plane, so that it
