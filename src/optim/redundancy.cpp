@@ -14,6 +14,19 @@ namespace ctap::optim {
 
 namespace {
 
+// The separating plane of a body's certificate in x: normal . e >= offset (+ the body's margin)
+// for every point e of the body on its side.
+struct CertificatePlane {
+  Vec3 normal;
+  double offset;
+};
+CertificatePlane certificate_plane(const Transcription& tr, const SweptBody& body,
+                                   const Eigen::VectorXd& x) {
+  const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
+  const Eigen::VectorXd lambda = x.segment(body.dual, hs.A.rows());
+  return {hs.A.transpose() * lambda, hs.b.dot(lambda)};
+}
+
 // Four cables with no feasible tensions: the point of t0 + lambda n nearest the bounds (least
 // squared violation; convex and piecewise quadratic in lambda, so the root of its derivative on
 // the piece where it changes sign).
@@ -143,10 +156,9 @@ RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::Vecto
   ++dimension_;  // T
   // the separating planes of x's certificates, n . e >= offset for each body's points
   for (const SweptBody& body : tr.swept_bodies()) {
-    const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
-    const Eigen::VectorXd lambda = x.segment(body.dual, hs.A.rows());
-    plane_normal_.push_back((hs.A.transpose() * lambda).transpose());
-    plane_offset_.push_back(hs.b.dot(lambda) + body.margin);
+    const CertificatePlane plane = certificate_plane(tr, body, x);
+    plane_normal_.push_back(plane.normal.transpose());
+    plane_offset_.push_back(plane.offset + body.margin);
   }
   path_scale_ = std::sqrt(opt.weights.path * N_);
   motion_scale_ = std::sqrt(opt.weights.aerial * N_);
@@ -433,13 +445,11 @@ void refresh_planes(const Transcription& tr, Eigen::VectorXd& x) {
   const Eigen::VectorXd before = x;
   tr.set_duals_from_geometry(x);
   for (const SweptBody& body : tr.swept_bodies()) {
-    const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
-    const int F = static_cast<int>(hs.A.rows());
-    const Eigen::VectorXd lambda = x.segment(body.dual, F);
-    const Vec3 normal = hs.A.transpose() * lambda;
-    const double offset = hs.b.dot(lambda);  // the obstacle's side of the plane, margin aside
+    const CertificatePlane plane = certificate_plane(tr, body, x);  // margin aside
     for (const PointRef& e : body.points)
-      if (normal.dot(e.eval(x.data())) < offset) {
+      if (plane.normal.dot(e.eval(x.data())) < plane.offset) {
+        const int F =
+            static_cast<int>(tr.scenario().obstacles[body.obstacle].halfspaces().A.rows());
         x.segment(body.dual, F) = before.segment(body.dual, F);
         break;
       }
