@@ -56,6 +56,15 @@ json run_record(int index, const Scenario& s, const PlanResult& r) {
   j["index"] = index;
   j["path_length_ratio"] =
       r.path_length_lower_bound_m > 0 ? r.path_length_m / r.path_length_lower_bound_m : 1.0;
+  // the run's most loaded cable, relative to its rating (what the overload rule looks at)
+  double worst = 0.0;
+  for (const CableReport& c : r.cables)
+    if (c.max_n / c.rating_n > worst) {
+      worst = c.max_n / c.rating_n;
+      j["max_tension_n"] = c.max_n;
+      j["max_tension_cable"] = c.name;
+    }
+  if (!r.cables.empty()) j["max_tension_ratio"] = worst;
   return j;
 }
 
@@ -117,7 +126,9 @@ json number_or_null(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-const char* kStatuses[] = {"reached", "collision", "timeout", "infeasible", "solver_failed"};
+const char* kStatuses[] = {"reached",    "collision",     "timeout",
+                           "infeasible", "solver_failed", "overload"};
+constexpr int kStatusCount = sizeof(kStatuses) / sizeof(kStatuses[0]);
 
 }  // namespace
 
@@ -145,7 +156,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["planners"] = json::object();
   for (const std::string& p : spec.planners) {
     std::vector<double> time, length, ratio, iters, dec_mean, dec_max, track_rms, track_max;
-    int n = 0, ok = 0;
+    int n = 0, ok = 0, overloads = 0;
+    json worst_tension;
     json failures = json::object();
     for (const char* st : kStatuses)
       if (std::string(st) != "reached") failures[st] = 0;
@@ -163,6 +175,13 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
         track_rms.push_back(r["tracking"]["platform_rms_m"]);
         track_max.push_back(r["tracking"]["platform_max_m"]);
       }
+      overloads += r["status"] == "overload";
+      if (r.contains("max_tension_ratio") &&
+          (worst_tension.is_null() || r["max_tension_ratio"] > worst_tension["ratio"]))
+        worst_tension = {{"ratio", r["max_tension_ratio"]},
+                         {"tension_n", r["max_tension_n"]},
+                         {"cable", r["max_tension_cable"]},
+                         {"scenario", r["scenario"]}};
       if (r["success"].get<bool>()) {
         ++ok;
         length.push_back(r["path_length_m"]);
@@ -192,6 +211,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
       e["tracking_platform_m"] = {{"rms_median", quantile(track_rms, 0.5)},
                                   {"max", quantile(track_max, 1.0)}};
     e["failures"] = failures;
+    e["overloads"] = overloads;
+    if (!worst_tension.is_null()) e["worst_tension"] = worst_tension;
     s["planners"][p] = e;
   }
   s["runs"] = std::move(runs);
@@ -261,7 +282,9 @@ void write_ompl_log(const std::string& path, const json& s) {
                                                                {"min clearance", "REAL"},
                                                                {"iterations", "INTEGER"},
                                                                {"decision time mean", "REAL"},
-                                                               {"decision time max", "REAL"}};
+                                                               {"decision time max", "REAL"},
+                                                               {"overload", "BOOLEAN"},
+                                                               {"max tension ratio", "REAL"}};
   for (const auto& p : s["planner_order"]) {
     const std::string name = p.get<std::string>();
     f << "ctap_" << name << "\n0 common properties\n"
@@ -273,7 +296,7 @@ void write_ompl_log(const std::string& path, const json& s) {
     f << runs.size() << " runs\n";
     for (const json* r : runs) {
       int status = 0;
-      for (int k = 0; k < 5; ++k)
+      for (int k = 0; k < kStatusCount; ++k)
         if ((*r)["status"] == kStatuses[k]) status = k;
       const bool dec = r->contains("decision_time_s");
       f << (*r)["scenario"].get<std::string>() << "; " << ((*r)["success"].get<bool>() ? 1 : 0)
@@ -282,7 +305,10 @@ void write_ompl_log(const std::string& path, const json& s) {
         << (*r)["final_error_m"] << "; " << (*r)["min_clearance_m"] << "; "
         << (r->contains("solver") ? (*r)["solver"]["iterations"].get<int>() : -1) << "; "
         << (dec ? (*r)["decision_time_s"]["mean"].dump() : "nan") << "; "
-        << (dec ? (*r)["decision_time_s"]["max"].dump() : "nan") << "; \n";
+        << (dec ? (*r)["decision_time_s"]["max"].dump() : "nan") << "; "
+        << ((*r)["status"] == "overload" ? 1 : 0) << "; "
+        << (r->contains("max_tension_ratio") ? (*r)["max_tension_ratio"].dump() : "nan")
+        << "; \n";
     }
     f << ".\n";
   }
@@ -315,6 +341,9 @@ void write_bench_outputs(const std::string& dir, const json& s) {
                                         "min_clearance_m",
                                         "min_clearance_body",
                                         "reach_time_s",
+                                        "max_tension_ratio",
+                                        "max_tension_n",
+                                        "max_tension_cable",
                                         "initial_guess"};
     for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c];
     f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note\n";

@@ -37,7 +37,7 @@ void add_compare(CLI::App& app) {
     std::cout << std::left << std::setw(10) << "planner" << std::setw(10) << "success"
               << std::setw(14) << "status" << std::right << std::setw(12) << "time [s]"
               << std::setw(11) << "path [m]" << std::setw(9) << "ratio" << std::setw(12)
-              << "clear. [m]"
+              << "clear. [m]" << std::setw(11) << "T/rating"
               << "  note\n";
     while (std::getline(list, name, ',')) {
       PlanOptions opt;
@@ -60,11 +60,13 @@ void add_compare(CLI::App& app) {
       }
       const double ratio =
           r.path_length_lower_bound_m > 0 ? r.path_length_m / r.path_length_lower_bound_m : 1.0;
+      double loaded = 0.0;  // the most loaded cable: max control-period mean over its rating
+      for (const CableReport& c : r.cables) loaded = std::max(loaded, c.max_n / c.rating_n);
       std::cout << std::left << std::setw(10) << name << std::setw(10) << (r.success ? "yes" : "NO")
                 << std::setw(14) << to_string(r.status) << std::right << std::fixed
                 << std::setprecision(3) << std::setw(12) << r.planning_time_s << std::setw(11)
                 << r.path_length_m << std::setw(9) << ratio << std::setw(12) << r.min_clearance_m
-                << "  " << r.note << "\n";
+                << std::setw(11) << loaded << "  " << r.note << "\n";
     }
     write_text_file(a->out + "/paths.svg", svg_views(s, paths));
     std::cout << "results, paths.svg" << (a->no_png ? "" : " and frames (PNG)") << " in " << a->out

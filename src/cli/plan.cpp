@@ -36,6 +36,16 @@ void print_result(const PlanResult& r, std::ostream& os) {
       os << "  tracking        platform rms " << r.tracking.platform_rms << " m, max "
          << r.tracking.platform_max << " m\n";
   }
+  if (!r.cables.empty()) {
+    os << "  tensions [N]    max of control-period means / rating (peak at any step):\n   ";
+    for (const CableReport& c : r.cables)
+      os << " " << c.name << " " << c.max_n << "/" << c.rating_n << " (" << c.peak_n << ")";
+    os << "\n";
+  }
+  if (r.overload)
+    os << "  overload        " << r.overload->name << " carried " << r.overload->tension_n
+       << " N over a control period at t = " << std::setprecision(1) << r.overload->time_s
+       << std::setprecision(3) << " s (limit " << r.overload->limit_n << " N)\n";
   if (!r.note.empty()) os << "  note: " << r.note << "\n";
 }
 

@@ -42,23 +42,34 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
   *rng_ = Rng(seed);
   time_ = 0.0;
   done_ = false;
+  aerial_ = scenario.start_aerial;
+  aerial_velocity_.assign(robot_.n_aerial(), Vec3::Zero());
+  winch_rate_.assign(robot_.n_ground(), 0.0);
+  platform_velocity_.setZero();
   if (config_.backend == EnvBackend::kMuJoCo) {
     sim_ = std::make_unique<Simulator>(scenario, config_.sim);
     const SimState& st = sim_->state();
     platform_ = st.platform;
     tensions_ = st.tensions;
+    winch_ = st.winch_lengths;
+    winch_cmd_ = st.winch_commands;
+    winch_ff_ = sim_->winch_feedforward();
   } else {
-    platform_ = scenario.start;
+    // as the simulator: the winches start at the start's tension distribution
     const TensionSolution ts = solve_tensions(robot_, scenario.start, scenario.start_aerial);
     tensions_.assign(robot_.n_cables(), 0.0);
     if (ts.feasible)
       for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ts.tensions[k];
+    winch_cmd_ = ctap::winch_lengths(robot_, scenario.start);
+    winch_ff_.assign(robot_.n_ground(), robot_.tension_min);
+    for (int j = 0; j < robot_.n_ground() && ts.feasible; ++j)
+      winch_ff_[j] = tensions_[robot_.n_aerial() + j];
+    const WinchStatics ws =
+        winch_statics(robot_, aerial_, winch_cmd_, winch_ff_, scenario.start);
+    platform_ = ws.platform;
+    winch_ = ws.winch_lengths;
+    for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ws.tensions[k];
   }
-  platform_velocity_.setZero();
-  aerial_ = scenario.start_aerial;
-  aerial_velocity_.assign(robot_.n_aerial(), Vec3::Zero());
-  winch_ = ctap::winch_lengths(robot_, scenario.start);
-  winch_rate_.assign(robot_.n_ground(), 0.0);
   distance_ = (platform_ - scenario.target).norm();
   std::vector<Eigen::VectorXf> obs;
   for (int a = 0; a < num_agents(); ++a) obs.push_back(observe(rng_.get()));
@@ -142,60 +153,35 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
     platform_velocity_ = st.platform_velocity;
     aerial_ = st.aerial;
     aerial_velocity_ = st.aerial_velocity;
+    for (int j = 0; j < ng; ++j) winch_rate_[j] = (st.winch_lengths[j] - winch_[j]) / dt;
     winch_ = st.winch_lengths;
-    winch_rate_ = st.winch_rates;
-    tensions_ = st.tensions;
+    winch_cmd_ = st.winch_commands;
+    tensions_ = st.period.mean;
+    info.cables = st.period;
   } else {
-    // commanded actuator states. When the cables cannot all reach one point there, the winches
-    // slip (pay out, as a winch does at its tension limit) by the least common amount that makes
-    // it possible; only when no slip helps (the UAVs' own cables cannot meet) is the motion blocked
-    // where the cables went taut.
-    const std::vector<Vec3> a_old = aerial_;
-    const std::vector<double> l_old = winch_;
-    auto at = [&](double f, double slip, std::vector<Vec3>& a, std::vector<double>& l) {
-      for (int i = 0; i < na; ++i)
-        a[i] = (a_old[i] + f * dt * v[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
-      for (int j = 0; j < ng; ++j) l[j] = std::max(0.05, l_old[j] + f * dt * rate[j]) + slip;
-    };
-    std::vector<Vec3> a = a_old;
-    std::vector<double> l = l_old;
-    at(1.0, 0.0, a, l);
-    ForwardStatics fs = forward_statics(r, a, l);
-    double fraction = 1.0;
-    if (!fs.feasible) {
-      info.broken = true;
-      constexpr double kMaxSlip = 3.0;
-      at(1.0, kMaxSlip, a, l);
-      if (forward_statics(r, a, l).feasible) {
-        double lo = 0.0, hi = kMaxSlip;  // infeasible at lo, feasible at hi
-        for (int it = 0; it < 30; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          at(1.0, mid, a, l);
-          (forward_statics(r, a, l).feasible ? hi : lo) = mid;
-        }
-        at(1.0, hi, a, l);
-      } else {
-        double lo = 0.0, hi = 1.0;  // feasible at lo
-        for (int it = 0; it < 12; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          at(mid, kMaxSlip, a, l);
-          (forward_statics(r, a, l).feasible ? lo : hi) = mid;
-        }
-        fraction = lo;
-        at(fraction, 0.0, a, l);
-        if (!forward_statics(r, a, l).feasible) at(fraction, kMaxSlip, a, l);
-      }
-      fs = forward_statics(r, a, l);
+    // the commanded actuator states, then where the platform rests under the winch law; a winch
+    // at a tension bound gives way (its command follows the cable)
+    for (int i = 0; i < na; ++i) {
+      aerial_[i] = (aerial_[i] + dt * v[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
+      aerial_velocity_[i] = v[i];
     }
-    aerial_ = a;
-    winch_ = l;
-    for (int i = 0; i < na; ++i) aerial_velocity_[i] = fraction * v[i];
-    for (int j = 0; j < ng; ++j) winch_rate_[j] = (winch_[j] - l_old[j]) / dt;
-    if (fs.feasible) {
-      platform_ = fs.platform;
-      for (int k = 0; k < r.n_cables(); ++k) tensions_[k] = fs.tensions[k];
+    for (int j = 0; j < ng; ++j) winch_cmd_[j] = std::max(0.05, winch_cmd_[j] + dt * rate[j]);
+    const WinchStatics ws = winch_statics(r, aerial_, winch_cmd_, winch_ff_, platform_);
+    platform_ = ws.platform;
+    for (int j = 0; j < ng; ++j) {
+      winch_rate_[j] = (ws.winch_lengths[j] - winch_[j]) / dt;
+      winch_[j] = ws.winch_lengths[j];
+      const double given = winch_give_way(r, winch_[j], winch_cmd_[j], winch_ff_[j]);
+      info.broken = info.broken || given < winch_cmd_[j];  // paid out at its rating
+      winch_cmd_[j] = given;
     }
+    for (int k = 0; k < r.n_cables(); ++k) tensions_[k] = ws.tensions[k];
     platform_velocity_ = (platform_ - p_old) / dt;
+    CablePeriod& c = info.cables;
+    c.end_time = time_ + dt;
+    c.duration = dt;
+    c.mean = c.peak = tensions_;
+    for (double t : tensions_) c.slack_fraction.push_back(t < 0.5 * r.tension_min ? 1.0 : 0.0);
   }
   time_ += dt;
 
@@ -208,6 +194,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   const double d = (platform_ - scenario_.target).norm();
   info.distance = d;
   info.reached = d <= r.reach_tolerance;
+  for (int k = 0; k < r.n_cables(); ++k)
+    info.overloaded = info.overloaded || tensions_[k] > r.overload_limit(k);
 
   // rewards per agent, three groups
   const RewardConfig& w = config_.reward;
@@ -274,11 +262,13 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
       }
       if (info.broken) coord -= w.blocked_penalty;
       if (info.out_of_bounds) coord -= w.broken_penalty;
+      if (info.overloaded && config_.end_on_overload) coord -= w.overload_penalty;
       g[2] = static_cast<float>(coord);
     }
     out.rewards.push_back(g[0] + g[1] + g[2]);
   }
-  const bool terminated = info.reached || info.collided || info.out_of_bounds;
+  const bool overload_ends = info.overloaded && config_.end_on_overload;
+  const bool terminated = info.reached || info.collided || info.out_of_bounds || overload_ends;
   const bool truncated = !terminated && time_ >= config_.time_limit - 1e-9;
   done_ = terminated || truncated;
   out.terminated.assign(n, terminated);

@@ -1,7 +1,8 @@
 // The multi-agent environment, in the shape of PettingZoo's parallel API: one agent per UAV
 // ("aerial_i", action: its velocity), one for all winches ("ground", action: each winch's rate).
 // Actions are in [-1, 1] and scaled to the limits. Two backends behind one interface: the
-// quasi-static model (forward statics, exact and fast) and the MuJoCo simulation.
+// quasi-static model (forward statics with torque-limited winches, fast) and the MuJoCo
+// simulation; both run the winch law of model.md section 5 (statics.hpp).
 #pragma once
 
 #include <array>
@@ -38,8 +39,9 @@ struct RewardConfig {
   double tension = 0.5;          // per cable outside its bounds, by the excess over its
                                  // rating (capped at 1)
   double separation = 1.0;       // per metre below the UAV spacing (aerial agents)
-  double blocked_penalty = 0.1;  // per step the command over-stretches a cable (winches slip)
+  double blocked_penalty = 0.1;  // per step a winch gives way at its rating (pays out)
   double broken_penalty = 10.0;  // the platform leaves the workspace (episode ends)
+  double overload_penalty = 10.0;  // a cable over 1.1 x its rating (the judge's overload)
 };
 
 // [m] the learned planners' default obstacle inflation at execution (sides, top), chosen for the
@@ -56,13 +58,18 @@ struct EnvConfig {
   // margin at execution; the judge and the reward use the true obstacle)
   double obstacle_inflation = 0.0, obstacle_inflation_top = 0.0;
   SimOptions sim;  // MuJoCo backend (and actuator failures for both backends)
+  // an overloaded cable ends the episode as the judge ends a run (off for rollouts that only
+  // make an initial guess for the optimizer, which re-chooses the tensions)
+  bool end_on_overload = true;
 };
 
 struct EnvInfo {
   Clearance clearance;           // physical radii
-  std::vector<double> tensions;  // [N]
+  std::vector<double> tensions;  // [N] means over the step
+  CablePeriod cables;            // the step's tensions as the judge sees them
   bool reached = false, collided = false, out_of_bounds = false;
-  bool broken = false;    // quasi-static: the command would over-stretch a cable (winches slip)
+  bool overloaded = false;  // a cable's mean tension over 1.1 x its rating
+  bool broken = false;      // a winch gave way at its rating (paid out) this step
   double distance = 0.0;  // platform to target [m]
 };
 
@@ -98,7 +105,9 @@ class MultiAgentEnv {
   double time() const { return time_; }
   const Scenario& scenario() const { return scenario_; }
   Configuration configuration() const { return {platform_, aerial_}; }
-  const std::vector<double>& winch_lengths() const { return winch_; }
+  const std::vector<double>& winch_lengths() const { return winch_; }  // the cables' lengths
+  const std::vector<double>& winch_commands() const { return winch_cmd_; }
+  const std::vector<double>& tensions() const { return tensions_; }
 
  private:
   // the observation, with noise drawn from `noise` when given
@@ -113,6 +122,7 @@ class MultiAgentEnv {
   Vec3 platform_ = Vec3::Zero(), platform_velocity_ = Vec3::Zero();
   std::vector<Vec3> aerial_, aerial_velocity_;
   std::vector<double> winch_, winch_rate_, tensions_;
+  std::vector<double> winch_cmd_, winch_ff_;  // quasi-static: the winch law's command and feed-forward
   double distance_ = 0.0;
   bool done_ = true;
 };

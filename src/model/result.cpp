@@ -20,6 +20,8 @@ const char* to_string(PlanStatus s) {
       return "infeasible";
     case PlanStatus::kSolverFailed:
       return "solver_failed";
+    case PlanStatus::kOverload:
+      return "overload";
   }
   return "solver_failed";
 }
@@ -27,15 +29,60 @@ const char* to_string(PlanStatus s) {
 namespace {
 
 void record(Trajectory& tr, const SimState& st) {
-  tr.push_back(st.time, st.configuration(), st.winch_lengths, st.tensions);
+  tr.push_back(st.time, st.configuration(), st.winch_lengths,
+               st.period.mean.empty() ? st.tensions : st.period.mean);
 }
 
 }  // namespace
+
+CableMonitor::CableMonitor(const RobotParams& robot)
+    : robot_(robot),
+      max_(robot.n_cables(), 0.0),
+      peak_(robot.n_cables(), 0.0),
+      sum_(robot.n_cables(), 0.0),
+      slack_(robot.n_cables(), 0.0),
+      sq_plan_(robot.n_cables(), 0.0) {}
+
+void CableMonitor::add(const CablePeriod& period, const std::vector<double>& planned) {
+  const int m = robot_.n_cables();
+  if (period.duration <= 0.0 || static_cast<int>(period.mean.size()) != m) return;
+  time_ += period.duration;
+  const bool with_plan = static_cast<int>(planned.size()) == m;
+  planned_periods_ += with_plan;
+  for (int k = 0; k < m; ++k) {
+    const double t = period.mean[k];
+    max_[k] = std::max(max_[k], t);
+    peak_[k] = std::max(peak_[k], period.peak[k]);
+    sum_[k] += t * period.duration;
+    slack_[k] += period.slack_fraction[k] * period.duration;
+    if (with_plan) sq_plan_[k] += (t - planned[k]) * (t - planned[k]);
+    if (!overload_ && t > robot_.overload_limit(k))
+      overload_ = Overload{k, robot_.cable_name(k), period.end_time, t, robot_.overload_limit(k)};
+  }
+}
+
+std::vector<CableReport> CableMonitor::report() const {
+  std::vector<CableReport> out;
+  if (time_ <= 0.0) return out;
+  for (int k = 0; k < robot_.n_cables(); ++k) {
+    CableReport c;
+    c.name = robot_.cable_name(k);
+    c.rating_n = robot_.tension_max(k);
+    c.max_n = max_[k];
+    c.peak_n = peak_[k];
+    c.mean_n = sum_[k] / time_;
+    c.slack_fraction = slack_[k] / time_;
+    if (planned_periods_ > 0) c.rms_vs_plan_n = std::sqrt(sq_plan_[k] / planned_periods_);
+    out.push_back(c);
+  }
+  return out;
+}
 
 Executor::Executor(const Scenario& scenario, const SimOptions& sim)
     : simulator_(scenario, sim),
       executed_(Trajectory::for_robot(scenario.robot)),
       commanded_(Trajectory::for_robot(scenario.robot)),
+      cables_(scenario.robot),
       sq_uav_(scenario.robot.n_aerial(), 0.0),
       uav_max_(scenario.robot.n_aerial(), 0.0) {
   record(executed_, simulator_.state());
@@ -46,7 +93,8 @@ bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_
   const Scenario& scenario = simulator_.scenario();
   const RobotParams& robot = scenario.robot;
   const double dt = robot.control_period;
-  while (!collided_ && simulator_.time() < until - 1e-9 && !(stop_at_reach && reached())) {
+  while (!collided_ && !overloaded() && simulator_.time() < until - 1e-9 &&
+         !(stop_at_reach && reached())) {
     const double t_next = simulator_.time() + dt;
     const Configuration want = plan.configuration_at(t_next - t0);
     const std::vector<double> want_l = plan.winch_lengths_at(t_next - t0);
@@ -54,10 +102,15 @@ bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_
     std::vector<Vec3> v(robot.n_aerial());
     std::vector<double> rate(robot.n_ground());
     for (int i = 0; i < robot.n_aerial(); ++i) v[i] = (want.aerial[i] - now.aerial[i]) / dt;
-    for (int j = 0; j < robot.n_ground(); ++j) rate[j] = (want_l[j] - now.winch_lengths[j]) / dt;
-    simulator_.step(v, rate, dt);
+    for (int j = 0; j < robot.n_ground(); ++j) rate[j] = (want_l[j] - now.winch_commands[j]) / dt;
+    // the plan's winch tensions as feed-forward (ground cables follow the aerial ones)
+    const std::vector<double> planned = plan.tensions_at(t_next - t0);
+    std::vector<double> ff;
+    if (!planned.empty()) ff.assign(planned.begin() + robot.n_aerial(), planned.end());
+    simulator_.step(v, rate, dt, ff);
     const SimState& st = simulator_.state();
     record(executed_, st);
+    cables_.add(st.period, planned);
 
     // tracking against the plan at the same instant
     const Configuration cmd = plan.configuration_at(st.time - t0);
@@ -78,7 +131,7 @@ bool Executor::track(const Trajectory& plan, double t0, double until, bool stop_
       reach_time_ = st.time;
     collided_ = c.value < 0.0;
   }
-  return !collided_;
+  return !collided_ && !overloaded();
 }
 
 PlanResult Executor::result(const Trajectory& plan) const {
@@ -102,8 +155,11 @@ PlanResult Executor::result(const Trajectory& plan) const {
   r.final_error_m = m.final_error;
   r.min_clearance_m = worst_.value;
   r.min_clearance_body = worst_.body;
-  r.status = collided_ ? PlanStatus::kCollision
-                       : (reached() ? PlanStatus::kReached : PlanStatus::kTimeout);
+  r.cables = cables_.report();
+  r.overload = cables_.overload();
+  r.status = collided_    ? PlanStatus::kCollision
+             : overloaded() ? PlanStatus::kOverload
+                            : (reached() ? PlanStatus::kReached : PlanStatus::kTimeout);
   r.success = r.status == PlanStatus::kReached;
   return r;
 }
@@ -180,6 +236,21 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
                    {"platform_max_m", r.tracking.platform_max},
                    {"uav_rms_m", r.tracking.uav_rms},
                    {"uav_max_m", r.tracking.uav_max}};
+  if (!r.cables.empty()) {
+    j["cables"] = json::array();
+    for (const CableReport& c : r.cables) {
+      json e = {{"name", c.name},           {"rating_n", c.rating_n},
+                {"max_n", c.max_n},         {"peak_n", c.peak_n},
+                {"mean_n", c.mean_n},       {"slack_fraction", c.slack_fraction}};
+      if (c.rms_vs_plan_n >= 0) e["rms_vs_plan_n"] = c.rms_vs_plan_n;
+      j["cables"].push_back(e);
+    }
+  }
+  if (r.overload)
+    j["overload"] = {{"cable", r.overload->name},
+                     {"time_s", r.overload->time_s},
+                     {"tension_n", r.overload->tension_n},
+                     {"limit_n", r.overload->limit_n}};
   if (with_trajectory) {
     j["trajectory"] = to_json(r.trajectory);
     j["plan"] = to_json(r.plan);

@@ -13,7 +13,7 @@
 
 namespace ctap {
 
-enum class PlanStatus { kReached, kCollision, kTimeout, kInfeasible, kSolverFailed };
+enum class PlanStatus { kReached, kCollision, kTimeout, kInfeasible, kSolverFailed, kOverload };
 const char* to_string(PlanStatus s);
 
 // What an offline planner hands over before anything is executed.
@@ -31,6 +31,41 @@ struct PlanOutcome {
 struct Tracking {
   double platform_rms = 0.0, platform_max = 0.0;  // |executed - commanded| [m]
   std::vector<double> uav_rms, uav_max;
+};
+
+// What one cable carried over a run, as the judge saw it.
+struct CableReport {
+  std::string name;             // "aerial0", "ground1"
+  double rating_n = 0.0;        // its t_max [N]
+  double max_n = 0.0;           // the highest mean over a control period [N] (what is judged)
+  double peak_n = 0.0;          // the highest at any time step [N]
+  double mean_n = 0.0;          // over the run [N]
+  double slack_fraction = 0.0;  // of the run below tension_min / 2
+  double rms_vs_plan_n = -1.0;  // RMS of executed minus planned tension [N]; < 0: no plan tensions
+};
+
+// The first control period in which a cable's mean tension went over 1.1 x its rating.
+struct Overload {
+  int cable = -1;
+  std::string name;
+  double time_s = 0.0, tension_n = 0.0, limit_n = 0.0;
+};
+
+// The judge's tension figures: fed one control period at a time.
+class CableMonitor {
+ public:
+  explicit CableMonitor(const RobotParams& robot);
+  // One control period; `planned` the plan's tensions at its end (empty: no plan tensions).
+  void add(const CablePeriod& period, const std::vector<double>& planned = {});
+  const std::optional<Overload>& overload() const { return overload_; }
+  std::vector<CableReport> report() const;
+
+ private:
+  RobotParams robot_;
+  std::vector<double> max_, peak_, sum_, slack_, sq_plan_;
+  double time_ = 0.0;
+  int planned_periods_ = 0;
+  std::optional<Overload> overload_;
 };
 
 struct PlanResult {
@@ -52,7 +87,9 @@ struct PlanResult {
   std::string initial_guess;
   std::string note;
   Tracking tracking;
-  Trajectory trajectory;  // as executed in the simulation
+  std::vector<CableReport> cables;  // executed tensions, per cable (empty: nothing executed)
+  std::optional<Overload> overload;
+  Trajectory trajectory;  // as executed in the simulation (tensions: means over each period)
   Trajectory plan;        // as planned (offline planners)
 };
 
@@ -64,11 +101,13 @@ class Executor {
  public:
   Executor(const Scenario& scenario, const SimOptions& sim);
   // Track `plan`, whose time 0 is simulation time `t0`, until simulation time `until` or a
-  // collision (or, with stop_at_reach, the target reached). False after a collision.
+  // collision or an overload (or, with stop_at_reach, the target reached). The winches take the
+  // plan's tensions as feed-forward where it has them. False after a collision or an overload.
   bool track(const Trajectory& plan, double t0, double until, bool stop_at_reach = false);
   const Simulator& simulator() const { return simulator_; }
   double time() const { return simulator_.time(); }
   bool collided() const { return collided_; }
+  bool overloaded() const { return cables_.overload().has_value(); }
   bool reached() const { return reach_time_ >= 0.0; }
   // The judged run so far; `plan` is reported as what was planned.
   PlanResult result(const Trajectory& plan) const;
@@ -79,6 +118,7 @@ class Executor {
   Simulator simulator_;  // holds the scenario
   Trajectory executed_, commanded_;
   Clearance worst_;
+  CableMonitor cables_;
   double sq_platform_ = 0.0;
   std::vector<double> sq_uav_, uav_max_;
   double platform_max_ = 0.0, reach_time_ = -1.0;
@@ -88,8 +128,8 @@ class Executor {
 
 // Execute a planned trajectory in the simulation: each UAV tracks its planned positions, each
 // winch its planned length (feed-forward with unit-gain position correction at the control
-// period), the platform moves only through the cables. Runs until the plan ends plus
-// `settle_time`, or the 60 s limit, or a collision.
+// period) with the plan's tension as feed-forward, the platform moves only through the cables.
+// Runs until the plan ends plus `settle_time`, or the 60 s limit, or a collision or overload.
 PlanResult execute_plan(const Scenario& scenario, const Trajectory& plan, const SimOptions& sim,
                         double settle_time = 3.0);
 

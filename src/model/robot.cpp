@@ -27,6 +27,10 @@ void RobotParams::validate() const {
   require(tension_min >= 0, "tension_min", "a non-negative tension");
   require(tension_max_aerial > tension_min, "tension_max_aerial", "a value above tension_min");
   require(tension_max_ground > tension_min, "tension_max_ground", "a value above tension_min");
+  require(std::isfinite(winch_stiffness) && winch_stiffness > 0, "winch_stiffness",
+          "a positive stiffness [N/m]");
+  require(std::isfinite(winch_damping) && winch_damping >= 0, "winch_damping",
+          "a non-negative damping [N s/m]");
 }
 
 }  // namespace ctap

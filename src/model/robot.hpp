@@ -1,6 +1,7 @@
 // Robot parameters of a CTAP: actuators, cables, limits, radii. Defaults are model.md section 1.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "model/geometry.hpp"
@@ -23,6 +24,13 @@ struct RobotParams {
   double tension_min = 0.2;                                             // all cables [N]
   double tension_max_aerial = 5.0;                                      // [N]
   double tension_max_ground = 10.0;                                     // [N]
+  // The winch law (model.md section 5): tension = clamp(t_ff + k_p (l - l_cmd) +
+  // k_d (dl/dt - dl_cmd/dt), tension_min, tension_max_ground), l the cable's length, l_cmd the
+  // commanded length.
+  // 500 N/m: 2 mm of length error per newton of tension error (tracking within a few mm);
+  // 20 N s/m: critical damping of the 0.2 kg platform on that stiffness (2 sqrt(k m)).
+  double winch_stiffness = 500.0;  // k_p [N/m]
+  double winch_damping = 20.0;     // k_d [N s/m]
   BodyRadii physical{0.05, 0.15, 0.005};  // a body collides below this distance (judging)
   BodyRadii planning{0.08, 0.20, 0.03};   // what planners keep to: physical plus a margin
   double min_uav_distance = 0.5;          // between any two UAVs [m]
@@ -40,6 +48,14 @@ struct RobotParams {
   double weight() const { return platform_mass * gravity; }
   double tension_max(int cable) const {
     return cable < n_aerial() ? tension_max_aerial : tension_max_ground;
+  }
+  // above this mean tension over a control period a cable is overloaded (the judge's rule)
+  double overload_limit(int cable) const { return kOverloadFactor * tension_max(cable); }
+  static constexpr double kOverloadFactor = 1.1;
+  // "aerial0", "ground1": how results name cable k
+  std::string cable_name(int cable) const {
+    return cable < n_aerial() ? "aerial" + std::to_string(cable)
+                              : "ground" + std::to_string(cable - n_aerial());
   }
   // the middle and half the width of a cable's tension range
   double tension_mid(int cable) const { return 0.5 * (tension_min + tension_max(cable)); }

@@ -205,7 +205,8 @@ json parse_json_text(const std::string& text, const std::string& source) {
 RobotParams read_robot(const Reader& r) {
   RobotParams robot;
   r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
-                    "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground"});
+                    "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground",
+                    "winch_stiffness", "winch_damping"});
   if (r.has("ground_anchors")) {
     robot.ground_anchors = r["ground_anchors"].vec3_list();
     if (robot.ground_anchors.empty()) r["ground_anchors"].fail("at least one anchor");
@@ -223,6 +224,8 @@ RobotParams read_robot(const Reader& r) {
   if (r.has("tension_min")) robot.tension_min = r["tension_min"].non_negative();
   if (r.has("tension_max_aerial")) robot.tension_max_aerial = r["tension_max_aerial"].positive();
   if (r.has("tension_max_ground")) robot.tension_max_ground = r["tension_max_ground"].positive();
+  if (r.has("winch_stiffness")) robot.winch_stiffness = r["winch_stiffness"].positive();
+  if (r.has("winch_damping")) robot.winch_damping = r["winch_damping"].non_negative();
   try {
     robot.validate();
   } catch (const std::invalid_argument& e) {
@@ -407,6 +410,8 @@ json to_json(const RobotParams& r) {
   j["tension_min"] = r.tension_min;
   j["tension_max_aerial"] = r.tension_max_aerial;
   j["tension_max_ground"] = r.tension_max_ground;
+  j["winch_stiffness"] = r.winch_stiffness;
+  j["winch_damping"] = r.winch_damping;
   return j;
 }
 

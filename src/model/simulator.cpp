@@ -1,10 +1,14 @@
 #include "model/simulator.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <stdexcept>
 
 #include <mujoco/mujoco.h>
+
+#include "model/statics.hpp"
 
 namespace ctap {
 
@@ -29,6 +33,9 @@ void raise_pending(const char* where) {
   g_mujoco_error.clear();
   throw std::runtime_error(std::string("MuJoCo error in ") + where + ": " + msg);
 }
+
+// [kg] a UAV body in the simulation: heavy, so that cable forces do not move it within a step
+constexpr double kUavBodyMass = 1000.0;
 
 std::string v3(const Vec3& v) {
   std::ostringstream os;
@@ -79,34 +86,47 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
         << "\" rgba=\".75 .45 .35 1\" contype=\"0\" conaffinity=\"0\"/>\n";
     x << "    </body>\n";
   }
-  for (int i = 0; i < r.n_aerial(); ++i)
-    x << "    <body name=\"uav" << i << "\" mocap=\"true\" pos=\"" << v3(s.start_aerial[i])
-      << "\">\n      <geom type=\"cylinder\" size=\"" << r.physical.uav
-      << " 0.02\" rgba=\".2 .4 .8 1\" "
-      << "contype=\"0\" conaffinity=\"0\"/>\n      <site name=\"uav" << i
-      << "\" size=\"0.01\"/>\n    </body>\n";
   x << "    <body name=\"platform\" pos=\"" << v3(s.start) << "\">\n"
     << "      <joint name=\"platform\" type=\"free\" damping=\"" << options.platform_damping
     << "\"/>\n"
     << "      <geom type=\"sphere\" size=\"" << r.physical.platform << "\" mass=\""
     << r.platform_mass << "\" rgba=\".9 .7 .1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
-    << "      <site name=\"platform\" size=\"0.01\"/>\n    </body>\n  </worldbody>\n  <tendon>\n";
-  auto tendon = [&](const std::string& name, const std::string& anchor, double length) {
-    x << "    <spatial name=\"" << name << "\" limited=\"true\" range=\"0 " << length
-      << "\" solreflimit=\"" << options.cable_timeconst << " 1\" solimplimit=\"0.95 0.99 0.001\" "
-      << "width=\"" << r.physical.cable << "\" rgba=\".1 .1 .1 1\">\n      <site site=\"" << anchor
+    << "      <site name=\"platform\" size=\"0.01\"/>\n    </body>\n";
+  // UAVs: heavy bodies on three slide joints whose positions and velocities are set every step
+  // (driven kinematically). Unlike mocap bodies their velocity enters the cable's constraint, so
+  // a UAV that pulls away from the platform is a moving anchor, not a jump in cable length.
+  for (int i = 0; i < r.n_aerial(); ++i) {
+    x << "    <body name=\"uav" << i << "\" pos=\"" << v3(s.start_aerial[i]) << "\">\n";
+    for (const char* axis : {"x", "y", "z"})
+      x << "      <joint name=\"uav" << i << axis << "\" type=\"slide\" axis=\""
+        << (axis[0] == 'x' ? "1 0 0" : axis[0] == 'y' ? "0 1 0" : "0 0 1") << "\"/>\n";
+    x << "      <geom type=\"cylinder\" size=\"" << r.physical.uav << " 0.02\" mass=\""
+      << kUavBodyMass << "\" rgba=\".2 .4 .8 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+      << "      <site name=\"uav" << i << "\" size=\"0.01\"/>\n    </body>\n";
+  }
+  x << "  </worldbody>\n  <tendon>\n";
+  auto tendon = [&](const std::string& name, const std::string& anchor, const char* limit) {
+    x << "    <spatial name=\"" << name << "\" " << limit << " width=\"" << r.physical.cable
+      << "\" rgba=\".1 .1 .1 1\">\n      <site site=\"" << anchor
       << "\"/>\n      <site site=\"platform\"/>\n    </spatial>\n";
   };
-  for (int i = 0; i < r.n_aerial(); ++i)
-    tendon("aerial" + std::to_string(i), "uav" + std::to_string(i), r.aerial_cable_lengths[i]);
-  const auto l0 = winch_lengths(r, s.start);
+  for (int i = 0; i < r.n_aerial(); ++i) {
+    std::ostringstream limit;
+    limit.precision(17);
+    limit << "limited=\"true\" range=\"0 " << r.aerial_cable_lengths[i] << "\" solreflimit=\""
+          << options.cable_timeconst << " 1\" solimplimit=\"0.95 0.99 0.001\"";
+    tendon("aerial" + std::to_string(i), "uav" + std::to_string(i), limit.str().c_str());
+  }
   for (int j = 0; j < r.n_ground(); ++j)
-    tendon("ground" + std::to_string(j), "winch" + std::to_string(j), l0[j]);
-  x << "  </tendon>\n  <sensor>\n";
+    tendon("ground" + std::to_string(j), "winch" + std::to_string(j), "limited=\"false\"");
+  x << "  </tendon>\n  <actuator>\n";
+  // a winch pulls: a negative force along its tendon; the control is the tension [N]
+  for (int j = 0; j < r.n_ground(); ++j)
+    x << "    <motor name=\"winch" << j << "\" tendon=\"ground" << j
+      << "\" gear=\"-1\" ctrllimited=\"false\"/>\n";
+  x << "  </actuator>\n  <sensor>\n";
   for (int i = 0; i < r.n_aerial(); ++i)
     x << "    <tendonlimitfrc tendon=\"aerial" << i << "\"/>\n";
-  for (int j = 0; j < r.n_ground(); ++j)
-    x << "    <tendonlimitfrc tendon=\"ground" << j << "\"/>\n";
   x << "  </sensor>\n</mujoco>\n";
   return x.str();
 }
@@ -114,9 +134,26 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
 struct Simulator::Impl {
   mjModel* m = nullptr;
   mjData* d = nullptr;
-  std::vector<double> winch;  // commanded winch lengths
+  std::vector<double> winch;     // commanded winch lengths
+  std::vector<double> ff;        // feed-forward tensions now
+  std::vector<double> ff_from, ff_to;  // ramped over the current control period
+  std::vector<double> tension;   // each cable's tension at the last time step
+  // sums over the current control period
+  std::vector<double> sum, peak;
+  std::vector<int> slack;
+  int steps = 0;
+  std::vector<int> uav_qpos, uav_dof;  // first of each UAV's three slide joints
+  // place UAV i at `p` moving at `v` (kinematic drive), its weight held
+  void drive_uav(int i, const Vec3& p, const Vec3& v, const Vec3& start) {
+    for (int c = 0; c < 3; ++c) {
+      d->qpos[uav_qpos[i] + c] = p[c] - start[c];
+      d->qvel[uav_dof[i] + c] = v[c];
+    }
+    d->qfrc_applied[uav_dof[i] + 2] = kUavBodyMass * -m->opt.gravity[2];
+  }
   std::vector<Vec3> aerial;   // commanded UAV positions
-  std::vector<Vec3> aerial_vel;
+  std::vector<Vec3> aerial_vel;   // commanded UAV velocities
+  std::vector<Vec3> uav_vel;      // the UAVs' velocities (lagging the command)
   std::vector<double> winch_rate;
   ~Impl() {
     if (d) mj_deleteData(d);
@@ -141,6 +178,12 @@ Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
   raise_pending("mj_loadXML");
   if (!impl_->m) throw std::runtime_error(std::string("MuJoCo could not load the model: ") + error);
   impl_->d = mj_makeData(impl_->m);
+  for (int i = 0; i < scenario.robot.n_aerial(); ++i) {
+    const std::string name = "uav" + std::to_string(i) + "x";
+    const int jnt = mj_name2id(impl_->m, mjOBJ_JOINT, name.c_str());
+    impl_->uav_qpos.push_back(impl_->m->jnt_qposadr[jnt]);
+    impl_->uav_dof.push_back(impl_->m->jnt_dofadr[jnt]);
+  }
   reset();
 }
 
@@ -157,8 +200,15 @@ void Simulator::reset() {
   mj_resetData(im.m, im.d);
   im.aerial = scenario_.start_aerial;
   im.aerial_vel.assign(scenario_.robot.n_aerial(), Vec3::Zero());
-  im.winch = winch_lengths(scenario_.robot, scenario_.start);
-  im.winch_rate.assign(scenario_.robot.n_ground(), 0.0);
+  im.uav_vel.assign(scenario_.robot.n_aerial(), Vec3::Zero());
+  const RobotParams& r = scenario_.robot;
+  im.winch = winch_lengths(r, scenario_.start);
+  im.winch_rate.assign(r.n_ground(), 0.0);
+  im.tension.assign(r.n_cables(), 0.0);
+  // the winches start at the start's tension distribution, so the platform rests where it starts
+  const TensionSolution ts = solve_tensions(r, scenario_.start, scenario_.start_aerial);
+  im.ff.assign(r.n_ground(), r.tension_min);
+  for (int j = 0; j < r.n_ground() && ts.feasible; ++j) im.ff[j] = ts.tensions[r.n_aerial() + j];
   for (int i = 0; i < 3; ++i) im.d->qpos[i] = scenario_.start[i];
   set_actuators(im.aerial, im.winch);
   state_.time = 0.0;
@@ -168,28 +218,70 @@ void Simulator::reset() {
 }
 
 void Simulator::set_actuators(const std::vector<Vec3>& aerial,
-                              const std::vector<double>& winch_lengths) {
+                              const std::vector<double>& winch_commands,
+                              const std::vector<double>& winch_feedforward) {
   Impl& im = *impl_;
   im.aerial = aerial;
-  im.winch = winch_lengths;
-  const int na = scenario_.robot.n_aerial();
-  const int nobs = static_cast<int>(scenario_.obstacles.size());
-  for (int i = 0; i < na; ++i)
-    for (int c = 0; c < 3; ++c) im.d->mocap_pos[3 * (nobs + i) + c] = aerial[i][c];
-  for (int j = 0; j < scenario_.robot.n_ground(); ++j)
-    im.m->tendon_range[2 * (na + j) + 1] = winch_lengths[j];
+  im.winch = winch_commands;
+  if (!winch_feedforward.empty()) im.ff = winch_feedforward;
+  im.uav_vel.assign(scenario_.robot.n_aerial(), Vec3::Zero());
+  for (int i = 0; i < scenario_.robot.n_aerial(); ++i)
+    im.drive_uav(i, aerial[i], Vec3::Zero(), scenario_.start_aerial[i]);
+}
+
+const std::vector<double>& Simulator::winch_feedforward() const {
+  return impl_->ff;
+}
+
+void Simulator::begin_period() {
+  Impl& im = *impl_;
+  const int m = scenario_.robot.n_cables();
+  im.sum.assign(m, 0.0);
+  im.peak.assign(m, 0.0);
+  im.slack.assign(m, 0);
+  im.steps = 0;
+  im.ff_from = im.ff_to = im.ff;
+}
+
+void Simulator::substep() {
+  Impl& im = *impl_;
+  const RobotParams& r = scenario_.robot;
+  const int na = r.n_aerial(), ng = r.n_ground();
+  mj_step1(im.m, im.d);  // positions and velocities: the tendons' lengths and rates now
+  for (int j = 0; j < ng; ++j) {
+    const double len = im.d->ten_length[na + j], rate = im.d->ten_velocity[na + j];
+    const double t = winch_tension(r, len, rate - im.winch_rate[j], im.winch[j], im.ff[j]);
+    im.d->ctrl[j] = t;
+    im.tension[na + j] = t;
+    im.winch[j] = winch_give_way(r, len, im.winch[j], im.ff[j]);
+  }
+  mj_step2(im.m, im.d);
+  for (int i = 0; i < na; ++i) im.tension[i] = std::abs(im.d->sensordata[i]);
+  for (int k = 0; k < r.n_cables(); ++k) {
+    im.sum[k] += im.tension[k];
+    im.peak[k] = std::max(im.peak[k], im.tension[k]);
+    im.slack[k] += im.tension[k] < 0.5 * r.tension_min;
+  }
+  ++im.steps;
 }
 
 void Simulator::settle(double seconds) {
   Impl& im = *impl_;
+  im.winch_rate.assign(scenario_.robot.n_ground(), 0.0);  // held still
+  im.uav_vel.assign(scenario_.robot.n_aerial(), Vec3::Zero());
   const int n = static_cast<int>(seconds / options_.timestep + 0.5);
-  for (int k = 0; k < n; ++k) mj_step(im.m, im.d);
+  begin_period();
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < scenario_.robot.n_aerial(); ++i)
+      im.drive_uav(i, im.aerial[i], Vec3::Zero(), scenario_.start_aerial[i]);
+    substep();
+  }
   raise_pending("mj_step");
   read_state();
 }
 
 void Simulator::step(const std::vector<Vec3>& uav_velocity, const std::vector<double>& winch_rate,
-                     double dt) {
+                     double dt, const std::vector<double>& winch_feedforward) {
   Impl& im = *impl_;
   const RobotParams& r = scenario_.robot;
   if (dt <= 0) dt = r.control_period;
@@ -206,22 +298,26 @@ void Simulator::step(const std::vector<Vec3>& uav_velocity, const std::vector<do
     if (failed && options_.failed_actuator == na + j) rate = 0.0;
     im.winch_rate[j] = rate;
   }
-  const int nobs = static_cast<int>(scenario_.obstacles.size());
   const int n = std::max(1, static_cast<int>(dt / options_.timestep + 0.5));
   const double h = options_.timestep;
+  begin_period();
+  if (!winch_feedforward.empty()) im.ff_to = winch_feedforward;
   for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < ng; ++j)
+      im.ff[j] = im.ff_from[j] + (im.ff_to[j] - im.ff_from[j]) * (k + 1) / n;
+    const double lag = std::min(1.0, h / std::max(h, options_.uav_velocity_timeconst));
     for (int i = 0; i < na; ++i) {
-      im.aerial[i] += h * im.aerial_vel[i];
+      im.uav_vel[i] += lag * (im.aerial_vel[i] - im.uav_vel[i]);
       // UAVs stay inside the workspace and above their minimum height
-      im.aerial[i] = im.aerial[i].cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
-      for (int c = 0; c < 3; ++c) im.d->mocap_pos[3 * (nobs + i) + c] = im.aerial[i][c];
+      const Vec3 next =
+          (im.aerial[i] + h * im.uav_vel[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
+      im.uav_vel[i] = (next - im.aerial[i]) / h;
+      im.drive_uav(i, im.aerial[i], im.uav_vel[i], scenario_.start_aerial[i]);
+      im.aerial[i] = next;
     }
-    for (int j = 0; j < ng; ++j) {
-      im.winch[j] = std::max(0.0, im.winch[j] + h * im.winch_rate[j]);
-      im.m->tendon_range[2 * (na + j) + 1] = im.winch[j];
-    }
+    for (int j = 0; j < ng; ++j) im.winch[j] = std::max(0.0, im.winch[j] + h * im.winch_rate[j]);
     place_obstacles(im.d->time + h);
-    mj_step(im.m, im.d);
+    substep();
   }
   raise_pending("mj_step");
   read_state();
@@ -234,10 +330,25 @@ void Simulator::read_state() {
   state_.platform = Vec3(im.d->qpos[0], im.d->qpos[1], im.d->qpos[2]);
   state_.platform_velocity = Vec3(im.d->qvel[0], im.d->qvel[1], im.d->qvel[2]);
   state_.aerial = im.aerial;
-  state_.aerial_velocity = im.aerial_vel;
-  state_.winch_lengths = im.winch;
+  state_.aerial_velocity = im.uav_vel;
+  const int m = r.n_cables();
+  state_.winch_lengths.resize(r.n_ground());
+  for (int j = 0; j < r.n_ground(); ++j)  // the straight tendon, at the integrated position
+    state_.winch_lengths[j] = (state_.platform - r.ground_anchors[j]).norm();
+  state_.winch_commands = im.winch;
   state_.winch_rates = im.winch_rate;
-  state_.tensions.assign(im.d->sensordata, im.d->sensordata + r.n_cables());
+  state_.tensions = im.tension;
+  CablePeriod& c = state_.period;
+  c.end_time = state_.time;
+  c.duration = im.steps * options_.timestep;
+  c.mean.assign(m, 0.0);
+  c.peak.assign(m, 0.0);
+  c.slack_fraction.assign(m, 0.0);
+  for (int k = 0; k < m && im.steps > 0; ++k) {
+    c.mean[k] = im.sum[k] / im.steps;
+    c.peak[k] = im.peak[k];
+    c.slack_fraction[k] = static_cast<double>(im.slack[k]) / im.steps;
+  }
 }
 
 const mjModel* Simulator::model() const {

@@ -262,4 +262,116 @@ ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>
   return fs;
 }
 
+double winch_tension(const RobotParams& robot, double length, double rate_error, double command,
+                     double feedforward) {
+  const double raw = feedforward + robot.winch_stiffness * (length - command) +
+                     robot.winch_damping * rate_error;
+  return std::clamp(raw, robot.tension_min, robot.tension_max_ground);
+}
+
+double winch_give_way(const RobotParams& robot, double length, double command,
+                      double feedforward) {
+  const double k = robot.winch_stiffness;
+  const double raw = feedforward + k * (length - command);
+  if (raw > robot.tension_max_ground) return length - (robot.tension_max_ground - feedforward) / k;
+  if (raw < robot.tension_min) return length - (robot.tension_min - feedforward) / k;
+  return command;
+}
+
+namespace {
+
+// Energy of a winch cable of length `s + command` relative to `command`: an antiderivative of the
+// clamped law in s (continuous, derivative = the tension).
+double winch_energy(const RobotParams& r, double s, double feedforward) {
+  const double k = r.winch_stiffness;
+  const double s_lo = (r.tension_min - feedforward) / k, s_hi = (r.tension_max_ground - feedforward) / k;
+  auto quad = [&](double x) { return feedforward * x + 0.5 * k * x * x; };
+  if (s <= s_lo) return quad(s_lo) + r.tension_min * (s - s_lo);
+  if (s >= s_hi) return quad(s_hi) + r.tension_max_ground * (s - s_hi);
+  return quad(s);
+}
+
+struct EnergyTerms {
+  double value = 0.0;
+  Vec3 gradient = Vec3::Zero();
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+};
+
+// A radial term phi(|p - c|) with phi' = force, phi'' = stiffness.
+void add_radial(EnergyTerms& e, const Vec3& d, double length, double force, double stiffness) {
+  if (length < 1e-12) return;
+  const Vec3 u = d / length;
+  e.gradient += force * u;
+  e.hessian += stiffness * u * u.transpose() +
+               (force / length) * (Eigen::Matrix3d::Identity() - u * u.transpose());
+}
+
+EnergyTerms platform_energy(const RobotParams& r, const std::vector<Vec3>& aerial,
+                            const std::vector<double>& command, const std::vector<double>& ff,
+                            const Vec3& p) {
+  EnergyTerms e;
+  e.value = r.weight() * p.z();
+  e.gradient.z() = r.weight();
+  for (int i = 0; i < r.n_aerial(); ++i) {
+    const Vec3 d = p - aerial[i];
+    const double len = d.norm(), stretch = len - r.aerial_cable_lengths[i];
+    if (stretch <= 0.0) continue;
+    e.value += 0.5 * kAerialCableStiffness * stretch * stretch;
+    add_radial(e, d, len, kAerialCableStiffness * stretch, kAerialCableStiffness);
+  }
+  for (int j = 0; j < r.n_ground(); ++j) {
+    const Vec3 d = p - r.ground_anchors[j];
+    const double len = d.norm(), s = len - command[j];
+    e.value += winch_energy(r, s, ff[j]);
+    const double raw = ff[j] + r.winch_stiffness * s;
+    const bool in_range = raw > r.tension_min && raw < r.tension_max_ground;
+    add_radial(e, d, len, winch_tension(r, len, 0.0, command[j], ff[j]),
+               in_range ? r.winch_stiffness : 0.0);
+  }
+  return e;
+}
+
+}  // namespace
+
+WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
+                           const std::vector<double>& winch_commands,
+                           const std::vector<double>& feedforward, const Vec3& guess) {
+  WinchStatics ws;
+  Vec3 p = guess;
+  EnergyTerms e = platform_energy(robot, aerial, winch_commands, feedforward, p);
+  const double tol = 1e-8 * (1.0 + robot.weight());  // [N] force balance
+  int it = 0;
+  for (; it < 200 && e.gradient.norm() > tol; ++it) {
+    // Newton step (a little regularised where the energy is flat), backtracking on the energy
+    Vec3 step = -(e.hessian + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(e.gradient);
+    if (!step.allFinite() || step.dot(e.gradient) >= 0.0) step = -e.gradient / (1.0 + e.hessian.norm());
+    double a = 1.0;
+    EnergyTerms next;
+    for (int ls = 0; ls < 40; ++ls, a *= 0.5) {
+      next = platform_energy(robot, aerial, winch_commands, feedforward, p + a * step);
+      if (next.value <= e.value + 1e-4 * a * step.dot(e.gradient)) break;
+    }
+    if ((a * step).norm() < 1e-14) break;
+    p += a * step;
+    e = next;
+  }
+  ws.platform = p;
+  ws.iterations = it;
+  ws.residual = e.gradient.norm();
+  const int na = robot.n_aerial();
+  ws.tensions = Eigen::VectorXd::Zero(robot.n_cables());
+  ws.taut.assign(na, false);
+  for (int i = 0; i < na; ++i) {
+    const double stretch = (p - aerial[i]).norm() - robot.aerial_cable_lengths[i];
+    ws.taut[i] = stretch > 0.0;
+    ws.tensions[i] = kAerialCableStiffness * std::max(0.0, stretch);
+  }
+  for (int j = 0; j < robot.n_ground(); ++j) {
+    const double len = (p - robot.ground_anchors[j]).norm();
+    ws.winch_lengths.push_back(len);
+    ws.tensions[na + j] = winch_tension(robot, len, 0.0, winch_commands[j], feedforward[j]);
+  }
+  return ws;
+}
+
 }  // namespace ctap

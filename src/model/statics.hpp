@@ -65,4 +65,40 @@ struct ForwardStatics {
 ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
                                const std::vector<double>& winch_lengths);
 
+// The winch law (model.md section 5): a torque-limited, pretensioned motor. It pulls with
+// clamp(t_ff + k_p (length - command) + k_d rate_error, tension_min, tension_max_ground), where
+// rate_error is the cable's rate minus the commanded rate (damping of the tracking error, so
+// that reeling at the commanded speed costs no tension): it tracks its
+// commanded length while the tension stays in range, pays out rather than pull harder than its
+// rating and reels in rather than let the cable go slack. The same law in the simulation, the
+// quasi-static model and the training environment.
+double winch_tension(const RobotParams& robot, double length, double rate_error, double command,
+                     double feedforward);
+// Where a winch's command goes when it gives way (anti-windup): at a tension bound the drum turns,
+// so the command follows the cable to the length where the law's position part meets the bound.
+// Inside the range the command is returned unchanged.
+double winch_give_way(const RobotParams& robot, double length, double command, double feedforward);
+
+struct WinchStatics {
+  Vec3 platform = Vec3::Zero();
+  Eigen::VectorXd tensions;            // [N], aerial first; 0 for a slack aerial cable
+  std::vector<double> winch_lengths;   // the ground cables' lengths |g_j - p| [m]
+  std::vector<bool> taut;              // aerial cables at their length (ground ones always are)
+  double residual = 0.0;               // force balance left on the platform [N]
+  int iterations = 0;
+};
+
+// [N/m] the stiffness the quasi-static model gives an aerial cable (1 um per newton): a cable of
+// fixed length, as MuJoCo's tendon limit, but smooth enough for Newton's method
+constexpr double kAerialCableStiffness = 1e6;
+
+// Forward statics with torque-limited winches: where the platform rests for given UAV positions,
+// winch commands and feed-forward tensions (model.md section 5, at rest: no damping term). The
+// platform minimises its potential energy plus each winch law's (a convex function of p; aerial
+// cables as stiff pull-only springs), solved by Newton's method with a line search from
+// `guess`. Always has an answer: UAVs that pull their cables apart show as huge tensions.
+WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
+                           const std::vector<double>& winch_commands,
+                           const std::vector<double>& feedforward, const Vec3& guess);
+
 }  // namespace ctap

@@ -61,6 +61,25 @@ std::vector<double> Trajectory::winch_lengths_at(double time) const {
   return l;
 }
 
+bool Trajectory::has_tensions() const {
+  if (tensions.empty() || t.empty()) return false;
+  for (const auto& c : tensions)
+    if (c.size() != t.size()) return false;
+  return true;
+}
+
+std::vector<double> Trajectory::tensions_at(double time) const {
+  std::vector<double> out;
+  if (!has_tensions()) return out;
+  if (t.size() < 2) {
+    for (const auto& c : tensions) out.push_back(c[0]);
+    return out;
+  }
+  const auto [k, w] = locate(t, time);
+  for (const auto& c : tensions) out.push_back((1 - w) * c[k] + w * c[k + 1]);
+  return out;
+}
+
 void Trajectory::validate(const RobotParams& robot) const {
   const size_t n = t.size();
   auto fail = [](const std::string& what) { throw std::invalid_argument("trajectory: " + what); };

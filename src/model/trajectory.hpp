@@ -30,6 +30,9 @@ struct Trajectory {
   // Linear interpolation at time `time` (clamped to the ends).
   Configuration configuration_at(double time) const;
   std::vector<double> winch_lengths_at(double time) const;
+  bool has_tensions() const;  // a tension list per cable, each with every sample
+  // The tensions at `time`, interpolated (empty without tensions).
+  std::vector<double> tensions_at(double time) const;
 
   // Throws std::invalid_argument when the per-UAV/winch/cable lists disagree in length.
   void validate(const RobotParams& robot) const;

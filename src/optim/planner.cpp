@@ -19,7 +19,7 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
     return o;
   }
   // re-check between knots the way the plan is executed: actuators interpolated linearly, the
-  // platform where the cables put it
+  // platform where the cables put it (the winch law, the plan's tensions as feed-forward)
   const RobotParams& robot = scenario.robot;
   Clearance worst;
   const int sub = 8;
@@ -27,8 +27,11 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
     for (int s = 0; s <= sub; ++s) {
       const double t = r.plan.t[k] + (r.plan.t[k + 1] - r.plan.t[k]) * s / sub;
       Configuration q = r.plan.configuration_at(t);
-      const ForwardStatics fs = forward_statics(robot, q.aerial, r.plan.winch_lengths_at(t));
-      if (fs.feasible) q.platform = fs.platform;
+      const std::vector<double> tension = r.plan.tensions_at(t);
+      std::vector<double> ff(robot.n_ground(), robot.tension_min);
+      if (!tension.empty()) ff.assign(tension.begin() + robot.n_aerial(), tension.end());
+      q.platform =
+          winch_statics(robot, q.aerial, r.plan.winch_lengths_at(t), ff, q.platform).platform;
       const Clearance c = clearance(robot, scenario.obstacles, q, robot.physical);
       if (c.value < worst.value) worst = c;
     }

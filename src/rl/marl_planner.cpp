@@ -24,11 +24,13 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   auto record = [&](const std::vector<double>& tensions) {
     r.trajectory.push_back(env.time(), env.configuration(), env.winch_lengths(), tensions);
   };
-  record(std::vector<double>(scenario.robot.n_cables(), 0.0));
+  record(env.tensions());
+  CableMonitor cables(scenario.robot);
   for (;;) {
     const std::vector<Eigen::VectorXf> actions = team.act(obs);
     EnvStep st = env.step(actions);
     record(st.info.tensions);
+    cables.add(st.info.cables);
     r.last = st.info;
     obs = std::move(st.observations);
     if (st.terminated[0] || st.truncated[0]) {
@@ -38,6 +40,8 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
     }
   }
   r.latencies = team.latencies();
+  r.cables = cables.report();
+  r.overload = cables.overload();
   return r;
 }
 
@@ -48,6 +52,7 @@ Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::ui
   env.time_limit = kTimeLimit;
   env.obstacle_inflation = obstacle_inflation;
   env.obstacle_inflation_top = obstacle_inflation_top;
+  env.end_on_overload = false;
   return rollout(policy, scenario, env, false, seed);
 }
 
@@ -85,11 +90,15 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
                                                         scenario.obstacles, robot.planning.platform)
                                     .length;
-  if (ro.last.reached) {
+  r.cables = ro.cables;
+  r.overload = ro.overload;
+  if (ro.last.collided) {
+    r.status = PlanStatus::kCollision;
+  } else if (ro.overload) {
+    r.status = PlanStatus::kOverload;
+  } else if (ro.last.reached) {
     r.status = PlanStatus::kReached;
     r.reach_time_s = r.trajectory.t.back();
-  } else if (ro.last.collided) {
-    r.status = PlanStatus::kCollision;
   } else {
     r.status = PlanStatus::kTimeout;
     if (ro.last.out_of_bounds) r.note = "the platform left the workspace";

@@ -1,6 +1,7 @@
 // The learned planner: the agents run closed-loop in the MuJoCo simulation, each deciding alone.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "model/env.hpp"
@@ -21,13 +22,16 @@ struct Rollout {
   Trajectory trajectory;
   EnvInfo last;
   bool terminated = false, truncated = false;
+  std::vector<CableReport> cables;  // the judge's tension figures over the episode
+  std::optional<Overload> overload;
   std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
 };
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
                 std::uint64_t seed);
 
 // The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
-// time limit, agents run sequentially.
+// time limit, agents run sequentially; an overload does not end it (the optimizer re-chooses the
+// tensions).
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
                          double obstacle_inflation = kDefaultObstacleInflation,
                          double obstacle_inflation_top = kDefaultObstacleInflationTop);
