@@ -55,7 +55,8 @@ Clearance clearance(const RobotParams& robot, const std::vector<Obstacle>& obsta
 
 ConfigurationCheck check_configuration(const RobotParams& robot,
                                        const std::vector<Obstacle>& obstacles,
-                                       const Configuration& q, const BodyRadii& radii) {
+                                       const Configuration& q, const BodyRadii& radii,
+                                       double tension_fraction) {
   ConfigurationCheck r;
   r.clearance = clearance(robot, obstacles, q, radii);
   const Aabb& ws = robot.workspace;
@@ -70,7 +71,9 @@ ConfigurationCheck check_configuration(const RobotParams& robot,
       r.min_uav_distance = std::min(r.min_uav_distance, (q.aerial[i] - q.aerial[k]).norm());
   }
   r.separation_ok = r.min_uav_distance >= robot.min_uav_distance;
-  r.statics = solve_tensions(robot, q.platform, q.aerial);
+  r.statics = tension_fraction < 1.0
+                  ? solve_tensions_within(robot, q.platform, q.aerial, tension_fraction)
+                  : solve_tensions(robot, q.platform, q.aerial);
   return r;
 }
 

@@ -46,9 +46,12 @@ struct ConfigurationCheck {
   }
   std::string reason(const RobotParams& robot, double closure_tol = 1e-6) const;
 };
+// `tension_fraction` < 1 asks for tensions within that fraction of each cable's rating (a planning
+// margin, as the planning radii are for clearance).
 ConfigurationCheck check_configuration(const RobotParams& robot,
                                        const std::vector<Obstacle>& obstacles,
-                                       const Configuration& q, const BodyRadii& radii);
+                                       const Configuration& q, const BodyRadii& radii,
+                                       double tension_fraction = 1.0);
 
 // The default UAV placement of interface.md: UAV i at p + L_i (sin30 cos phi_i, sin30 sin phi_i,
 // cos30), phi_i = 90 deg + i 360 deg / n_a.

@@ -21,6 +21,9 @@ struct RobotParams {
   double platform_mass = 0.2;                                           // m_p [kg]
   double max_speed_aerial = 0.2;                                        // UAV speed norm [m/s]
   double max_rate_winch = 0.2;                                          // |dl_j/dt| [m/s]
+  // [m/s^2] how fast a UAV's velocity or a winch's rate may change in a time-parameterised path
+  // (a sampling path turning back on itself at full speed would jerk the cables)
+  double max_acceleration = 0.5;
   double tension_min = 0.2;                                             // all cables [N]
   double tension_max_aerial = 5.0;                                      // [N]
   double tension_max_ground = 10.0;                                     // [N]
@@ -33,6 +36,9 @@ struct RobotParams {
   double winch_damping = 20.0;     // k_d [N s/m]
   BodyRadii physical{0.05, 0.15, 0.005};  // a body collides below this distance (judging)
   BodyRadii planning{0.08, 0.20, 0.03};   // what planners keep to: physical plus a margin
+  // the sampling planner's states need tensions within this fraction of each rating: executed
+  // tensions wander around the planned ones, and a path that rides at a rating overloads
+  double planning_tension_fraction = 0.9;
   double min_uav_distance = 0.5;          // between any two UAVs [m]
   double min_height_platform = 0.1;       // [m]
   double min_height_uav = 0.3;            // [m]

@@ -1,5 +1,7 @@
 #include "model/scenario.hpp"
 
+#include "model/statics.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -346,6 +348,62 @@ void validate_scenario(const Scenario& s, const std::string& source) {
            "expected a UAV at its cable length " + std::to_string(robot.aerial_cable_lengths[i]) +
                " m from start, got " + std::to_string(d) + " m");
   }
+  check_start_tensions(s, source);
+}
+
+void check_start_tensions(const Scenario& s, const std::string& source) {
+  if (solve_tensions(s.robot, s.start, s.start_aerial).feasible) return;
+  // which bound, moved, lets the cables hold the platform: name it, the value it would need
+  // (bisection: feasibility is monotone in each bound) and the cable that sits at it there
+  auto number = [](double v) {
+    std::ostringstream os;
+    os.precision(3);
+    os << v;
+    return os.str();
+  };
+  auto feasible = [&](const RobotParams& r) {
+    return solve_tensions(r, s.start, s.start_aerial).feasible;
+  };
+  auto most_loaded = [&](const RobotParams& r, bool aerial) {
+    const TensionSolution ts = solve_tensions(r, s.start, s.start_aerial);
+    int best = aerial ? 0 : r.n_aerial();
+    for (int k = 0; k < r.n_cables(); ++k)
+      if ((k < r.n_aerial()) == aerial && ts.tensions[k] > ts.tensions[best]) best = k;
+    return r.cable_name(best);
+  };
+  for (const bool aerial : {true, false}) {
+    RobotParams r = s.robot;
+    double& rating = aerial ? r.tension_max_aerial : r.tension_max_ground;
+    const double given = rating;
+    double lo = given, hi = 1e4;
+    rating = hi;
+    if (!feasible(r)) continue;
+    for (int it = 0; it < 50; ++it) {
+      rating = 0.5 * (lo + hi);
+      (feasible(r) ? hi : lo) = rating;
+    }
+    rating = hi;
+    throw InputError(source + ": robot." + (aerial ? "tension_max_aerial" : "tension_max_ground") +
+                     ": the start needs " + number(hi) + " N on cable " + most_loaded(r, aerial) +
+                     ", above its rating of " + number(given) +
+                     " N (expected a rating that holds the platform at the start)");
+  }
+  RobotParams r = s.robot;
+  const double given = r.tension_min;
+  r.tension_min = 0.0;
+  if (feasible(r)) {
+    double lo = 0.0, hi = given;
+    for (int it = 0; it < 50; ++it) {
+      r.tension_min = 0.5 * (lo + hi);
+      (feasible(r) ? lo : hi) = r.tension_min;
+    }
+    throw InputError(source + ": robot.tension_min: the start can keep at most " + number(lo) +
+                     " N on every cable, below tension_min " + number(given) +
+                     " N (expected a pretension the start can hold)");
+  }
+  throw InputError(source +
+                   ": robot: no tensions within [tension_min, rating] hold the platform at the "
+                   "start (expected ratings that can carry its weight there)");
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& source) {

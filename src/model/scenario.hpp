@@ -54,6 +54,9 @@ Suite load_scenarios(const std::string& path, bool* is_suite_file = nullptr);
 // Geometric validation beyond the file's types: start, target and ground anchors outside every
 // obstacle, start and target inside the workspace, start UAVs on their cable spheres.
 void validate_scenario(const Scenario& s, const std::string& source);
+// Throws InputError naming the bound when the robot's tension ratings cannot hold the platform
+// at the start (part of validate_scenario).
+void check_start_tensions(const Scenario& s, const std::string& source);
 
 // The scenario as understood, defaults filled in.
 nlohmann::json to_json(const Scenario& s);

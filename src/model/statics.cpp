@@ -152,6 +152,14 @@ TensionSolution solve_tensions(const RobotParams& robot, const Vec3& platform,
   return solve_tensions(cable_directions(robot, platform, aerial), robot.weight(), lo, hi);
 }
 
+TensionSolution solve_tensions_within(const RobotParams& robot, const Vec3& platform,
+                                      const std::vector<Vec3>& aerial, double fraction) {
+  const int m = robot.n_cables();
+  Eigen::VectorXd lo = Eigen::VectorXd::Constant(m, robot.tension_min), hi(m);
+  for (int k = 0; k < m; ++k) hi[k] = std::max(robot.tension_min, fraction * robot.tension_max(k));
+  return solve_tensions(cable_directions(robot, platform, aerial), robot.weight(), lo, hi);
+}
+
 namespace {
 
 struct Sphere {
@@ -291,14 +299,8 @@ double winch_energy(const RobotParams& r, double s, double feedforward) {
   return quad(s);
 }
 
-struct EnergyTerms {
-  double value = 0.0;
-  Vec3 gradient = Vec3::Zero();
-  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
-};
-
 // A radial term phi(|p - c|) with phi' = force, phi'' = stiffness.
-void add_radial(EnergyTerms& e, const Vec3& d, double length, double force, double stiffness) {
+void add_radial(PlatformEnergy& e, const Vec3& d, double length, double force, double stiffness) {
   if (length < 1e-12) return;
   const Vec3 u = d / length;
   e.gradient += force * u;
@@ -306,10 +308,12 @@ void add_radial(EnergyTerms& e, const Vec3& d, double length, double force, doub
                (force / length) * (Eigen::Matrix3d::Identity() - u * u.transpose());
 }
 
-EnergyTerms platform_energy(const RobotParams& r, const std::vector<Vec3>& aerial,
-                            const std::vector<double>& command, const std::vector<double>& ff,
-                            const Vec3& p) {
-  EnergyTerms e;
+}  // namespace
+
+PlatformEnergy platform_energy(const RobotParams& r, const std::vector<Vec3>& aerial,
+                               const std::vector<double>& command, const std::vector<double>& ff,
+                               const Vec3& p) {
+  PlatformEnergy e;
   e.value = r.weight() * p.z();
   e.gradient.z() = r.weight();
   for (int i = 0; i < r.n_aerial(); ++i) {
@@ -331,14 +335,12 @@ EnergyTerms platform_energy(const RobotParams& r, const std::vector<Vec3>& aeria
   return e;
 }
 
-}  // namespace
-
 WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
                            const std::vector<double>& winch_commands,
                            const std::vector<double>& feedforward, const Vec3& guess) {
   WinchStatics ws;
   Vec3 p = guess;
-  EnergyTerms e = platform_energy(robot, aerial, winch_commands, feedforward, p);
+  PlatformEnergy e = platform_energy(robot, aerial, winch_commands, feedforward, p);
   const double tol = 1e-8 * (1.0 + robot.weight());  // [N] force balance
   int it = 0;
   for (; it < 200 && e.gradient.norm() > tol; ++it) {
@@ -346,7 +348,7 @@ WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& ae
     Vec3 step = -(e.hessian + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(e.gradient);
     if (!step.allFinite() || step.dot(e.gradient) >= 0.0) step = -e.gradient / (1.0 + e.hessian.norm());
     double a = 1.0;
-    EnergyTerms next;
+    PlatformEnergy next;
     for (int ls = 0; ls < 40; ++ls, a *= 0.5) {
       next = platform_energy(robot, aerial, winch_commands, feedforward, p + a * step);
       if (next.value <= e.value + 1e-4 * a * step.dot(e.gradient)) break;

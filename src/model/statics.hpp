@@ -47,6 +47,10 @@ TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::Ve
 TensionSolution solve_tensions(const RobotParams& robot, const Vec3& platform,
                                const std::vector<Vec3>& aerial);
 
+// The same within `fraction` of each cable's rating (a planning margin; at least tension_min).
+TensionSolution solve_tensions_within(const RobotParams& robot, const Vec3& platform,
+                                      const std::vector<Vec3>& aerial, double fraction);
+
 // Every vertex of {t : W t = f, lo <= t <= hi} (the general path, also a reference in tests).
 std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
                                                        const Eigen::VectorXd& lo,
@@ -91,6 +95,18 @@ struct WinchStatics {
 // [N/m] the stiffness the quasi-static model gives an aerial cable (1 um per newton): a cable of
 // fixed length, as MuJoCo's tendon limit, but smooth enough for Newton's method
 constexpr double kAerialCableStiffness = 1e6;
+
+// The energy winch_statics minimises, at platform position p: its weight's potential, each winch
+// law's integral over its cable's length, each taut aerial cable's stretch; with its gradient
+// (minus the net force on the platform) and Hessian.
+struct PlatformEnergy {
+  double value = 0.0;
+  Vec3 gradient = Vec3::Zero();
+  Eigen::Matrix3d hessian = Eigen::Matrix3d::Zero();
+};
+PlatformEnergy platform_energy(const RobotParams& robot, const std::vector<Vec3>& aerial,
+                               const std::vector<double>& winch_commands,
+                               const std::vector<double>& feedforward, const Vec3& p);
 
 // Forward statics with torque-limited winches: where the platform rests for given UAV positions,
 // winch commands and feed-forward tensions (model.md section 5, at rest: no damping term). The

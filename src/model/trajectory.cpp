@@ -105,28 +105,63 @@ double path_length(const std::vector<Vec3>& points) {
 
 Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configuration>& path,
                              double speed_margin, double min_step) {
+  const int n = static_cast<int>(path.size());
+  std::vector<std::vector<double>> lengths;
+  for (const Configuration& q : path) lengths.push_back(winch_lengths(robot, q.platform));
+  // each segment at the speed its slowest actuator allows
+  std::vector<double> step(std::max(0, n - 1), min_step);
+  for (int k = 0; k + 1 < n; ++k) {
+    for (int i = 0; i < robot.n_aerial(); ++i)
+      step[k] = std::max(step[k], (path[k + 1].aerial[i] - path[k].aerial[i]).norm() /
+                                      (speed_margin * robot.max_speed_aerial));
+    for (int j = 0; j < robot.n_ground(); ++j)
+      step[k] = std::max(step[k], std::abs(lengths[k + 1][j] - lengths[k][j]) /
+                                      (speed_margin * robot.max_rate_winch));
+  }
+  // then slower where a velocity would change faster than max_acceleration allows between two
+  // segments (corners, and the path turning back on itself): both segments are stretched until
+  // every actuator's change of velocity fits, repeated until no pair needs it
+  auto velocity_change = [&](int k) {  // the largest over actuators, per second
+    double worst = 0.0;
+    for (int i = 0; i < robot.n_aerial(); ++i) {
+      const Vec3 v0 = (path[k + 1].aerial[i] - path[k].aerial[i]) / step[k];
+      const Vec3 v1 = (path[k + 2].aerial[i] - path[k + 1].aerial[i]) / step[k + 1];
+      worst = std::max(worst, (v1 - v0).norm());
+    }
+    for (int j = 0; j < robot.n_ground(); ++j) {
+      const double v0 = (lengths[k + 1][j] - lengths[k][j]) / step[k];
+      const double v1 = (lengths[k + 2][j] - lengths[k + 1][j]) / step[k + 1];
+      worst = std::max(worst, std::abs(v1 - v0));
+    }
+    return worst / (0.5 * (step[k] + step[k + 1]));
+  };
+  for (int pass = 0; pass < 1000; ++pass) {
+    bool changed = false;
+    for (int k = 0; k + 2 < n; ++k) {
+      const double a = velocity_change(k);
+      if (a <= robot.max_acceleration * (1.0 + 1e-9)) continue;
+      // velocity changes scale as 1/s^2 when both segments stretch by s
+      const double s = std::min(1.5, std::sqrt(a / robot.max_acceleration));
+      step[k] *= s;
+      step[k + 1] *= s;
+      changed = true;
+    }
+    if (!changed) break;
+  }
   Trajectory tr = Trajectory::for_robot(robot);
   double time = 0.0;
-  std::vector<double> prev_l;
-  for (size_t k = 0; k < path.size(); ++k) {
-    const std::vector<double> l = winch_lengths(robot, path[k].platform);
-    if (k > 0) {
-      double step = min_step;
-      for (int i = 0; i < robot.n_aerial(); ++i)
-        step = std::max(step, (path[k].aerial[i] - path[k - 1].aerial[i]).norm() /
-                                  (speed_margin * robot.max_speed_aerial));
-      for (int j = 0; j < robot.n_ground(); ++j)
-        step = std::max(step, std::abs(l[j] - prev_l[j]) / (speed_margin * robot.max_rate_winch));
-      time += step;
-    }
-    const TensionSolution ts = solve_tensions(robot, path[k].platform, path[k].aerial);
+  for (int k = 0; k < n; ++k) {
+    if (k > 0) time += step[k - 1];
+    // within the planning margin where possible, so that execution has room around the plan
+    TensionSolution ts = solve_tensions_within(robot, path[k].platform, path[k].aerial,
+                                               robot.planning_tension_fraction);
+    if (!ts.feasible) ts = solve_tensions(robot, path[k].platform, path[k].aerial);
     std::vector<double> t;
     if (ts.feasible)
       t.assign(ts.tensions.data(), ts.tensions.data() + ts.tensions.size());
     else
       t.assign(robot.n_cables(), 0.0);
-    tr.push_back(time, path[k], l, t);
-    prev_l = l;
+    tr.push_back(time, path[k], lengths[k], t);
   }
   return tr;
 }

@@ -56,8 +56,9 @@ TrajectoryMetrics measure(const RobotParams& robot, const std::vector<Obstacle>&
 double path_length(const std::vector<Vec3>& points);
 
 // A configuration path made a trajectory: each step takes the time its slowest actuator needs at
-// `speed_margin` times its limit (UAV speed, winch rate), at least `min_step` seconds. Winch
-// lengths are the taut lengths, tensions from the statics where feasible.
+// `speed_margin` times its limit (UAV speed, winch rate), at least `min_step` seconds, and longer
+// where an actuator's velocity would change faster than robot.max_acceleration. Winch lengths are
+// the taut lengths, tensions from the statics (within the planning margin where possible).
 Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configuration>& path,
                              double speed_margin = 0.85, double min_step = 0.02);
 

@@ -146,7 +146,9 @@ struct Problem {
     ss = std::make_unique<og::SimpleSetup>(geo.space);
     const std::vector<Obstacle>* obstacles = &scenario.obstacles;
     ss->setStateValidityChecker([this, obstacles, radii](const ob::State* s) {
-      return check_configuration(*geo.robot, *obstacles, geo.to_configuration(s), radii).valid();
+      return check_configuration(*geo.robot, *obstacles, geo.to_configuration(s), radii,
+                                 geo.robot->planning_tension_fraction)
+          .valid();
     });
     ss->getSpaceInformation()->setStateValidityCheckingResolution(options.resolution);
   }

@@ -12,6 +12,8 @@ set(cases
   "anchor_inside.json|robot.ground_anchors[0]: expected an anchor outside every obstacle"
   "aerial_count.json|start_aerial: expected 2 UAV positions"
   "cable_type.json|robot.aerial_cable_lengths[1]: expected a positive number"
+  "start_ratings.json|robot.tension_max_aerial: the start needs"
+  "start_pretension.json|robot.tension_max_ground: the start needs 10.3 N on cable ground0"
 )
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")
@@ -36,6 +38,16 @@ foreach(c IN LISTS cases)
     message(FATAL_ERROR "${file}: stderr does not name the file:\n${err}")
   endif()
   message(STATUS "${file}: ${err}")
+endforeach()
+# ctap plan rejects them the same way, before any planning
+foreach(file start_ratings.json start_pretension.json)
+  execute_process(COMMAND ${CTAP} plan ${DATA}/bad/${file} --planner opt RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(STRIP "${err}" err)
+  string(FIND "${err}" "\n" newline)
+  if(NOT rc EQUAL 2 OR NOT newline EQUAL -1)
+    message(FATAL_ERROR "plan ${file}: exit status ${rc} (expected 2), stderr:\n${err}")
+  endif()
 endforeach()
 execute_process(COMMAND ${CTAP} check ${DATA}/does-not-exist.json RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2)

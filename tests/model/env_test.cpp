@@ -97,7 +97,9 @@ TEST(Env, CollisionEndsTheEpisodeWithThePenalty) {
   Scenario s = realworld_scenario();
   s.obstacles = {Obstacle::cuboid({0.9, -0.5, 0.0}, {0.1, 0.2, 0.3})};
   s.target = {0.0, -1.0, 0.5};
-  MultiAgentEnv env(s.robot);
+  EnvConfig c;
+  c.end_on_overload = false;  // the UAVs drag the platform against the winches: about collisions
+  MultiAgentEnv env(s.robot, c);
   env.reset(s, 1);
   // everything moves to -y: the +x winch cable sweeps into the low wall
   std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
@@ -121,6 +123,7 @@ TEST(Env, CollisionMarginEndsTheEpisodeBeforeContact) {
   auto steps_to_end = [&](double margin, EnvInfo& last) {
     EnvConfig c;
     c.reward.collision_margin = margin;
+    c.end_on_overload = false;
     MultiAgentEnv env(s.robot, c);
     env.reset(s, 1);
     std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);

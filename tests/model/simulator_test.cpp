@@ -6,6 +6,8 @@
 #include "model/result.hpp"
 #include "model/statics.hpp"
 
+#include <algorithm>
+
 namespace ctap {
 namespace {
 
@@ -22,52 +24,91 @@ TEST(Simulator, BuildsAnyRobotAndStartsAtRest) {
   EXPECT_EQ(sim.warnings(), 0);
 }
 
-// The quasi-static model and the simulation: where the platform rests and what the cables carry.
-// Random actuator states give generic configurations (at most three taut cables), whose rest
-// position and tensions are unique.
-TEST(Simulator, AgreesWithForwardStatics) {
+// The quasi-static model (winch statics) and the simulation at rest: where the platform settles
+// and what the cables carry, on random actuator states with all four cables taut.
+TEST(Simulator, AgreesWithWinchStaticsAtRest) {
   const Scenario s = realworld_scenario();
   Simulator sim(s);
   Rng rng(21);
   int compared = 0;
-  for (int n = 0; n < 60 && compared < 20; ++n) {
-    const Vec3 p(rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8), rng.uniform(0.3, 1.2));
+  for (int n = 0; n < 80 && compared < 12; ++n) {
+    const Vec3 p(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(0.4, 1.0));
     std::vector<Vec3> a;
     for (int i = 0; i < 2; ++i) {
-      const double th = rng.uniform(0.2, 0.8), ph = rng.uniform(0, 2 * M_PI);
+      const double th = rng.uniform(0.2, 0.7), ph = M_PI * i + rng.uniform(-1.0, 1.0);
       a.push_back(p + Vec3(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)));
     }
-    std::vector<double> l = winch_lengths(s.robot, p);
-    for (double& x : l) x += rng.uniform(-0.02, 0.05);
-    const ForwardStatics fs = forward_statics(s.robot, a, l);
-    if (!fs.feasible || fs.tensions.maxCoeff() > 8.0) continue;
-    sim.set_actuators(a, l);
-    sim.settle(4.0);
+    std::vector<double> l = winch_lengths(s.robot, p), ff;
+    for (double& x : l) x += rng.uniform(-0.005, 0.005);
+    for (int j = 0; j < 2; ++j) ff.push_back(rng.uniform(1.0, 6.0));
+    const WinchStatics ws = winch_statics(s.robot, a, l, ff, p);
+    // all four taut, every tension inside its rating: a generic rest state of the robot
+    if (ws.tensions.minCoeff() < 0.3 || ws.tensions.head(2).maxCoeff() > 5.0) continue;
+    if (ws.tensions.tail(2).maxCoeff() >= s.robot.tension_max_ground - 0.5) continue;
+    sim.set_actuators(a, l, ff);
+    sim.place_platform(ws.platform);
+    sim.settle(3.0);
     const SimState& st = sim.state();
-    if (st.platform_velocity.norm() > 1e-3) continue;  // still swinging: not a rest state
+    ASSERT_LT(st.platform_velocity.norm(), 1e-3) << "case " << n << ": not at rest";
     ++compared;
-    EXPECT_LT((st.platform - fs.platform).norm(), 0.01) << "case " << n;
-    for (int k = 0; k < 4; ++k) {
-      if (fs.tensions[k] < 0.05) {
-        EXPECT_LT(st.tensions[k], 0.05) << "case " << n << " cable " << k;  // slack: no tension
-      } else {
-        EXPECT_NEAR(st.tensions[k], fs.tensions[k], 0.05 * fs.tensions[k] + 0.01)
-            << "case " << n << " cable " << k;
-      }
-    }
+    // the same actuator state in the quasi-static model (a winch that gave way on the way to
+    // rest has moved its command)
+    const WinchStatics rest = winch_statics(s.robot, a, st.winch_commands, ff, ws.platform);
+    EXPECT_LT((st.platform - rest.platform).norm(), 0.003) << "case " << n;
+    for (int k = 0; k < 4; ++k)
+      EXPECT_NEAR(st.tensions[k], rest.tensions[k], 0.1 * rest.tensions[k])
+          << "case " << n << " " << k;
   }
   EXPECT_GE(compared, 10);
+  EXPECT_EQ(sim.warnings(), 0);
 }
 
-TEST(Simulator, SlackCableCarriesNoTension) {
+// A winch paid out far beyond where its cable reaches does not let its cable go slack: it reels in
+// at its pretension until the cable pulls again; the cable's length is the platform's distance.
+TEST(Simulator, PretensionKeepsAnUnloadedGroundCableTaut) {
   const Scenario s = realworld_scenario();
   Simulator sim(s);
   std::vector<double> l = winch_lengths(s.robot, s.start);
   l[0] += 0.2;
   sim.set_actuators(s.start_aerial, l);
   sim.settle(3.0);
-  EXPECT_LT(sim.state().tensions[2], 1e-9);
-  EXPECT_GT(sim.state().tensions[0], 0.1);
+  const SimState& st = sim.state();
+  EXPECT_GE(st.tensions[2], s.robot.tension_min - 1e-12);
+  EXPECT_EQ(st.period.slack_fraction[2], 0.0);
+  EXPECT_NEAR(st.winch_lengths[0], (st.platform - s.robot.ground_anchors[0]).norm(), 1e-12);
+  EXPECT_LT(st.winch_commands[0], l[0] - 0.15);  // the drum reeled the slack in
+  EXPECT_LT(st.platform_velocity.norm(), 1e-3);
+}
+
+// An aerial cable whose UAV comes closer than its length carries nothing.
+TEST(Simulator, SlackAerialCableCarriesNoTension) {
+  const Scenario s = realworld_scenario();
+  Simulator sim(s);
+  std::vector<Vec3> a = s.start_aerial;
+  a[0] = s.start + 0.7 * (a[0] - s.start);
+  sim.set_actuators(a, winch_lengths(s.robot, s.start));
+  sim.settle(3.0);
+  EXPECT_LT(sim.state().tensions[0], 1e-9);
+  EXPECT_DOUBLE_EQ(sim.state().period.slack_fraction[0], 1.0);
+  EXPECT_GT(sim.state().tensions[1], 0.1);
+}
+
+// A UAV pulls the platform away from winch 0: the winch pays cable out instead of pulling harder
+// than its rating, and its tension is capped there.
+TEST(Simulator, WinchGivesWayAtItsRating) {
+  const Scenario s = realworld_scenario();
+  Simulator sim(s);
+  const double l0 = sim.state().winch_lengths[0];
+  double peak = 0.0;
+  for (int k = 0; k < 40; ++k) {  // 4 s, both UAVs towards -x at full speed
+    sim.step({Vec3(-0.2, 0, 0), Vec3(-0.2, 0, 0)}, {0.0, 0.0});
+    peak = std::max(peak, sim.state().period.peak[2]);
+  }
+  const SimState& st = sim.state();
+  EXPECT_LE(peak, s.robot.tension_max_ground + 1e-9);
+  EXPECT_NEAR(st.tensions[2], s.robot.tension_max_ground, 1e-9);  // at its rating, paying out
+  EXPECT_GT(st.winch_lengths[0], l0 + 0.15);
+  EXPECT_GT(st.winch_commands[0], l0 + 0.15);  // the drum turned: the command gave way with it
 }
 
 Trajectory hold_plan(const Scenario& s, double duration, const Vec3& shift) {
@@ -76,7 +117,9 @@ Trajectory hold_plan(const Scenario& s, double duration, const Vec3& shift) {
     const double f = k / 10.0;
     Configuration q{s.start + f * shift, {}};
     for (const Vec3& a : s.start_aerial) q.aerial.push_back(a + f * shift);
-    tr.push_back(f * duration, q, winch_lengths(s.robot, q.platform));
+    const TensionSolution ts = solve_tensions(s.robot, q.platform, q.aerial);
+    tr.push_back(f * duration, q, winch_lengths(s.robot, q.platform),
+                 std::vector<double>(ts.tensions.data(), ts.tensions.data() + ts.tensions.size()));
   }
   return tr;
 }
@@ -124,6 +167,49 @@ TEST(Execution, FailedActuatorHoldsStill) {
   const PlanResult r = execute_plan(s, hold_plan(s, 6.0, s.target - s.start), opt);
   EXPECT_LT((r.trajectory.aerial[0].back() - s.start_aerial[0]).norm(), 1e-9);
   EXPECT_GT(r.tracking.platform_max, healthy.tracking.platform_max + 0.02);
+}
+
+// UAVs that pull away from the platform while the plan holds it still: the aerial cables carry
+// far more than a UAV can hold, and the run is judged an overload, with the cable named.
+TEST(Execution, UavsPullingAwayAreAnOverload) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  s.target = s.start + Vec3(0.0, 0.0, 0.1);
+  Trajectory tr = Trajectory::for_robot(s.robot);
+  for (int k = 0; k <= 10; ++k) {
+    Configuration q{s.start, s.start_aerial};
+    for (Vec3& a : q.aerial) a += 0.05 * k * (a - s.start).cwiseProduct(Vec3(0, 1, 0));
+    tr.push_back(0.5 * k, q, winch_lengths(s.robot, s.start));
+  }
+  const PlanResult r = execute_plan(s, tr, SimOptions{});
+  EXPECT_EQ(r.status, PlanStatus::kOverload);
+  EXPECT_FALSE(r.success);
+  ASSERT_TRUE(r.overload.has_value());
+  EXPECT_EQ(r.overload->name.rfind("aerial", 0), 0u) << r.overload->name;
+  EXPECT_GT(r.overload->tension_n, 1.1 * s.robot.tension_max_aerial);
+  ASSERT_EQ(r.cables.size(), 4u);
+  EXPECT_LT(r.cables[0].rms_vs_plan_n, 0.0);  // the plan had no tensions to compare with
+}
+
+// A plan with tensions executed in simulation: every cable within its rating, the ground cables
+// never slack, and executed tensions close to the planned ones.
+TEST(Execution, ReportsTensionsAgainstThePlan) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  s.target = s.start + Vec3(0.3, 0, 0.1);
+  const PlanResult r = execute_plan(s, hold_plan(s, 6.0, s.target - s.start), SimOptions{});
+  ASSERT_TRUE(r.success) << to_string(r.status);
+  ASSERT_EQ(r.cables.size(), 4u);
+  for (const CableReport& c : r.cables) {
+    EXPECT_LE(c.max_n, 1.1 * c.rating_n) << c.name;
+    EXPECT_GE(c.peak_n, c.max_n) << c.name;
+    EXPECT_GE(c.rms_vs_plan_n, 0.0) << c.name;
+    EXPECT_LT(c.rms_vs_plan_n, 0.15 * (c.rating_n - s.robot.tension_min)) << c.name;
+  }
+  EXPECT_EQ(r.cables[2].slack_fraction, 0.0);
+  EXPECT_EQ(r.cables[3].slack_fraction, 0.0);
+  EXPECT_EQ(r.cables[0].name, "aerial0");
+  EXPECT_EQ(r.cables[3].name, "ground1");
 }
 
 }  // namespace

@@ -149,5 +149,96 @@ TEST(ForwardStatics, UnreachableCablesAreInfeasible) {
   EXPECT_FALSE(forward_statics(robot, a, {0.5, 0.5}).feasible);
 }
 
+TEST(WinchLaw, TracksInsideItsRangeAndGivesWayAtTheBounds) {
+  const RobotParams r;  // k_p 500 N/m, k_d 20 N s/m, range [0.2, 10] N
+  EXPECT_DOUBLE_EQ(winch_tension(r, 1.002, 0.0, 1.0, 3.0), 3.0 + 500 * 0.002);
+  EXPECT_DOUBLE_EQ(winch_tension(r, 1.0, 0.01, 1.0, 3.0), 3.0 + 20 * 0.01);
+  EXPECT_DOUBLE_EQ(winch_tension(r, 1.1, 0.0, 1.0, 3.0), r.tension_max_ground);
+  EXPECT_DOUBLE_EQ(winch_tension(r, 0.9, 0.0, 1.0, 3.0), r.tension_min);
+  EXPECT_DOUBLE_EQ(winch_give_way(r, 1.002, 1.0, 3.0), 1.0);  // in range: the command stands
+  // at a bound the command moves to where the law's position part meets it
+  const double out = winch_give_way(r, 1.1, 1.0, 3.0), in = winch_give_way(r, 0.9, 1.0, 3.0);
+  EXPECT_NEAR(winch_tension(r, 1.1, 0.0, out, 3.0), r.tension_max_ground, 1e-9);
+  EXPECT_NEAR(3.0 + 500 * (1.1 - out), r.tension_max_ground, 1e-9);
+  EXPECT_NEAR(3.0 + 500 * (0.9 - in), r.tension_min, 1e-9);
+  EXPECT_GT(out, 1.0);  // paid out
+  EXPECT_LT(in, 1.0);   // reeled in
+}
+
+// The energy winch statics minimises: gradient and Hessian against central differences, at
+// points where winches are in range, at a bound, and aerial cables taut or slack.
+TEST(WinchStatics, EnergyDerivativesMatchFiniteDifferences) {
+  const RobotParams r;
+  Rng rng(5);
+  const double h = 1e-6;
+  int hessian_columns = 0;
+  for (int n = 0; n < 30; ++n) {
+    const Vec3 p(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(0.3, 1.0));
+    std::vector<Vec3> a;
+    for (int i = 0; i < 2; ++i) a.push_back(p + rng.uniform(0.97, 1.02) * random_unit_upper(rng));
+    std::vector<double> l = winch_lengths(r, p), ff{rng.uniform(0.5, 6), rng.uniform(0.5, 6)};
+    for (double& x : l) x += rng.uniform(-0.03, 0.03);
+    const PlatformEnergy e = platform_energy(r, a, l, ff, p);
+    for (int c = 0; c < 3; ++c) {
+      const Vec3 d = h * Vec3::Unit(c);
+      const PlatformEnergy ep = platform_energy(r, a, l, ff, p + d);
+      const PlatformEnergy em = platform_energy(r, a, l, ff, p - d);
+      const double scale = 1.0 + e.gradient.norm();
+      EXPECT_NEAR((ep.value - em.value) / (2 * h), e.gradient[c], 1e-4 * scale) << n << " " << c;
+      const Vec3 col = (ep.gradient - em.gradient) / (2 * h);
+      // a kink (a cable going taut, a winch reaching a bound) within h: the one-sided pieces
+      // differ there, so compare only where the Hessian is continuous across the probe
+      if ((ep.hessian - em.hessian).norm() > 1e-6 * (1.0 + e.hessian.norm())) continue;
+      EXPECT_LT((col - e.hessian.col(c)).norm(), 1e-4 * (1.0 + e.hessian.norm())) << n << " " << c;
+      ++hessian_columns;
+    }
+  }
+  EXPECT_GE(hessian_columns, 60);
+}
+
+// The rest state is an equilibrium: the cable forces balance the weight, tensions follow the
+// winch law at the cables' lengths, aerial cables pull only when taut.
+TEST(WinchStatics, RestsInEquilibrium) {
+  const RobotParams r;
+  Rng rng(9);
+  for (int n = 0; n < 40; ++n) {
+    const Vec3 p(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(0.3, 1.2));
+    std::vector<Vec3> a;
+    for (int i = 0; i < 2; ++i) a.push_back(p + random_unit_upper(rng));
+    std::vector<double> l = winch_lengths(r, p), ff{rng.uniform(0.5, 6), rng.uniform(0.5, 6)};
+    for (double& x : l) x += rng.uniform(-0.01, 0.01);
+    const WinchStatics ws = winch_statics(r, a, l, ff, p);
+    Vec3 force(0, 0, -r.weight());
+    for (int k = 0; k < 4; ++k) {
+      const Vec3 anchor = k < 2 ? a[k] : r.ground_anchors[k - 2];
+      force += ws.tensions[k] * (anchor - ws.platform).normalized();
+    }
+    EXPECT_LT(force.norm(), 1e-6) << n;
+    EXPECT_LT(ws.residual, 1e-6) << n;
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR(ws.winch_lengths[j], (ws.platform - r.ground_anchors[j]).norm(), 1e-12);
+      EXPECT_DOUBLE_EQ(ws.tensions[2 + j], winch_tension(r, ws.winch_lengths[j], 0.0, l[j], ff[j]));
+    }
+    for (int i = 0; i < 2; ++i)
+      if (!ws.taut[i]) {
+        EXPECT_EQ(ws.tensions[i], 0.0);
+      }
+  }
+}
+
+// A plan's configuration with its own tensions as feed-forward and its taut lengths as
+// commands is where the platform rests (to the aerial cables' micrometre stretch).
+TEST(WinchStatics, APlannedConfigurationIsItsOwnRest) {
+  const RobotParams r;
+  const Vec3 p(0.2, -0.3, 0.7);
+  const auto a = default_aerial_placement(r, p);
+  const TensionSolution ts = solve_tensions(r, p, a);
+  ASSERT_TRUE(ts.feasible);
+  const WinchStatics ws =
+      winch_statics(r, a, winch_lengths(r, p), {ts.tensions[2], ts.tensions[3]}, p);
+  EXPECT_LT((ws.platform - p).norm(), 1e-5);
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(ws.tensions[k], ts.tensions[k], 0.02) << k;
+}
+
 }  // namespace
 }  // namespace ctap
