@@ -186,10 +186,11 @@ TEST(WinchStatics, EnergyDerivativesMatchFiniteDifferences) {
       const double scale = 1.0 + e.gradient.norm();
       EXPECT_NEAR((ep.value - em.value) / (2 * h), e.gradient[c], 1e-4 * scale) << n << " " << c;
       const Vec3 col = (ep.gradient - em.gradient) / (2 * h);
-      // a kink (a cable going taut, a winch reaching a bound) within h: the one-sided pieces
-      // differ there, so compare only where the Hessian is continuous across the probe
-      if ((ep.hessian - em.hessian).norm() > 1e-6 * (1.0 + e.hessian.norm())) continue;
-      EXPECT_LT((col - e.hessian.col(c)).norm(), 1e-4 * (1.0 + e.hessian.norm())) << n << " " << c;
+      // a kink (a cable going taut: a jump of 1e6 N/m; a winch reaching a bound: 500 N/m) within
+      // h: the pieces differ there, so compare only where the Hessian is smooth across the probe
+      // (elsewhere it moves by about 1 N/m over 2h)
+      if ((ep.hessian - em.hessian).norm() > 50.0) continue;
+      EXPECT_LT((col - e.hessian.col(c)).norm(), 1e-5 * (1.0 + e.hessian.norm())) << n << " " << c;
       ++hessian_columns;
     }
   }
