@@ -44,6 +44,19 @@ void BM_ForwardStatics(benchmark::State& state) {
 }
 BENCHMARK(BM_ForwardStatics);
 
+// The quasi-static model's rest with torque-limited winches (Newton on the platform's energy),
+// from the rest 5 mm away, as an environment step starts it.
+void BM_WinchStatics(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  auto l = winch_lengths(s.robot, s.start);
+  l[0] += 0.01;
+  const std::vector<double> ff{4.97, 4.97};
+  const Vec3 guess = s.start + Vec3(0.005, 0, 0);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(winch_statics(s.robot, s.start_aerial, l, ff, guess));
+}
+BENCHMARK(BM_WinchStatics);
+
 void BM_SegmentBoxDistance(benchmark::State& state) {
   const Obstacle o = Obstacle::cuboid({0.45, -0.498, 0}, {0.4, 0.4, 0.8});
   Rng rng(1);

@@ -75,6 +75,7 @@ class HybridPlanner : public OfflinePlanner {
       note = "unrefined: the optimizer failed (" + why + "); the learned rollout is the plan";
     }
     if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+    if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);  // start and stop at rest
     return o;
   }
 

@@ -53,6 +53,8 @@ void add_compare(CLI::App& app) {
         continue;
       }
       write_text_file(a->out + "/" + name + ".json", to_json(r, s).dump(1) + "\n");
+      write_text_file(a->out + "/" + name + "-tensions.svg",
+                      svg_tensions(s.robot, r.trajectory, r.plan));
       paths.push_back({name, r.trajectory});
       if (!a->no_png && !r.trajectory.empty()) {
         const double T = r.trajectory.t.back();

@@ -56,7 +56,7 @@ void add_plan(CLI::App& app) {
   struct Args {
     std::string scenario, out, planner = "hybrid";
     std::uint64_t seed = 1;
-    std::string svg, png, policy;
+    std::string svg, png, policy, tensions_svg;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
@@ -81,6 +81,8 @@ void add_plan(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
+  cmd->add_option("--tensions-svg", a->tensions_svg,
+                  "Chart each cable's executed and planned tension against its limit (SVG)");
   cmd->callback([a] {
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
     PlanOptions opt;
@@ -96,6 +98,8 @@ void add_plan(CLI::App& app) {
     print_result(r, std::cout);
     if (!a->svg.empty())
       write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));
+    if (!a->tensions_svg.empty())
+      write_text_file(a->tensions_svg, svg_tensions(s.robot, r.trajectory, r.plan));
     if (!a->png.empty() && !r.trajectory.empty()) {
       const double T = r.trajectory.t.back();
       render_frames(s, r.trajectory, {0.0, T / 3, 2 * T / 3, T}, a->png);

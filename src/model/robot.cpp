@@ -31,6 +31,10 @@ void RobotParams::validate() const {
           "a positive stiffness [N/m]");
   require(std::isfinite(winch_damping) && winch_damping >= 0, "winch_damping",
           "a non-negative damping [N s/m]");
+  require(std::isfinite(max_acceleration) && max_acceleration > 0, "max_acceleration",
+          "a positive acceleration [m/s^2]");
+  require(planning_tension_fraction > 0 && planning_tension_fraction <= 1,
+          "planning_tension_fraction", "a fraction in (0, 1]");
 }
 
 }  // namespace ctap

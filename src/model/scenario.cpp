@@ -208,7 +208,8 @@ RobotParams read_robot(const Reader& r) {
   RobotParams robot;
   r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
                     "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground",
-                    "winch_stiffness", "winch_damping"});
+                    "winch_stiffness", "winch_damping", "max_acceleration",
+                    "planning_tension_fraction"});
   if (r.has("ground_anchors")) {
     robot.ground_anchors = r["ground_anchors"].vec3_list();
     if (robot.ground_anchors.empty()) r["ground_anchors"].fail("at least one anchor");
@@ -228,6 +229,9 @@ RobotParams read_robot(const Reader& r) {
   if (r.has("tension_max_ground")) robot.tension_max_ground = r["tension_max_ground"].positive();
   if (r.has("winch_stiffness")) robot.winch_stiffness = r["winch_stiffness"].positive();
   if (r.has("winch_damping")) robot.winch_damping = r["winch_damping"].non_negative();
+  if (r.has("max_acceleration")) robot.max_acceleration = r["max_acceleration"].positive();
+  if (r.has("planning_tension_fraction"))
+    robot.planning_tension_fraction = r["planning_tension_fraction"].positive();
   try {
     robot.validate();
   } catch (const std::invalid_argument& e) {
@@ -470,6 +474,8 @@ json to_json(const RobotParams& r) {
   j["tension_max_ground"] = r.tension_max_ground;
   j["winch_stiffness"] = r.winch_stiffness;
   j["winch_damping"] = r.winch_damping;
+  j["max_acceleration"] = r.max_acceleration;
+  j["planning_tension_fraction"] = r.planning_tension_fraction;
   return j;
 }
 

@@ -188,4 +188,34 @@ std::string svg_views(const Scenario& s, const std::vector<NamedTrajectory>& tra
   return o.str();
 }
 
+std::string svg_tensions(const RobotParams& robot, const Trajectory& executed,
+                         const Trajectory& plan) {
+  // the charts stacked in one picture (nested svg elements, 420 px each)
+  std::string charts;
+  int count = 0;
+  for (const bool aerial : {true, false}) {
+    std::vector<Series> series;
+    const int first = aerial ? 0 : robot.n_aerial();
+    const int last = aerial ? robot.n_aerial() : robot.n_cables();
+    if (first == last) continue;
+    for (int k = first; k < last; ++k) {
+      if (static_cast<int>(executed.tensions.size()) > k)
+        series.push_back({robot.cable_name(k) + " executed", executed.t, executed.tensions[k]});
+      if (plan.has_tensions())
+        series.push_back({robot.cable_name(k) + " planned", plan.t, plan.tensions[k]});
+    }
+    const double limit = robot.overload_limit(first);
+    const double t_end =
+        std::max(executed.empty() ? 0.0 : executed.t.back(), plan.empty() ? 0.0 : plan.t.back());
+    series.push_back({"overload limit", {0.0, t_end}, {limit, limit}});
+    std::string chart = svg_line_chart(std::string(aerial ? "aerial" : "ground") +
+                                           " cables: tension (overload above 1.1 x rating)",
+                                       "time [s]", "tension [N]", series);
+    chart.replace(chart.find("<svg "), 5, "<svg y=\"" + std::to_string(420 * count++) + "\" ");
+    charts += chart;
+  }
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"" +
+         std::to_string(420 * count) + "\">\n" + charts + "</svg>\n";
+}
+
 }  // namespace ctap

@@ -27,4 +27,9 @@ struct NamedTrajectory {
 // for each trajectory the platform path, the UAV paths and the cables at a few key frames.
 std::string svg_views(const Scenario& scenario, const std::vector<NamedTrajectory>& trajectories);
 
+// Each cable's executed tension (control-period means) over time, its planned tension where the
+// plan has one, and the overload limits (1.1 x each rating): one chart per cable kind.
+std::string svg_tensions(const RobotParams& robot, const Trajectory& executed,
+                         const Trajectory& plan);
+
 }  // namespace ctap

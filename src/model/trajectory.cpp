@@ -103,12 +103,69 @@ double path_length(const std::vector<Vec3>& points) {
   return len;
 }
 
+namespace {
+
+// Stretches segment durations `step` (segment k joins samples k and k+1) until no actuator's
+// velocity (the UAVs', the winches' rates, the platform's) changes faster than
+// robot.max_acceleration between two segments, nor between rest and the first and last segments.
+// Velocity changes scale as 1/s^2 when the segments around them stretch by s; repeated until no
+// pair needs it.
+void stretch_for_acceleration(const RobotParams& robot, const std::vector<Configuration>& q,
+                              const std::vector<std::vector<double>>& lengths,
+                              std::vector<double>& step) {
+  const int segments = static_cast<int>(step.size());
+  if (segments == 0) return;
+  const double a_max = robot.max_acceleration;
+  // the largest velocity change of any actuator from segment k to k + 1 (k = -1 and k = segments
+  // - 1: from and to rest), per second of the time between the segments' midpoints
+  auto change = [&](int k) {
+    double worst = 0.0;
+    for (int i = 0; i < robot.n_aerial(); ++i) {
+      const Vec3 v0 = k >= 0 ? Vec3((q[k + 1].aerial[i] - q[k].aerial[i]) / step[k]) : Vec3::Zero();
+      const Vec3 v1 = k + 1 < segments
+                          ? Vec3((q[k + 2].aerial[i] - q[k + 1].aerial[i]) / step[k + 1])
+                          : Vec3::Zero();
+      worst = std::max(worst, (v1 - v0).norm());
+    }
+    {
+      const Vec3 v0 = k >= 0 ? Vec3((q[k + 1].platform - q[k].platform) / step[k]) : Vec3::Zero();
+      const Vec3 v1 = k + 1 < segments ? Vec3((q[k + 2].platform - q[k + 1].platform) / step[k + 1])
+                                       : Vec3::Zero();
+      worst = std::max(worst, (v1 - v0).norm());
+    }
+    for (int j = 0; j < robot.n_ground(); ++j) {
+      const double v0 = k >= 0 ? (lengths[k + 1][j] - lengths[k][j]) / step[k] : 0.0;
+      const double v1 =
+          k + 1 < segments ? (lengths[k + 2][j] - lengths[k + 1][j]) / step[k + 1] : 0.0;
+      worst = std::max(worst, std::abs(v1 - v0));
+    }
+    const double between =
+        0.5 * ((k >= 0 ? step[k] : 0.0) + (k + 1 < segments ? step[k + 1] : 0.0));
+    return worst / between;
+  };
+  for (int pass = 0; pass < 2000; ++pass) {
+    bool changed = false;
+    for (int k = -1; k < segments; ++k) {
+      const double a = change(k);
+      if (a <= a_max * (1.0 + 1e-9)) continue;
+      const double s = std::min(1.5, std::sqrt(a / a_max));
+      if (k >= 0) step[k] *= s;
+      if (k + 1 < segments) step[k + 1] *= s;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+}
+
+}  // namespace
+
 Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configuration>& path,
                              double speed_margin, double min_step) {
   const int n = static_cast<int>(path.size());
   std::vector<std::vector<double>> lengths;
   for (const Configuration& q : path) lengths.push_back(winch_lengths(robot, q.platform));
-  // each segment at the speed its slowest actuator allows
+  // each segment at the speed its slowest actuator allows, then slower where velocities would
+  // change faster than the actuators can (corners, turning back, starting and stopping)
   std::vector<double> step(std::max(0, n - 1), min_step);
   for (int k = 0; k + 1 < n; ++k) {
     for (int i = 0; i < robot.n_aerial(); ++i)
@@ -118,36 +175,7 @@ Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configu
       step[k] = std::max(step[k], std::abs(lengths[k + 1][j] - lengths[k][j]) /
                                       (speed_margin * robot.max_rate_winch));
   }
-  // then slower where a velocity would change faster than max_acceleration allows between two
-  // segments (corners, and the path turning back on itself): both segments are stretched until
-  // every actuator's change of velocity fits, repeated until no pair needs it
-  auto velocity_change = [&](int k) {  // the largest over actuators, per second
-    double worst = 0.0;
-    for (int i = 0; i < robot.n_aerial(); ++i) {
-      const Vec3 v0 = (path[k + 1].aerial[i] - path[k].aerial[i]) / step[k];
-      const Vec3 v1 = (path[k + 2].aerial[i] - path[k + 1].aerial[i]) / step[k + 1];
-      worst = std::max(worst, (v1 - v0).norm());
-    }
-    for (int j = 0; j < robot.n_ground(); ++j) {
-      const double v0 = (lengths[k + 1][j] - lengths[k][j]) / step[k];
-      const double v1 = (lengths[k + 2][j] - lengths[k + 1][j]) / step[k + 1];
-      worst = std::max(worst, std::abs(v1 - v0));
-    }
-    return worst / (0.5 * (step[k] + step[k + 1]));
-  };
-  for (int pass = 0; pass < 1000; ++pass) {
-    bool changed = false;
-    for (int k = 0; k + 2 < n; ++k) {
-      const double a = velocity_change(k);
-      if (a <= robot.max_acceleration * (1.0 + 1e-9)) continue;
-      // velocity changes scale as 1/s^2 when both segments stretch by s
-      const double s = std::min(1.5, std::sqrt(a / robot.max_acceleration));
-      step[k] *= s;
-      step[k + 1] *= s;
-      changed = true;
-    }
-    if (!changed) break;
-  }
+  stretch_for_acceleration(robot, path, lengths, step);
   Trajectory tr = Trajectory::for_robot(robot);
   double time = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -164,6 +192,36 @@ Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configu
     tr.push_back(time, path[k], lengths[k], t);
   }
   return tr;
+}
+
+Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, double spacing) {
+  if (plan.size() < 2) return plan;
+  // the plan's own samples and, between them, points at most `spacing` apart on its segments
+  Trajectory fine = Trajectory::for_robot(robot);
+  const bool tensions = plan.has_tensions();
+  auto add = [&](double t) {
+    fine.push_back(t, plan.configuration_at(t), plan.winch_lengths_at(t),
+                   tensions ? plan.tensions_at(t) : std::vector<double>{});
+  };
+  for (int k = 0; k + 1 < plan.size(); ++k) {
+    const int pieces =
+        std::max(1, static_cast<int>(std::ceil((plan.t[k + 1] - plan.t[k]) / spacing)));
+    for (int p = 0; p < pieces; ++p) add(plan.t[k] + (plan.t[k + 1] - plan.t[k]) * p / pieces);
+  }
+  add(plan.t.back());
+  std::vector<Configuration> q;
+  std::vector<std::vector<double>> lengths;
+  std::vector<double> step;
+  for (int k = 0; k < fine.size(); ++k) {
+    q.push_back(fine.configuration(k));
+    std::vector<double> l;
+    for (const auto& w : fine.winch_lengths) l.push_back(w[k]);
+    lengths.push_back(l);
+    if (k > 0) step.push_back(fine.t[k] - fine.t[k - 1]);
+  }
+  stretch_for_acceleration(robot, q, lengths, step);
+  for (int k = 1; k < fine.size(); ++k) fine.t[k] = fine.t[k - 1] + step[k - 1];
+  return fine;
 }
 
 std::vector<Obstacle> obstacles_at(const std::vector<Obstacle>& obstacles, const Vec3& velocity,

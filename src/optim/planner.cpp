@@ -75,6 +75,9 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   }
   const OptimizerResult r = optimize_with_restart(scenario, options_, guess, guess_name);
   PlanOutcome o = to_outcome(scenario, r);
+  // the transcription's knots fix the path and its speeds, not how velocities change at them:
+  // start and stop at rest, and turn no faster than the actuators can
+  if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);
   o.planning_time_s += guess_time;
   if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
   return o;

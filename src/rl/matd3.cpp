@@ -55,6 +55,7 @@ json TrainConfig::to_json() const {
   j["keep_snapshots"] = keep_snapshots;
   j["checkpoint_every"] = checkpoint_every;
   j["obstacle_free"] = obstacle_free;
+  j["end_on_overload"] = end_on_overload;
   j["target_max_distance"] = target_max_distance;
   j["init_from"] = init_from;
   j["reward"] = {{"goal", reward.goal},
@@ -71,7 +72,8 @@ json TrainConfig::to_json() const {
                  {"tension", reward.tension},
                  {"separation", reward.separation},
                  {"blocked_penalty", reward.blocked_penalty},
-                 {"broken_penalty", reward.broken_penalty}};
+                 {"broken_penalty", reward.broken_penalty},
+                 {"overload_penalty", reward.overload_penalty}};
   return j;
 }
 
@@ -127,6 +129,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "keep_snapshots", c.keep_snapshots, source);
   read_key(j, "checkpoint_every", c.checkpoint_every, source);
   read_key(j, "obstacle_free", c.obstacle_free, source);
+  read_key(j, "end_on_overload", c.end_on_overload, source);
   read_key(j, "target_max_distance", c.target_max_distance, source);
   if (j.contains("reward")) {
     const json& r = j.at("reward");
@@ -149,6 +152,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
     read_key(r, "separation", c.reward.separation, w);
     read_key(r, "blocked_penalty", c.reward.blocked_penalty, w);
     read_key(r, "broken_penalty", c.reward.broken_penalty, w);
+    read_key(r, "overload_penalty", c.reward.overload_penalty, w);
   }
   auto check = [&](bool ok, const std::string& key, const std::string& expected) {
     if (!ok) throw InputError(source + ": " + key + ": expected " + expected);
@@ -402,6 +406,7 @@ class Trainer {
   EnvConfig env_config() const {
     EnvConfig ec;
     ec.reward = c_.reward;
+    ec.end_on_overload = c_.end_on_overload;
     ec.backend = c_.backend == "mujoco" ? EnvBackend::kMuJoCo : EnvBackend::kQuasiStatic;
     return ec;
   }

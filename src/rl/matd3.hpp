@@ -45,7 +45,10 @@ struct TrainConfig {
   // on a larger validation suite afterwards)
   bool keep_snapshots = false;
   long checkpoint_every = 50000;
-  bool obstacle_free = false;        // train on phase 1 only (the small-task test)
+  bool obstacle_free = false;  // train on phase 1 only (the small-task test)
+  // an overloaded cable ends the episode as the judge ends a run (false: only the tension
+  // reward sees it, a gentler task for early training)
+  bool end_on_overload = true;
   double target_max_distance = 1e9;  // targets within this of the start [m]
   // fine-tuning: start from the networks (and optimizer states) of this run folder's checkpoint
   // instead of a random initialization ("" : random, from `seed`)

@@ -142,6 +142,7 @@ int reached(const Policy& p, int cases) {
     EnvConfig c;
     c.backend = EnvBackend::kQuasiStatic;
     c.time_limit = 15.0;
+    c.end_on_overload = false;  // as trained below
     ok += rollout(p, *s, c, false, n).last.reached;
   }
   return ok;
@@ -152,10 +153,13 @@ int reached(const Policy& p, int cases) {
 TEST(Trainer, LearnsObstacleFreeReaching) {
   TrainConfig c;
   c.obstacle_free = true;
+  // the small task: overloads cost reward but do not end episodes (with them ending episodes,
+  // uncoordinated exploration rarely lives long enough to learn to reach in this budget)
+  c.end_on_overload = false;
   c.target_max_distance = 0.6;
-  c.total_steps = 30000;
+  c.total_steps = 60000;
   c.warmup_steps = 3000;
-  c.eval_every = 10000;
+  c.eval_every = 20000;
   c.eval_episodes = 20;
   c.episode_time = 10;
   c.backend = "quasi_static";

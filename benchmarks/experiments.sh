@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Runs every experiment of benchmarks/README.md into out/ (about 10 minutes on 2 cores) and prints
+# each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
+#   benchmarks/experiments.sh            all experiments
+#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ctap=build/ctap
+only="${1:-all}"
+run() {  # name, then the bench arguments
+  local name=$1
+  shift
+  if [ "$only" = all ] || [ "$only" = "${name%%/*}" ]; then
+    echo "== $name: ctap bench $*" >&2
+    "$ctap" bench "$@" --out "out/$name" >/dev/null
+    python3 benchmarks/table.py "out/$name"
+  fi
+}
+run paper --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid
+run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
+run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
+run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
+run noise --suite noise --count 100 --seed 1 --planners marl
+# the reward ablation: each policy without execution margins, as trained
+for p in shipped no_goal no_collision no_coordination; do
+  policy=data/ablation/retrain/$p/policy.ctp
+  [ "$p" = shipped ] && policy=data/policy/policy.ctp
+  CTAP_POLICY=$policy run "ablation/$p" --count 100 --seed 1 --planners marl \
+    --marl-inflation 0 --marl-inflation-top 0
+done

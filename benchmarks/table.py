@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Prints a suite run's summary (DIR/summary.json of `ctap bench`) as a Markdown table."""
+import json
+import sys
+
+
+def fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}f}"
+
+
+def table(path):
+    s = json.load(open(path.rstrip("/") + "/summary.json"))
+    print(f"{s['suite']}, {s['count']} cases, seed {s['seed']}, wall time {s['wall_time_s']:.0f} s")
+    print()
+    print("| planner | success | failures | overloads | worst tension / rating | time median [s] "
+          "| p95 [s] | iterations (median) | path median [m] | path / bound (median) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for name in s["planner_order"]:
+        e = s["planners"][name]
+        fails = ", ".join(f"{k} {v}" for k, v in e["failures"].items() if v) or "–"
+        w = e.get("worst_tension")
+        worst = f"{w['ratio']:.2f} ({w['cable']}, {w['scenario']})" if w else "–"
+        it = e.get("iterations", {}).get("median")
+        print(f"| `{name}` | {e['successes']}/{e['runs']} | {fails} | {e.get('overloads', 0)} | "
+              f"{worst} | {fmt(e['planning_time_s']['median'])} | {fmt(e['planning_time_s']['p95'])} | "
+              f"{'–' if it is None else f'{it:g}'} | {fmt(e['path_length_m']['median'])} | "
+              f"{fmt(e['path_length_ratio']['median'])} |")
+    print()
+
+
+for d in sys.argv[1:]:
+    table(d)
