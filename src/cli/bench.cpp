@@ -307,8 +307,7 @@ void write_ompl_log(const std::string& path, const json& s) {
         << (dec ? (*r)["decision_time_s"]["mean"].dump() : "nan") << "; "
         << (dec ? (*r)["decision_time_s"]["max"].dump() : "nan") << "; "
         << ((*r)["status"] == "overload" ? 1 : 0) << "; "
-        << (r->contains("max_tension_ratio") ? (*r)["max_tension_ratio"].dump() : "nan")
-        << "; \n";
+        << (r->contains("max_tension_ratio") ? (*r)["max_tension_ratio"].dump() : "nan") << "; \n";
     }
     f << ".\n";
   }

@@ -48,8 +48,8 @@ void parse_shard(const std::string& text, BenchSpec& spec) {
 void print_table(const nlohmann::json& s, std::ostream& os) {
   os << std::left << std::setw(10) << "planner" << std::right << std::setw(9) << "success"
      << std::setw(12) << "time med" << std::setw(12) << "time p95" << std::setw(11) << "iter med"
-     << std::setw(11) << "path med" << std::setw(12) << "ratio med" << std::setw(10)
-     << "overload" << std::setw(12) << "worst T/r"
+     << std::setw(11) << "path med" << std::setw(12) << "ratio med" << std::setw(10) << "overload"
+     << std::setw(12) << "worst T/r"
      << "  failures\n";
   for (const auto& p : s["planner_order"]) {
     const auto& e = s["planners"][p.get<std::string>()];
@@ -69,9 +69,8 @@ void print_table(const nlohmann::json& s, std::ostream& os) {
        << (e.contains("iterations") ? num(e["iterations"]["median"], 0) : "-") << std::setw(11)
        << num(e["path_length_m"]["median"], 3) << std::setw(12)
        << num(e["path_length_ratio"]["median"], 3) << std::setw(10) << e.value("overloads", 0)
-       << std::setw(12)
-       << (e.contains("worst_tension") ? num(e["worst_tension"]["ratio"], 2) : "-") << "  "
-       << (fails.empty() ? "-" : fails) << "\n";
+       << std::setw(12) << (e.contains("worst_tension") ? num(e["worst_tension"]["ratio"], 2) : "-")
+       << "  " << (fails.empty() ? "-" : fails) << "\n";
   }
 }
 

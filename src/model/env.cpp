@@ -64,8 +64,7 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
     winch_ff_.assign(robot_.n_ground(), robot_.tension_min);
     for (int j = 0; j < robot_.n_ground() && ts.feasible; ++j)
       winch_ff_[j] = tensions_[robot_.n_aerial() + j];
-    const WinchStatics ws =
-        winch_statics(robot_, aerial_, winch_cmd_, winch_ff_, scenario.start);
+    const WinchStatics ws = winch_statics(robot_, aerial_, winch_cmd_, winch_ff_, scenario.start);
     platform_ = ws.platform;
     winch_ = ws.winch_lengths;
     for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ws.tensions[k];

@@ -33,14 +33,14 @@ struct RewardConfig {
   // [m] a collision (penalty, end) already below this clearance over the physical radii: a
   // training margin (0: the judge's rule)
   double collision_margin = 0.0;
-  double shaping = 0.2;          // per unit of (margin - clearance) / margin, summed
-  double shaping_margin = 0.15;  // [m] beyond the planning radius
-  double slack = 2.0;            // per metre of slack in the agent's own cables
-  double tension = 0.5;          // per cable outside its bounds, by the excess over its
-                                 // rating (capped at 1)
-  double separation = 1.0;       // per metre below the UAV spacing (aerial agents)
-  double blocked_penalty = 0.1;  // per step a winch gives way at its rating (pays out)
-  double broken_penalty = 10.0;  // the platform leaves the workspace (episode ends)
+  double shaping = 0.2;            // per unit of (margin - clearance) / margin, summed
+  double shaping_margin = 0.15;    // [m] beyond the planning radius
+  double slack = 2.0;              // per metre of slack in the agent's own cables
+  double tension = 0.5;            // per cable outside its bounds, by the excess over its
+                                   // rating (capped at 1)
+  double separation = 1.0;         // per metre below the UAV spacing (aerial agents)
+  double blocked_penalty = 0.1;    // per step a winch gives way at its rating (pays out)
+  double broken_penalty = 10.0;    // the platform leaves the workspace (episode ends)
   double overload_penalty = 10.0;  // a cable over 1.1 x its rating (the judge's overload)
 };
 
@@ -70,7 +70,7 @@ struct EnvInfo {
   bool reached = false, collided = false, out_of_bounds = false;
   bool overloaded = false;  // a cable's mean tension over 1.1 x its rating
   bool broken = false;      // a winch gave way at its rating (paid out) this step
-  double distance = 0.0;  // platform to target [m]
+  double distance = 0.0;    // platform to target [m]
 };
 
 struct EnvStep {
@@ -122,7 +122,8 @@ class MultiAgentEnv {
   Vec3 platform_ = Vec3::Zero(), platform_velocity_ = Vec3::Zero();
   std::vector<Vec3> aerial_, aerial_velocity_;
   std::vector<double> winch_, winch_rate_, tensions_;
-  std::vector<double> winch_cmd_, winch_ff_;  // quasi-static: the winch law's command and feed-forward
+  std::vector<double> winch_cmd_,
+      winch_ff_;  // quasi-static: the winch law's command and feed-forward
   double distance_ = 0.0;
   bool done_ = true;
 };

@@ -157,7 +157,7 @@ PlanResult Executor::result(const Trajectory& plan) const {
   r.min_clearance_body = worst_.body;
   r.cables = cables_.report();
   r.overload = cables_.overload();
-  r.status = collided_    ? PlanStatus::kCollision
+  r.status = collided_      ? PlanStatus::kCollision
              : overloaded() ? PlanStatus::kOverload
                             : (reached() ? PlanStatus::kReached : PlanStatus::kTimeout);
   r.success = r.status == PlanStatus::kReached;
@@ -239,9 +239,9 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   if (!r.cables.empty()) {
     j["cables"] = json::array();
     for (const CableReport& c : r.cables) {
-      json e = {{"name", c.name},           {"rating_n", c.rating_n},
-                {"max_n", c.max_n},         {"peak_n", c.peak_n},
-                {"mean_n", c.mean_n},       {"slack_fraction", c.slack_fraction}};
+      json e = {{"name", c.name},     {"rating_n", c.rating_n},
+                {"max_n", c.max_n},   {"peak_n", c.peak_n},
+                {"mean_n", c.mean_n}, {"slack_fraction", c.slack_fraction}};
       if (c.rms_vs_plan_n >= 0) e["rms_vs_plan_n"] = c.rms_vs_plan_n;
       j["cables"].push_back(e);
     }

@@ -24,24 +24,24 @@ struct RobotParams {
   // [m/s^2] how fast a UAV's velocity or a winch's rate may change in a time-parameterised path
   // (a sampling path turning back on itself at full speed would jerk the cables)
   double max_acceleration = 0.5;
-  double tension_min = 0.2;                                             // all cables [N]
-  double tension_max_aerial = 5.0;                                      // [N]
-  double tension_max_ground = 10.0;                                     // [N]
+  double tension_min = 0.2;          // all cables [N]
+  double tension_max_aerial = 5.0;   // [N]
+  double tension_max_ground = 10.0;  // [N]
   // The winch law (model.md section 5): tension = clamp(t_ff + k_p (l - l_cmd) +
   // k_d (dl/dt - dl_cmd/dt), tension_min, tension_max_ground), l the cable's length, l_cmd the
   // commanded length.
   // 500 N/m: 2 mm of length error per newton of tension error (tracking within a few mm);
   // 20 N s/m: critical damping of the 0.2 kg platform on that stiffness (2 sqrt(k m)).
-  double winch_stiffness = 500.0;  // k_p [N/m]
-  double winch_damping = 20.0;     // k_d [N s/m]
+  double winch_stiffness = 500.0;         // k_p [N/m]
+  double winch_damping = 20.0;            // k_d [N s/m]
   BodyRadii physical{0.05, 0.15, 0.005};  // a body collides below this distance (judging)
   BodyRadii planning{0.08, 0.20, 0.03};   // what planners keep to: physical plus a margin
   // the sampling planner's states need tensions within this fraction of each rating: executed
   // tensions wander around the planned ones, and a path that rides at a rating overloads
   double planning_tension_fraction = 0.9;
-  double min_uav_distance = 0.5;          // between any two UAVs [m]
-  double min_height_platform = 0.1;       // [m]
-  double min_height_uav = 0.3;            // [m]
+  double min_uav_distance = 0.5;                       // between any two UAVs [m]
+  double min_height_platform = 0.1;                    // [m]
+  double min_height_uav = 0.3;                         // [m]
   Aabb workspace{{-2.5, -2.5, 0.0}, {2.5, 2.5, 3.0}};  // [m]
   double control_period = 0.1;                         // agents decide every dt [s]
   double reach_tolerance = 0.05;                       // success radius around the target [m]

@@ -99,7 +99,10 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
     x << "    <body name=\"uav" << i << "\" pos=\"" << v3(s.start_aerial[i]) << "\">\n";
     for (const char* axis : {"x", "y", "z"})
       x << "      <joint name=\"uav" << i << axis << "\" type=\"slide\" axis=\""
-        << (axis[0] == 'x' ? "1 0 0" : axis[0] == 'y' ? "0 1 0" : "0 0 1") << "\"/>\n";
+        << (axis[0] == 'x'   ? "1 0 0"
+            : axis[0] == 'y' ? "0 1 0"
+                             : "0 0 1")
+        << "\"/>\n";
     x << "      <geom type=\"cylinder\" size=\"" << r.physical.uav << " 0.02\" mass=\""
       << kUavBodyMass << "\" rgba=\".2 .4 .8 1\" contype=\"0\" conaffinity=\"0\"/>\n"
       << "      <site name=\"uav" << i << "\" size=\"0.01\"/>\n    </body>\n";
@@ -134,10 +137,10 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
 struct Simulator::Impl {
   mjModel* m = nullptr;
   mjData* d = nullptr;
-  std::vector<double> winch;     // commanded winch lengths
-  std::vector<double> ff;        // feed-forward tensions now
+  std::vector<double> winch;           // commanded winch lengths
+  std::vector<double> ff;              // feed-forward tensions now
   std::vector<double> ff_from, ff_to;  // ramped over the current control period
-  std::vector<double> tension;   // each cable's tension at the last time step
+  std::vector<double> tension;         // each cable's tension at the last time step
   // sums over the current control period
   std::vector<double> sum, peak;
   std::vector<int> slack;
@@ -151,9 +154,9 @@ struct Simulator::Impl {
     }
     d->qfrc_applied[uav_dof[i] + 2] = kUavBodyMass * -m->opt.gravity[2];
   }
-  std::vector<Vec3> aerial;   // commanded UAV positions
-  std::vector<Vec3> aerial_vel;   // commanded UAV velocities
-  std::vector<Vec3> uav_vel;      // the UAVs' velocities (lagging the command)
+  std::vector<Vec3> aerial;      // commanded UAV positions
+  std::vector<Vec3> aerial_vel;  // commanded UAV velocities
+  std::vector<Vec3> uav_vel;     // the UAVs' velocities (lagging the command)
   std::vector<double> winch_rate;
   ~Impl() {
     if (d) mj_deleteData(d);

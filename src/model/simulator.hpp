@@ -23,8 +23,8 @@ struct SimOptions {
   // [s] a UAV's velocity loop: its velocity follows the command as a first-order lag (a UAV
   // cannot change its velocity within a time step; an instant change would jerk the cable)
   double uav_velocity_timeconst = 0.03;
-  double sensor_noise = 0.0;      // std of noise on observed positions [m] (agents only)
-  int failed_actuator = -1;       // aerial i (0..n_a-1) or ground n_a+j; -1: none
+  double sensor_noise = 0.0;  // std of noise on observed positions [m] (agents only)
+  int failed_actuator = -1;   // aerial i (0..n_a-1) or ground n_a+j; -1: none
   double failure_time = std::numeric_limits<double>::infinity();  // when it stops responding [s]
   std::uint64_t seed = 1;
 };

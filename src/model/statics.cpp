@@ -272,13 +272,12 @@ ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>
 
 double winch_tension(const RobotParams& robot, double length, double rate_error, double command,
                      double feedforward) {
-  const double raw = feedforward + robot.winch_stiffness * (length - command) +
-                     robot.winch_damping * rate_error;
+  const double raw =
+      feedforward + robot.winch_stiffness * (length - command) + robot.winch_damping * rate_error;
   return std::clamp(raw, robot.tension_min, robot.tension_max_ground);
 }
 
-double winch_give_way(const RobotParams& robot, double length, double command,
-                      double feedforward) {
+double winch_give_way(const RobotParams& robot, double length, double command, double feedforward) {
   const double k = robot.winch_stiffness;
   const double raw = feedforward + k * (length - command);
   if (raw > robot.tension_max_ground) return length - (robot.tension_max_ground - feedforward) / k;
@@ -292,7 +291,8 @@ namespace {
 // clamped law in s (continuous, derivative = the tension).
 double winch_energy(const RobotParams& r, double s, double feedforward) {
   const double k = r.winch_stiffness;
-  const double s_lo = (r.tension_min - feedforward) / k, s_hi = (r.tension_max_ground - feedforward) / k;
+  const double s_lo = (r.tension_min - feedforward) / k,
+               s_hi = (r.tension_max_ground - feedforward) / k;
   auto quad = [&](double x) { return feedforward * x + 0.5 * k * x * x; };
   if (s <= s_lo) return quad(s_lo) + r.tension_min * (s - s_lo);
   if (s >= s_hi) return quad(s_hi) + r.tension_max_ground * (s - s_hi);
@@ -346,7 +346,8 @@ WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& ae
   for (; it < 200 && e.gradient.norm() > tol; ++it) {
     // Newton step (a little regularised where the energy is flat), backtracking on the energy
     Vec3 step = -(e.hessian + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(e.gradient);
-    if (!step.allFinite() || step.dot(e.gradient) >= 0.0) step = -e.gradient / (1.0 + e.hessian.norm());
+    if (!step.allFinite() || step.dot(e.gradient) >= 0.0)
+      step = -e.gradient / (1.0 + e.hessian.norm());
     double a = 1.0;
     PlatformEnergy next;
     for (int ls = 0; ls < 40; ++ls, a *= 0.5) {

@@ -85,10 +85,10 @@ double winch_give_way(const RobotParams& robot, double length, double command, d
 
 struct WinchStatics {
   Vec3 platform = Vec3::Zero();
-  Eigen::VectorXd tensions;            // [N], aerial first; 0 for a slack aerial cable
-  std::vector<double> winch_lengths;   // the ground cables' lengths |g_j - p| [m]
-  std::vector<bool> taut;              // aerial cables at their length (ground ones always are)
-  double residual = 0.0;               // force balance left on the platform [N]
+  Eigen::VectorXd tensions;           // [N], aerial first; 0 for a slack aerial cable
+  std::vector<double> winch_lengths;  // the ground cables' lengths |g_j - p| [m]
+  std::vector<bool> taut;             // aerial cables at their length (ground ones always are)
+  double residual = 0.0;              // force balance left on the platform [N]
   int iterations = 0;
 };
 

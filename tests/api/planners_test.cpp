@@ -38,7 +38,8 @@ TEST(Planners, OptimizerPlansCarryTheirTensionsOnTheRealWorldCase) {
     expect_judged_success(r, s);
     for (const CableReport& c : r.cables) {
       EXPECT_GE(c.rms_vs_plan_n, 0.0) << name << " " << c.name;
-      EXPECT_LE(c.rms_vs_plan_n, 0.15 * (c.rating_n - s.robot.tension_min)) << name << " " << c.name;
+      EXPECT_LE(c.rms_vs_plan_n, 0.15 * (c.rating_n - s.robot.tension_min))
+          << name << " " << c.name;
     }
   }
 }
