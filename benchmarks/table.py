@@ -8,9 +8,14 @@ def fmt(v, digits=3):
     return "–" if v is None else f"{v:.{digits}f}"
 
 
+def seconds(v):  # three significant digits: learned planners take microseconds
+    return "–" if v is None else f"{v:.3g}"
+
+
 def table(path):
     s = json.load(open(path.rstrip("/") + "/summary.json"))
-    print(f"{s['suite']}, {s['count']} cases, seed {s['seed']}, wall time {s['wall_time_s']:.0f} s")
+    print(f"{path}: suite {s['suite']}, {s['count']} cases, seed {s['seed']}, "
+          f"wall time {s['wall_time_s']:.0f} s")
     print()
     print("| planner | success | failures | overloads | worst tension / rating | time median [s] "
           "| p95 [s] | iterations (median) | path median [m] | path / bound (median) |")
@@ -22,7 +27,7 @@ def table(path):
         worst = f"{w['ratio']:.2f} ({w['cable']}, {w['scenario']})" if w else "–"
         it = e.get("iterations", {}).get("median")
         print(f"| `{name}` | {e['successes']}/{e['runs']} | {fails} | {e.get('overloads', 0)} | "
-              f"{worst} | {fmt(e['planning_time_s']['median'])} | {fmt(e['planning_time_s']['p95'])} | "
+              f"{worst} | {seconds(e['planning_time_s']['median'])} | {seconds(e['planning_time_s']['p95'])} | "
               f"{'–' if it is None else f'{it:g}'} | {fmt(e['path_length_m']['median'])} | "
               f"{fmt(e['path_length_ratio']['median'])} |")
     print()

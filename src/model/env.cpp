@@ -144,8 +144,13 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
     if (failed && config_.sim.failed_actuator == na + j) rate[j] = 0.0;
 
   EnvInfo info;
+  info.winch_give_way.assign(ng, 0.0);
   const Vec3 p_old = platform_;
   if (sim_) {
+    std::vector<double> expected = winch_cmd_;  // where the commands go unless a winch gives way
+    for (int j = 0; j < ng; ++j)
+      expected[j] = std::max(0.0, expected[j] + dt * std::clamp(rate[j], -r.max_rate_winch,
+                                                                r.max_rate_winch));
     sim_->step(v, rate, dt);
     const SimState& st = sim_->state();
     platform_ = st.platform;
@@ -155,6 +160,10 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
     for (int j = 0; j < ng; ++j) winch_rate_[j] = (st.winch_lengths[j] - winch_[j]) / dt;
     winch_ = st.winch_lengths;
     winch_cmd_ = st.winch_commands;
+    for (int j = 0; j < ng; ++j) {
+      info.winch_give_way[j] = std::abs(winch_cmd_[j] - expected[j]);
+      info.broken = info.broken || winch_cmd_[j] > expected[j] + 1e-9;
+    }
     tensions_ = st.period.mean;
     info.cables = st.period;
   } else {
@@ -171,7 +180,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
       winch_rate_[j] = (ws.winch_lengths[j] - winch_[j]) / dt;
       winch_[j] = ws.winch_lengths[j];
       const double given = winch_give_way(r, winch_[j], winch_cmd_[j], winch_ff_[j]);
-      info.broken = info.broken || given < winch_cmd_[j];  // paid out at its rating
+      info.broken = info.broken || given > winch_cmd_[j];  // paid out at its rating
+      info.winch_give_way[j] = std::abs(given - winch_cmd_[j]);
       winch_cmd_[j] = given;
     }
     for (int k = 0; k < r.n_cables(); ++k) tensions_[k] = ws.tensions[k];
@@ -254,10 +264,10 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
                 w.separation * std::max(0.0, r.min_uav_distance - (aerial_[a] - aerial_[l]).norm());
         coord -= w.separation * std::max(0.0, r.min_height_uav - aerial_[a].z());
       } else {
-        for (int j = 0; j < ng; ++j) {
-          const double slack = winch_[j] - (r.ground_anchors[j] - platform_).norm() - eps;
-          coord -= w.slack * std::max(0.0, slack) + w.tension * tension_excess(na + j);
-        }
+        // a winch cable cannot go slack (the winch reels in at its pretension): what the
+        // ground agent's command missed by is how far the winch had to give way
+        for (int j = 0; j < ng; ++j)
+          coord -= w.slack * info.winch_give_way[j] + w.tension * tension_excess(na + j);
       }
       if (info.broken) coord -= w.blocked_penalty;
       if (info.out_of_bounds) coord -= w.broken_penalty;

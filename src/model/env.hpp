@@ -70,6 +70,9 @@ struct EnvInfo {
   bool reached = false, collided = false, out_of_bounds = false;
   bool overloaded = false;  // a cable's mean tension over 1.1 x its rating
   bool broken = false;      // a winch gave way at its rating (paid out) this step
+  // [m] per winch, how far its command had to give way this step (paid out at its rating or
+  // reeled in at its pretension): how far the ground agent's command missed its cable
+  std::vector<double> winch_give_way;
   double distance = 0.0;    // platform to target [m]
 };
 

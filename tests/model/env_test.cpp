@@ -255,3 +255,49 @@ TEST(VectorEnv, StepsManyTogetherAndThreadsChangeNothing) {
 
 }  // namespace
 }  // namespace ctap
+
+namespace ctap {
+namespace {
+
+// The training environment runs the judge's winch law: UAVs that drag the platform away from
+// winch 0 while the winches are told to hold make it give way at its rating (paying out), the
+// aerial cables then carry more than a UAV can hold, and the episode ends as an overload.
+TEST(Env, QuasiStaticWinchGivesWayAndOverloadEndsTheEpisode) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  s.target = {-1.0, 0.0, 0.5};
+  auto drag = [&](bool end_on_overload, bool& gave_way, bool& overloaded) {
+    EnvConfig c;
+    c.end_on_overload = end_on_overload;
+    MultiAgentEnv env(s.robot, c);
+    env.reset(s, 1);
+    const double command0 = env.winch_commands()[0];
+    std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
+    a[0] = vecf({-1, 0, 0});
+    a[1] = vecf({-1, 0, 0});
+    EnvStep st;
+    gave_way = overloaded = false;
+    for (int k = 0; k < 40; ++k) {
+      st = env.step(a);
+      gave_way = gave_way || st.info.broken;
+      overloaded = overloaded || st.info.overloaded;
+      EXPECT_LE(st.info.tensions[2], s.robot.tension_max_ground + 1e-9);
+      if (st.terminated[0]) break;
+    }
+    if (!end_on_overload) {
+      EXPECT_GT(env.winch_commands()[0], command0 + 0.1);  // paid out
+    }
+    return st;
+  };
+  bool gave_way = false, overloaded = false;
+  drag(false, gave_way, overloaded);
+  EXPECT_TRUE(gave_way);
+  EXPECT_TRUE(overloaded);
+  const EnvStep st = drag(true, gave_way, overloaded);
+  ASSERT_TRUE(st.terminated[0]);
+  EXPECT_TRUE(st.info.overloaded);
+  EXPECT_LT(st.reward_groups[0][2], -5.0f);  // the overload penalty, coordination group
+}
+
+}  // namespace
+}  // namespace ctap
