@@ -149,8 +149,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   if (sim_) {
     std::vector<double> expected = winch_cmd_;  // where the commands go unless a winch gives way
     for (int j = 0; j < ng; ++j)
-      expected[j] = std::max(0.0, expected[j] + dt * std::clamp(rate[j], -r.max_rate_winch,
-                                                                r.max_rate_winch));
+      expected[j] = std::max(
+          0.0, expected[j] + dt * std::clamp(rate[j], -r.max_rate_winch, r.max_rate_winch));
     sim_->step(v, rate, dt);
     const SimState& st = sim_->state();
     platform_ = st.platform;

@@ -73,7 +73,7 @@ struct EnvInfo {
   // [m] per winch, how far its command had to give way this step (paid out at its rating or
   // reeled in at its pretension): how far the ground agent's command missed its cable
   std::vector<double> winch_give_way;
-  double distance = 0.0;    // platform to target [m]
+  double distance = 0.0;  // platform to target [m]
 };
 
 struct EnvStep {
