@@ -146,6 +146,11 @@ struct Simulator::Impl {
   std::vector<int> slack;
   int steps = 0;
   std::vector<int> uav_qpos, uav_dof;  // first of each UAV's three slide joints
+  std::vector<Vec3> aerial;            // commanded UAV positions
+  std::vector<Vec3> aerial_vel;        // commanded UAV velocities
+  std::vector<Vec3> uav_vel;           // the UAVs' velocities (lagging the command)
+  std::vector<double> winch_rate;      // commanded winch rates
+
   // place UAV i at `p` moving at `v` (kinematic drive), its weight held
   void drive_uav(int i, const Vec3& p, const Vec3& v, const Vec3& start) {
     for (int c = 0; c < 3; ++c) {
@@ -154,10 +159,6 @@ struct Simulator::Impl {
     }
     d->qfrc_applied[uav_dof[i] + 2] = kUavBodyMass * -m->opt.gravity[2];
   }
-  std::vector<Vec3> aerial;      // commanded UAV positions
-  std::vector<Vec3> aerial_vel;  // commanded UAV velocities
-  std::vector<Vec3> uav_vel;     // the UAVs' velocities (lagging the command)
-  std::vector<double> winch_rate;
   ~Impl() {
     if (d) mj_deleteData(d);
     if (m) mj_deleteModel(m);
