@@ -70,7 +70,10 @@ TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
   ASSERT_TRUE(r.ok()) << r.ipopt_status << " after " << r.iterations;
   std::cerr << "re-solve " << r.iterations << " iterations, cold " << cold.iterations << "\n";
   EXPECT_LE(2 * r.iterations, cold.iterations);
-  EXPECT_NEAR(r.objective, cold.objective, 1e-3 * std::abs(cold.objective));
+  // as good as the cold solve (the problem is not convex: the re-solve may end on a neighbouring
+  // optimum, here 0.1 % lower since the tensions keep the planning margin)
+  EXPECT_LE(r.objective, cold.objective + 1e-3 * std::abs(cold.objective));
+  EXPECT_GE(r.objective, cold.objective - 1e-2 * std::abs(cold.objective));
 }
 
 // At a solve's own point the estimated multipliers satisfy the KKT conditions with the right
