@@ -71,9 +71,7 @@ ConfigurationCheck check_configuration(const RobotParams& robot,
       r.min_uav_distance = std::min(r.min_uav_distance, (q.aerial[i] - q.aerial[k]).norm());
   }
   r.separation_ok = r.min_uav_distance >= robot.min_uav_distance;
-  r.statics = tension_fraction < 1.0
-                  ? solve_tensions_within(robot, q.platform, q.aerial, tension_fraction)
-                  : solve_tensions(robot, q.platform, q.aerial);
+  r.statics = solve_tensions_within(robot, q.platform, q.aerial, tension_fraction);
   return r;
 }
 

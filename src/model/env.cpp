@@ -56,18 +56,12 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
     winch_ff_ = sim_->winch_feedforward();
   } else {
     // as the simulator: the winches start at the start's tension distribution
-    const TensionSolution ts = solve_tensions(robot_, scenario.start, scenario.start_aerial);
-    tensions_.assign(robot_.n_cables(), 0.0);
-    if (ts.feasible)
-      for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ts.tensions[k];
     winch_cmd_ = ctap::winch_lengths(robot_, scenario.start);
-    winch_ff_.assign(robot_.n_ground(), robot_.tension_min);
-    for (int j = 0; j < robot_.n_ground() && ts.feasible; ++j)
-      winch_ff_[j] = tensions_[robot_.n_aerial() + j];
+    winch_ff_ = start_winch_feedforward(robot_, scenario.start, scenario.start_aerial);
     const WinchStatics ws = winch_statics(robot_, aerial_, winch_cmd_, winch_ff_, scenario.start);
     platform_ = ws.platform;
     winch_ = ws.winch_lengths;
-    for (int k = 0; k < robot_.n_cables(); ++k) tensions_[k] = ws.tensions[k];
+    tensions_.assign(ws.tensions.data(), ws.tensions.data() + ws.tensions.size());
   }
   distance_ = (platform_ - scenario.target).norm();
   std::vector<Eigen::VectorXf> obs;
@@ -148,9 +142,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   const Vec3 p_old = platform_;
   if (sim_) {
     std::vector<double> expected = winch_cmd_;  // where the commands go unless a winch gives way
-    for (int j = 0; j < ng; ++j)
-      expected[j] = std::max(
-          0.0, expected[j] + dt * std::clamp(rate[j], -r.max_rate_winch, r.max_rate_winch));
+    for (int j = 0; j < ng; ++j) expected[j] = std::max(0.0, expected[j] + dt * rate[j]);
     sim_->step(v, rate, dt);
     const SimState& st = sim_->state();
     platform_ = st.platform;

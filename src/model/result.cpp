@@ -29,8 +29,7 @@ const char* to_string(PlanStatus s) {
 namespace {
 
 void record(Trajectory& tr, const SimState& st) {
-  tr.push_back(st.time, st.configuration(), st.winch_lengths,
-               st.period.mean.empty() ? st.tensions : st.period.mean);
+  tr.push_back(st.time, st.configuration(), st.winch_lengths, st.period.mean);
 }
 
 }  // namespace

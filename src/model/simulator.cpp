@@ -209,10 +209,7 @@ void Simulator::reset() {
   im.winch = winch_lengths(r, scenario_.start);
   im.winch_rate.assign(r.n_ground(), 0.0);
   im.tension.assign(r.n_cables(), 0.0);
-  // the winches start at the start's tension distribution, so the platform rests where it starts
-  const TensionSolution ts = solve_tensions(r, scenario_.start, scenario_.start_aerial);
-  im.ff.assign(r.n_ground(), r.tension_min);
-  for (int j = 0; j < r.n_ground() && ts.feasible; ++j) im.ff[j] = ts.tensions[r.n_aerial() + j];
+  im.ff = start_winch_feedforward(r, scenario_.start, scenario_.start_aerial);
   for (int i = 0; i < 3; ++i) im.d->qpos[i] = scenario_.start[i];
   set_actuators(im.aerial, im.winch);
   state_.time = 0.0;

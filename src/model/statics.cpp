@@ -146,10 +146,7 @@ TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::Ve
 
 TensionSolution solve_tensions(const RobotParams& robot, const Vec3& platform,
                                const std::vector<Vec3>& aerial) {
-  const int m = robot.n_cables();
-  Eigen::VectorXd lo = Eigen::VectorXd::Constant(m, robot.tension_min), hi(m);
-  for (int k = 0; k < m; ++k) hi[k] = robot.tension_max(k);
-  return solve_tensions(cable_directions(robot, platform, aerial), robot.weight(), lo, hi);
+  return solve_tensions_within(robot, platform, aerial, 1.0);
 }
 
 TensionSolution solve_tensions_within(const RobotParams& robot, const Vec3& platform,
@@ -283,6 +280,15 @@ double winch_give_way(const RobotParams& robot, double length, double command, d
   if (raw > robot.tension_max_ground) return length - (robot.tension_max_ground - feedforward) / k;
   if (raw < robot.tension_min) return length - (robot.tension_min - feedforward) / k;
   return command;
+}
+
+std::vector<double> start_winch_feedforward(const RobotParams& robot, const Vec3& start,
+                                            const std::vector<Vec3>& start_aerial) {
+  const TensionSolution ts = solve_tensions(robot, start, start_aerial);
+  std::vector<double> ff(robot.n_ground(), robot.tension_min);
+  for (int j = 0; j < robot.n_ground() && ts.feasible; ++j)
+    ff[j] = ts.tensions[robot.n_aerial() + j];
+  return ff;
 }
 
 namespace {

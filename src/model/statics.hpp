@@ -83,6 +83,11 @@ double winch_tension(const RobotParams& robot, double length, double rate_error,
 // Inside the range the command is returned unchanged.
 double winch_give_way(const RobotParams& robot, double length, double command, double feedforward);
 
+// Each winch's feed-forward tension at a scenario's start: the start's tension distribution
+// (tension_min where none is feasible), so that the platform rests where it starts.
+std::vector<double> start_winch_feedforward(const RobotParams& robot, const Vec3& start,
+                                            const std::vector<Vec3>& start_aerial);
+
 struct WinchStatics {
   Vec3 platform = Vec3::Zero();
   Eigen::VectorXd tensions;           // [N], aerial first; 0 for a slack aerial cable

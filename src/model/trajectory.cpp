@@ -105,6 +105,13 @@ double path_length(const std::vector<Vec3>& points) {
 
 namespace {
 
+double magnitude(const Vec3& v) {
+  return v.norm();
+}
+double magnitude(double v) {
+  return std::abs(v);
+}
+
 // Stretches segment durations `step` (segment k joins samples k and k+1) until no actuator's
 // velocity (the UAVs', the winches' rates, the platform's) changes faster than
 // robot.max_acceleration between two segments, nor between rest and the first and last segments.
@@ -120,25 +127,16 @@ void stretch_for_acceleration(const RobotParams& robot, const std::vector<Config
   // - 1: from and to rest), per second of the time between the segments' midpoints
   auto change = [&](int k) {
     double worst = 0.0;
-    for (int i = 0; i < robot.n_aerial(); ++i) {
-      const Vec3 v0 = k >= 0 ? Vec3((q[k + 1].aerial[i] - q[k].aerial[i]) / step[k]) : Vec3::Zero();
-      const Vec3 v1 = k + 1 < segments
-                          ? Vec3((q[k + 2].aerial[i] - q[k + 1].aerial[i]) / step[k + 1])
-                          : Vec3::Zero();
-      worst = std::max(worst, (v1 - v0).norm());
-    }
-    {
-      const Vec3 v0 = k >= 0 ? Vec3((q[k + 1].platform - q[k].platform) / step[k]) : Vec3::Zero();
-      const Vec3 v1 = k + 1 < segments ? Vec3((q[k + 2].platform - q[k + 1].platform) / step[k + 1])
-                                       : Vec3::Zero();
-      worst = std::max(worst, (v1 - v0).norm());
-    }
-    for (int j = 0; j < robot.n_ground(); ++j) {
-      const double v0 = k >= 0 ? (lengths[k + 1][j] - lengths[k][j]) / step[k] : 0.0;
-      const double v1 =
-          k + 1 < segments ? (lengths[k + 2][j] - lengths[k + 1][j]) / step[k + 1] : 0.0;
-      worst = std::max(worst, std::abs(v1 - v0));
-    }
+    // one actuator's velocity change from segment k to k + 1, positions given by `at(sample)`
+    auto track = [&](auto at) {
+      using V = decltype(at(0));
+      const V v0 = k >= 0 ? V((at(k + 1) - at(k)) / step[k]) : V(0.0 * at(0));
+      const V v1 = k + 1 < segments ? V((at(k + 2) - at(k + 1)) / step[k + 1]) : V(0.0 * at(0));
+      worst = std::max(worst, magnitude(v1 - v0));
+    };
+    for (int i = 0; i < robot.n_aerial(); ++i) track([&](int n) { return Vec3(q[n].aerial[i]); });
+    track([&](int n) { return Vec3(q[n].platform); });
+    for (int j = 0; j < robot.n_ground(); ++j) track([&](int n) { return lengths[n][j]; });
     const double between =
         0.5 * ((k >= 0 ? step[k] : 0.0) + (k + 1 < segments ? step[k + 1] : 0.0));
     return worst / between;
@@ -199,8 +197,12 @@ Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, 
   // the plan's own samples and, between them, points at most `spacing` apart on its segments
   Trajectory fine = Trajectory::for_robot(robot);
   const bool tensions = plan.has_tensions();
+  std::vector<Configuration> q;
+  std::vector<std::vector<double>> lengths;
   auto add = [&](double t) {
-    fine.push_back(t, plan.configuration_at(t), plan.winch_lengths_at(t),
+    q.push_back(plan.configuration_at(t));
+    lengths.push_back(plan.winch_lengths_at(t));
+    fine.push_back(t, q.back(), lengths.back(),
                    tensions ? plan.tensions_at(t) : std::vector<double>{});
   };
   for (int k = 0; k + 1 < plan.size(); ++k) {
@@ -209,16 +211,8 @@ Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, 
     for (int p = 0; p < pieces; ++p) add(plan.t[k] + (plan.t[k + 1] - plan.t[k]) * p / pieces);
   }
   add(plan.t.back());
-  std::vector<Configuration> q;
-  std::vector<std::vector<double>> lengths;
   std::vector<double> step;
-  for (int k = 0; k < fine.size(); ++k) {
-    q.push_back(fine.configuration(k));
-    std::vector<double> l;
-    for (const auto& w : fine.winch_lengths) l.push_back(w[k]);
-    lengths.push_back(l);
-    if (k > 0) step.push_back(fine.t[k] - fine.t[k - 1]);
-  }
+  for (int k = 1; k < fine.size(); ++k) step.push_back(fine.t[k] - fine.t[k - 1]);
   stretch_for_acceleration(robot, q, lengths, step);
   for (int k = 1; k < fine.size(); ++k) fine.t[k] = fine.t[k - 1] + step[k - 1];
   return fine;
