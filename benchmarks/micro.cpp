@@ -182,14 +182,31 @@ void BM_ResolveRedundancy(benchmark::State& state) {
 }
 BENCHMARK(BM_ResolveRedundancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
-void BM_IpoptSolveRealWorld(benchmark::State& state) {
+// The real-world case solved cold, with each KKT solver inside Ipopt; ms_per_iteration (the time
+// inside Ipopt over its iterations) is the figure to compare (both take the same iterations)
+void ipopt_solve(benchmark::State& state, const char* linear_solver) {
   const Scenario s = realworld_scenario();
-  const optim::OptimizerOptions opt;
+  optim::OptimizerOptions opt;
+  opt.linear_solver = linear_solver;
   int iterations = 0;
-  for (auto _ : state) iterations = optim::optimize(s, opt).iterations;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const optim::OptimizerResult r = optim::optimize(s, opt);
+    iterations = r.iterations;
+    seconds += r.ipopt_time_s;
+  }
   state.counters["iterations"] = iterations;
+  state.counters["ms_per_iteration"] =
+      1e3 * seconds / (static_cast<double>(state.iterations()) * std::max(iterations, 1));
 }
-BENCHMARK(BM_IpoptSolveRealWorld)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK_CAPTURE(ipopt_solve, RealWorldMumps, "mumps")
+    ->Name("BM_IpoptSolveRealWorld/mumps")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
+BENCHMARK_CAPTURE(ipopt_solve, RealWorldLdl, "ldl")
+    ->Name("BM_IpoptSolveRealWorld/ldl")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 void BM_SimulatorControlStep(benchmark::State& state) {
   const Scenario s = realworld_scenario();

@@ -6,12 +6,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 namespace ctap {
 
@@ -80,26 +83,46 @@ nlohmann::json run_bench(const BenchSpec& spec,
   std::vector<int> mine;
   for (int i = 0; i < static_cast<int>(suite.scenarios.size()); ++i)
     if (i % spec.shards == spec.shard - 1) mine.push_back(i);
-  const int total = static_cast<int>(mine.size() * spec.planners.size());
-  json runs = json::array();
-  for (int i : mine) {
-    const Scenario& s = suite.scenarios[i];
-    for (const std::string& p : spec.planners) {
+  const int planners = static_cast<int>(spec.planners.size());
+  const int total = static_cast<int>(mine.size()) * planners;
+  std::vector<json> records(total);
+  std::atomic<int> next{0};
+  std::mutex report;
+  int done = 0;
+  std::exception_ptr failure;
+  auto work = [&] {
+    for (int t = next++; t < total; t = next++) {
+      const int i = mine[t / planners];
+      const std::string& p = spec.planners[t % planners];
+      const Scenario& s = suite.scenarios[i];
       PlanOptions opt;
       opt.planner = p;
       opt.seed = spec.seed;
       opt.sim = bench_sim_options(spec, i, s.robot);
       opt.optimizer.ipopt = spec.ipopt;
+      opt.optimizer.linear_solver = spec.linear_solver;
       opt.marl_inflation = spec.marl_inflation;
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
-      const PlanResult r = solve(s, opt);
-      runs.push_back(run_record(i, s, r));
-      if (progress)
-        progress(static_cast<int>(runs.size()), total,
-                 s.name + " " + p + (r.success ? " ok" : " FAILED"));
+      try {
+        const PlanResult r = solve(s, opt);
+        records[t] = run_record(i, s, r);
+        const std::lock_guard<std::mutex> lock(report);
+        if (progress) progress(++done, total, s.name + " " + p + (r.success ? " ok" : " FAILED"));
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(report);
+        if (!failure) failure = std::current_exception();
+        next = total;  // the others stop after their current run
+      }
     }
-  }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < std::min(spec.jobs, total); ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  json runs = json::array();
+  for (json& r : records) runs.push_back(std::move(r));
   const double wall = seconds_since(t0);
   return summarize(spec, std::move(runs), wall);
 }
@@ -148,6 +171,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["marl_inflation"] = spec.marl_inflation;
   s["marl_inflation_top"] = spec.marl_inflation_top;
   s["hybrid_start"] = spec.hybrid_start;
+  s["linear_solver"] = spec.linear_solver;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -372,13 +396,16 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
   // shards written before the key existed ran the primal start
   spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
+  // shards written before the key existed ran MUMPS
+  spec.linear_solver = shards.front().value("linear_solver", std::string("mumps"));
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
     if (s["suite"] != shards.front()["suite"] || s["seed"] != shards.front()["seed"] ||
         s["planner_order"] != shards.front()["planner_order"])
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
-    for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start"})
+    for (const char* key :
+         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "linear_solver"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

@@ -24,7 +24,9 @@ struct BenchSpec {
   // learned planners' obstacle margins (PlanOptions)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
-  std::string hybrid_start = kDefaultHybridStart;  // PlanOptions
+  std::string hybrid_start = kDefaultHybridStart;                       // PlanOptions
+  std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
+  int jobs = 1;  // runs at once, in threads; the results do not depend on it
 };
 
 // The suite's scenarios (every one, before sharding).
@@ -39,8 +41,9 @@ nlohmann::json run_record(int index, const Scenario& s, const PlanResult& r);
 // The summary of interface.md from run records (any order; sorted by case, then planner order).
 nlohmann::json summarize(const BenchSpec& spec, nlohmann::json runs, double wall_time_s);
 
-// Run the spec's shard of the suite: every case with every planner, in order. `progress` is
-// called after each run with (runs done, runs in all, a one-line description).
+// Run the spec's shard of the suite: every case with every planner, `jobs` runs at a time.
+// `progress` is called after each run with (runs done, runs in all, a one-line description),
+// from one thread at a time.
 nlohmann::json run_bench(const BenchSpec& spec,
                          const std::function<void(int, int, const std::string&)>& progress = {});
 

@@ -94,6 +94,12 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
+  cmd->add_option("--linear-solver", a->spec.linear_solver, kLinearSolverHelp)
+      ->check(CLI::IsMember({"mumps", "ldl"}))
+      ->capture_default_str();
+  cmd->add_option("--jobs", a->spec.jobs,
+                  "Runs at once, in threads (default 1); results do not depend on it")
+      ->check(CLI::Range(1, 256));
   cmd->add_option("--marl-inflation", a->spec.marl_inflation, kInflationHelp)
       ->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)

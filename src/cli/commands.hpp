@@ -35,6 +35,9 @@ inline const char* kHybridStartHelp =
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 
+inline const char* kLinearSolverHelp =
+    "The KKT solver inside Ipopt: ldl (SuiteSparse AMD + LDL, thread-safe) or mumps";
+
 void add_check(CLI::App& app);
 void add_suite(CLI::App& app);
 void add_plan(CLI::App& app);

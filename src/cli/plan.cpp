@@ -59,6 +59,7 @@ void add_plan(CLI::App& app) {
     std::string svg, png, policy, tensions_svg;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
+    std::string linear_solver = "mumps";
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
   };
@@ -73,6 +74,8 @@ void add_plan(CLI::App& app) {
                   "Learned planners: policy file (default: the shipped one)");
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
+  cmd->add_option("--linear-solver", a->linear_solver, kLinearSolverHelp)
+      ->check(CLI::IsMember({"mumps", "ldl"}));
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
       ->capture_default_str();
@@ -90,6 +93,7 @@ void add_plan(CLI::App& app) {
     opt.seed = a->seed;
     opt.optimizer.exact_hessian = !a->lbfgs;
     opt.optimizer.ipopt = ipopt_pairs(a->ipopt);
+    opt.optimizer.linear_solver = a->linear_solver;
     opt.policy = a->policy;
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,9 +25,15 @@ void on_mujoco_warning(const char* msg) {
   if (g_mujoco_error.empty()) g_mujoco_error = std::string("warning: ") + msg;
 }
 void install_handlers() {
-  mju_user_error = on_mujoco_error;
-  mju_user_warning = on_mujoco_warning;
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = on_mujoco_error;
+    mju_user_warning = on_mujoco_warning;
+  });
 }
+// MuJoCo 2.2 does not document its model compiler as thread-safe: simulators in different
+// threads compile their models in turn (stepping is per mjData and needs no lock)
+std::mutex g_compile;
 void raise_pending(const char* where) {
   if (g_mujoco_error.empty()) return;
   const std::string msg = g_mujoco_error;
@@ -177,7 +184,10 @@ Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
   const int idx = mj_findFileVFS(vfs.get(), "ctap.xml");
   std::memcpy(vfs->filedata[idx], mjcf_.data(), mjcf_.size());
   char error[1000] = "";
-  impl_->m = mj_loadXML("ctap.xml", vfs.get(), error, sizeof(error));
+  {
+    const std::lock_guard<std::mutex> lock(g_compile);
+    impl_->m = mj_loadXML("ctap.xml", vfs.get(), error, sizeof(error));
+  }
   mj_deleteVFS(vfs.get());
   raise_pending("mj_loadXML");
   if (!impl_->m) throw std::runtime_error(std::string("MuJoCo could not load the model: ") + error);

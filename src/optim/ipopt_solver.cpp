@@ -1,10 +1,13 @@
 // The Ipopt adapter: the only file that includes Ipopt.
 #include <chrono>
+#include <ctime>
+#include <mutex>
 #include <sstream>
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
+#include "optim/kkt_solver.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "optim/redundancy.hpp"
@@ -67,10 +70,24 @@ const char* ipopt_name(Ipopt::SolverReturn s) {
   }
 }
 
+// CPU time of the calling thread: the solve's own, whatever other threads do
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Debian's MUMPS is not safe to call from several threads at once: its solves take turns.
+std::mutex g_mumps;
+
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(const Nlp& nlp, Eigen::VectorXd x0, const Multipliers* mult)
-      : nlp_(nlp), x0_(std::move(x0)), mult_(mult) {
+  Adapter(const Nlp& nlp, Eigen::VectorXd x0, const Multipliers* mult, double cpu_limit_s)
+      : nlp_(nlp),
+        x0_(std::move(x0)),
+        mult_(mult),
+        cpu_limit_s_(cpu_limit_s),
+        cpu_start_s_(thread_cpu_seconds()) {
     nlp_.bounds(g_lo_, g_hi_);
     // record the sparsity once, at the start point
     nlp_.jacobian(x0_.data(), jac_);
@@ -161,6 +178,12 @@ class Adapter : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    // Ipopt 3.11's max_cpu_time counts the whole process's CPU time, so solves running in
+    // other threads would shorten it: the limit is checked here on this thread's clock
+    if (thread_cpu_seconds() - cpu_start_s_ > cpu_limit_s_) {
+      out_of_time_ = true;
+      return false;
+    }
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L,
@@ -184,6 +207,8 @@ class Adapter : public Ipopt::TNLP {
   Multipliers result_mult_;
   double objective_ = 0.0;
   int iterations_ = 0;
+  double cpu_limit_s_, cpu_start_s_;
+  bool out_of_time_ = false;
 };
 
 // Sets an Ipopt option given as text, typed by Ipopt's registry; bad names and values are input
@@ -264,7 +289,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0,
                                                  use_mult    ? multipliers
                                                  : estimated ? &estimate.multipliers
-                                                             : nullptr);
+                                                             : nullptr,
+                                                 options.max_cpu_time);
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -273,7 +299,6 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   app->Options()->SetNumericValue("tol", options.tolerance);
   app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time);
   app->Options()->SetNumericValue("mu_init", options.mu_init);
   app->Options()->SetStringValue("bound_mult_init_method",
                                  options.mu_based_bound_multipliers ? "mu-based" : "constant");
@@ -291,6 +316,20 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
       app->Options()->SetNumericValue(o, push);
     if (estimated) app->Options()->SetNumericValue("mu_init", options.estimated_mu);
   }
+  if (options.linear_solver == "ldl") {
+    kkt::register_ldl_with_ipopt();
+    app->Options()->SetStringValue("linear_solver", "ma27");
+    app->Options()->SetStringValue("linear_system_scaling", "none");
+    // without pivoting the factorization needs the quasi-definite form: always regularize
+    // the constraint block; MA27's pivot tolerance means nothing here
+    app->Options()->SetStringValue("perturb_always_cd", "yes");
+    app->Options()->SetNumericValue("ma27_pivtolmax", 1e-8);
+    app->Options()->SetNumericValue("ma27_liw_init_factor", 1.0);
+    app->Options()->SetNumericValue("ma27_la_init_factor", 1.0);
+  } else if (options.linear_solver != "mumps") {
+    throw InputError("optimizer option linear_solver: expected mumps or ldl, got \"" +
+                     options.linear_solver + "\"");
+  }
   if (options.derivative_test) {
     app->Options()->SetStringValue("derivative_test", "second-order");
     app->Options()->SetNumericValue("derivative_test_tol", 1e-4);
@@ -302,9 +341,15 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     result.ipopt_status = "Initialization_Failed";
     return result;
   }
+  std::unique_lock<std::mutex> mumps_turn(g_mumps, std::defer_lock);
+  if (options.linear_solver == "mumps") mumps_turn.lock();
+  const auto t_ipopt = std::chrono::steady_clock::now();
   st = app->OptimizeTNLP(adapter);
-  result.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (mumps_turn.owns_lock()) mumps_turn.unlock();
+  const auto t_end = std::chrono::steady_clock::now();
+  result.solve_time_s = std::chrono::duration<double>(t_end - t_start).count();
+  result.ipopt_time_s = std::chrono::duration<double>(t_end - t_ipopt).count();
+  if (adapter->out_of_time_) adapter->status_ = Ipopt::CPUTIME_EXCEEDED;
   result.ipopt_status = ipopt_name(adapter->status_);
   result.iterations = adapter->iterations_;
   switch (adapter->status_) {

@@ -21,7 +21,7 @@ struct OptimizerOptions {
   double tolerance = 1e-6;
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
-  double max_cpu_time = 10.0;  // [s] bounded time on hopeless problems
+  double max_cpu_time = 10.0;  // [s] of the solving thread's CPU time: bounded on hopeless problems
   // Barrier start and bound-multiplier start. The warm-start study (benchmarks/README.md): a
   // mu-based start (z = mu / slack) with mu 1e-4 lowers the suite's median but raises its mean
   // and tail and the real-world case's time, so Ipopt's defaults stay.
@@ -42,6 +42,9 @@ struct OptimizerOptions {
   // initial point x0.
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
+  // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp)
+  // or "mumps" (Debian's sequential MUMPS; not safe in several threads at once).
+  std::string linear_solver = "mumps";
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;
@@ -62,6 +65,7 @@ struct OptimizerResult {
   std::string ipopt_status;  // Ipopt's own name, e.g. "Solve_Succeeded"
   int iterations = 0;
   double solve_time_s = 0.0;  // wall time of the Ipopt call, setup included
+  double ipopt_time_s = 0.0;  // of which inside Ipopt (its iterations and linear algebra)
   double objective = 0.0;
   double constraint_violation = 0.0;
   std::string initial_guess;  // which start was used
