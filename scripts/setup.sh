@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config git clang-format
   libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev python3
   libgtest-dev libgmock-dev libbenchmark-dev
-  coinor-libipopt-dev
+  coinor-libipopt-dev libsuitesparse-dev
   libompl-dev ompl-demos
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libccd-dev

@@ -8,6 +8,7 @@ add_executable(ctap_tests
   model/simulator_test.cpp
   optim/derivatives_test.cpp
   optim/optimizer_test.cpp
+  optim/kkt_solver_test.cpp
   optim/redundancy_test.cpp
   sampling/sampler_test.cpp
   api/planners_test.cpp

@@ -43,6 +43,20 @@ TEST(Bench, TwoShardsMergedEqualTheUnshardedRunCaseByCase) {
   EXPECT_EQ(merged["count"], 5);
 }
 
+TEST(Bench, TwoJobsGiveTheResultsOfOne) {
+  BenchSpec spec;
+  spec.count = 6;
+  spec.planners = {"opt", "ompl", "hybrid", "marl"};
+  spec.linear_solver = "ldl";
+  const nlohmann::json one = run_bench(spec);
+  spec.jobs = 2;
+  const nlohmann::json two = run_bench(spec);
+  ASSERT_EQ(two["runs"].size(), one["runs"].size());
+  for (size_t k = 0; k < one["runs"].size(); ++k)
+    EXPECT_EQ(deterministic(two["runs"][k]), deterministic(one["runs"][k])) << "run " << k;
+  EXPECT_EQ(two["linear_solver"], "ldl");
+}
+
 TEST(Bench, SummaryHasTheInterfaceFields) {
   BenchSpec spec;
   spec.suite = "realworld";

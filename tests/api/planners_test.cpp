@@ -53,6 +53,18 @@ TEST(Planners, OptimizerSolvesTheRealWorldCaseInSimulation) {
   EXPECT_LT(r.tracking.platform_rms, 0.02);
 }
 
+TEST(Planners, OptimizerWithTheLdlKktSolverSolvesTheRealWorldCaseInSimulation) {
+  const Scenario s = realworld_scenario();
+  PlanOptions o;
+  o.optimizer.linear_solver = "ldl";
+  for (const char* p : {"opt", "hybrid"}) {
+    o.planner = p;
+    const PlanResult r = solve(s, o);
+    expect_judged_success(r, s);
+    EXPECT_EQ(r.solver_status, "Solve_Succeeded") << p;
+  }
+}
+
 TEST(Planners, OptimizerSolvesFrontAndBackCases) {
   const Suite suite = generate_paper_suite(12, 1);
   int front = 0, back = 0;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "model/scenario.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/transcription.hpp"
@@ -148,6 +150,52 @@ TEST(Optimizer, BadIpoptOptionIsBadInput) {
   e.estimate_multipliers = true;
   e.estimated_mu = 0.0;
   EXPECT_THROW(optimize(realworld_scenario(), e), InputError);
+}
+
+TEST(Optimizer, UnknownLinearSolverIsBadInput) {
+  OptimizerOptions o;
+  o.linear_solver = "ma97";
+  EXPECT_THROW(optimize(realworld_scenario(), o), InputError);
+}
+
+// Both KKT solvers reach the same optimum on the real-world case, in the same iterations.
+TEST(Optimizer, LdlAndMumpsReachTheSameOptimum) {
+  const Scenario s = realworld_scenario();
+  OptimizerOptions o;
+  o.linear_solver = "mumps";
+  const OptimizerResult m = optimize(s, o);
+  o.linear_solver = "ldl";
+  const OptimizerResult l = optimize(s, o);
+  ASSERT_TRUE(m.ok() && l.ok()) << m.ipopt_status << " " << l.ipopt_status;
+  EXPECT_EQ(l.iterations, m.iterations);
+  EXPECT_NEAR(l.objective, m.objective, 1e-6 * std::abs(m.objective));
+  // (certificate multipliers need not be unique; the motion is)
+  EXPECT_NEAR(l.plan.duration(), m.plan.duration(), 1e-4 * m.plan.duration());
+}
+
+// Solves in two threads at once give exactly the sequential results, with either KKT solver
+// (MUMPS's take turns).
+TEST(Optimizer, ConcurrentSolvesEqualSequentialOnes) {
+  const Suite suite = generate_paper_suite(6, 1);
+  for (const char* solver : {"ldl", "mumps"}) {
+    OptimizerOptions o;
+    o.linear_solver = solver;
+    std::vector<OptimizerResult> sequential, concurrent(2 * suite.scenarios.size());
+    for (int round = 0; round < 2; ++round)
+      for (const Scenario& s : suite.scenarios) sequential.push_back(optimize(s, o));
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 2; ++t)
+      threads.emplace_back([&, t] {
+        for (size_t k = 0; k < suite.scenarios.size(); ++k)
+          concurrent[t * suite.scenarios.size() + k] = optimize(suite.scenarios[k], o);
+      });
+    for (std::thread& t : threads) t.join();
+    for (size_t k = 0; k < sequential.size(); ++k) {
+      EXPECT_EQ(concurrent[k].status, sequential[k].status) << solver << " run " << k;
+      EXPECT_EQ(concurrent[k].iterations, sequential[k].iterations) << solver << " run " << k;
+      EXPECT_TRUE(concurrent[k].x == sequential[k].x) << solver << " run " << k;
+    }
+  }
 }
 
 }  // namespace
