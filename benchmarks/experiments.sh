@@ -3,6 +3,7 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
+#                                        kkt jobs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -21,6 +22,10 @@ run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
 run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
+# the KKT solver inside Ipopt, both in one go, then the paper run again on both cores
+run kkt/mumps --count 100 --seed 1 --planners opt,hybrid --linear-solver mumps
+run kkt/ldl --count 100 --seed 1 --planners opt,hybrid --linear-solver ldl
+run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2
 # the reward ablation: each policy without execution margins, as trained
 for p in shipped no_goal no_collision no_coordination; do
   policy=data/ablation/retrain/$p/policy.ctp

@@ -59,7 +59,7 @@ void add_plan(CLI::App& app) {
     std::string svg, png, policy, tensions_svg;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
-    std::string linear_solver = "mumps";
+    std::string linear_solver = optim::OptimizerOptions().linear_solver;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
   };
@@ -75,7 +75,8 @@ void add_plan(CLI::App& app) {
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--linear-solver", a->linear_solver, kLinearSolverHelp)
-      ->check(CLI::IsMember({"mumps", "ldl"}));
+      ->check(CLI::IsMember({"mumps", "ldl"}))
+      ->capture_default_str();
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
       ->capture_default_str();

@@ -217,6 +217,8 @@ void set_option(Ipopt::IpoptApplication& app, const std::string& name, const std
   const auto opt = app.RegOptions()->GetOption(name);
   const std::string where = "Ipopt option '" + name + "'";
   if (!Ipopt::IsValid(opt)) throw InputError(where + ": no such option");
+  if (name == "linear_solver")  // the choice decides how solves share threads: one place for it
+    throw InputError(where + ": expected the KKT solver from --linear-solver (ldl or mumps)");
   bool ok = false;
   try {
     size_t used = 0;

@@ -42,9 +42,11 @@ struct OptimizerOptions {
   // initial point x0.
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
-  // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp)
-  // or "mumps" (Debian's sequential MUMPS; not safe in several threads at once).
-  std::string linear_solver = "mumps";
+  // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp;
+  // about 4 × faster here, and safe in threads) or "mumps" (Debian's sequential MUMPS, whose
+  // solves in different threads take turns). Both succeed on the same cases of every suite
+  // (benchmarks/README.md).
+  std::string linear_solver = "ldl";
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;

@@ -156,6 +156,9 @@ TEST(Optimizer, UnknownLinearSolverIsBadInput) {
   OptimizerOptions o;
   o.linear_solver = "ma97";
   EXPECT_THROW(optimize(realworld_scenario(), o), InputError);
+  OptimizerOptions direct;  // not around the choice, through Ipopt's own option
+  direct.ipopt = {{"linear_solver", "mumps"}};
+  EXPECT_THROW(optimize(realworld_scenario(), direct), InputError);
 }
 
 // Both KKT solvers reach the same optimum on the real-world case, in the same iterations.
@@ -176,7 +179,7 @@ TEST(Optimizer, LdlAndMumpsReachTheSameOptimum) {
 // Solves in two threads at once give exactly the sequential results, with either KKT solver
 // (MUMPS's take turns).
 TEST(Optimizer, ConcurrentSolvesEqualSequentialOnes) {
-  const Suite suite = generate_paper_suite(6, 1);
+  const Suite suite = generate_paper_suite(10, 1);  // two threads × 10 solves
   for (const char* solver : {"ldl", "mumps"}) {
     OptimizerOptions o;
     o.linear_solver = solver;
