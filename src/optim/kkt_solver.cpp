@@ -135,7 +135,7 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
   // the elimination tree and the column counts of L
   std::vector<int> cp(n + 1), ci(nz + n), lp(n + 1), lnz(n), flag(n);
   permuted_upper(n, nz, irn, icn, pinv.data(), cp.data(), ci.data(), nullptr, work.data());
-  // column counts in 64 bits first: LDL's int arithmetic must not overflow
+  // LDL counts in int; their sum is checked in 64 bits below (every later index is an int)
   std::fill(lnz.begin(), lnz.end(), 0);
   ldl_symbolic(n, cp.data(), ci.data(), lp.data(), parent, lnz.data(), flag.data(), nullptr,
                nullptr);
