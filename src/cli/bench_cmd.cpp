@@ -95,7 +95,7 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--linear-solver", a->spec.linear_solver, kLinearSolverHelp)
-      ->check(CLI::IsMember({"mumps", "ldl"}))
+      ->check(CLI::IsMember(optim::linear_solver_names()))
       ->capture_default_str();
   cmd->add_option("--jobs", a->spec.jobs,
                   "Runs at once, in threads (default 1); results do not depend on it")

@@ -75,7 +75,7 @@ void add_plan(CLI::App& app) {
   cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--linear-solver", a->linear_solver, kLinearSolverHelp)
-      ->check(CLI::IsMember({"mumps", "ldl"}))
+      ->check(CLI::IsMember(optim::linear_solver_names()))
       ->capture_default_str();
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)

@@ -328,8 +328,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     app->Options()->SetNumericValue("ma27_pivtolmax", 1e-8);
     app->Options()->SetNumericValue("ma27_liw_init_factor", 1.0);
     app->Options()->SetNumericValue("ma27_la_init_factor", 1.0);
-  } else if (options.linear_solver != "mumps") {
-    throw InputError("optimizer option linear_solver: expected mumps or ldl, got \"" +
+  } else if (options.linear_solver != "mumps") {  // linear_solver_names()
+    throw InputError("optimizer option linear_solver: expected ldl or mumps, got \"" +
                      options.linear_solver + "\"");
   }
   if (options.derivative_test) {

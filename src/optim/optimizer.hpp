@@ -54,6 +54,11 @@ struct OptimizerOptions {
   bool derivative_test = false;  // Ipopt's second-order derivative checker (slow)
 };
 
+// The values of OptimizerOptions::linear_solver.
+inline std::vector<std::string> linear_solver_names() {
+  return {"ldl", "mumps"};
+}
+
 enum class SolveStatus { kSolved, kAcceptable, kInfeasible, kIterationLimit, kTimeLimit, kFailed };
 const char* to_string(SolveStatus s);
 
