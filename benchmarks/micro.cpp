@@ -4,6 +4,8 @@
 #include <dlfcn.h>
 
 #include <cmath>
+#include <memory>
+#include <vector>
 
 #include "model/env.hpp"
 #include "model/lower_bound.hpp"
@@ -181,6 +183,24 @@ void BM_ResolveRedundancy(benchmark::State& state) {
   state.counters["knots"] = tr.layout().knots();
 }
 BENCHMARK(BM_ResolveRedundancy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same, platform moving, on the first ten paper cases (seed 1) in turn: the hybrid's size
+void BM_ResolveRedundancyPaper(benchmark::State& state) {
+  const Suite suite = generate_paper_suite(10, 1);
+  std::vector<std::unique_ptr<optim::Transcription>> trs;
+  std::vector<Eigen::VectorXd> starts;
+  for (const Scenario& s : suite.scenarios) {
+    trs.push_back(std::make_unique<optim::Transcription>(s, optim::TranscriptionOptions{}));
+    starts.push_back(trs.back()->initial_point(trs.back()->straight_line_guess()));
+  }
+  size_t c = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd x = starts[c];
+    benchmark::DoNotOptimize(optim::resolve_redundancy(*trs[c], x).iterations);
+    c = (c + 1) % trs.size();
+  }
+}
+BENCHMARK(BM_ResolveRedundancyPaper)->Unit(benchmark::kMillisecond);
 
 // The real-world case solved cold, with each KKT solver inside Ipopt; ms_per_iteration (the time
 // inside Ipopt over its iterations) is the figure to compare (both take the same iterations)

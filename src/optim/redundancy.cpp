@@ -5,8 +5,6 @@
 #include <cmath>
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include "model/statics.hpp"
 
@@ -71,8 +69,8 @@ Eigen::Vector4d least_violation(const TensionSegment& seg, const Eigen::Vector4d
 
 // Four cables, fixed-size (the resolve evaluates these thousands of times); false: W is
 // rank-deficient, use the general path.
-bool regular_tensions4(const RobotParams& robot, const Vec3& platform,
-                       const std::vector<Vec3>& aerial, Eigen::Vector4d& t, bool* feasible) {
+bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec3* aerial,
+                       Eigen::Vector4d& t, bool* feasible) {
   Eigen::Matrix<double, 3, 4> W;
   Eigen::Vector4d lo, hi, mid, w;
   const int na = robot.n_aerial();
@@ -104,7 +102,7 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
   const int m = robot.n_cables();
   if (m == 4) {
     Eigen::Vector4d t;
-    if (regular_tensions4(robot, platform, aerial, t, feasible)) return t;
+    if (regular_tensions4(robot, platform, aerial.data(), t, feasible)) return t;
   }
   // the unconstrained minimiser t = mid + D W^T (W D W^T)^-1 (f - W mid), D = diag(half^2)
   Eigen::VectorXd mid(m), d(m), lo(m), hi(m);
@@ -203,18 +201,21 @@ void RedundancyProblem::tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const {
   b2 = u.cross(b1);
 }
 
-Eigen::VectorXd RedundancyProblem::tension_residuals(const Vec3& p,
-                                                     const std::vector<Vec3>& uk) const {
-  std::vector<Vec3> a(n_aerial_);
-  for (int i = 0; i < n_aerial_; ++i) a[i] = p + robot_.aerial_cable_lengths[i] * uk[i];
+void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* r) const {
+  std::vector<Vec3>& a = aerial_scratch_;
+  a.resize(n_aerial_);
+  for (int i = 0; i < n_aerial_; ++i) a[i] = p + robot_.aerial_cable_lengths[i] * u[i];
   bool feasible = false;
-  const Eigen::VectorXd t = regular_tensions(robot_, p, a, &feasible);
-  Eigen::VectorXd r(2 * m_);
-  r.head(m_) = tension_scale_.cwiseProduct(t - mid_);
-  for (int c = 0; c < m_; ++c)
+  Eigen::Vector4d t4;  // four cables without a heap allocation: the common case, evaluated most
+  const bool four = m_ == 4 && regular_tensions4(robot_, p, a.data(), t4, &feasible);
+  const Eigen::VectorXd t_general =
+      four ? Eigen::VectorXd() : regular_tensions(robot_, p, a, &feasible);
+  const double* t = four ? t4.data() : t_general.data();
+  for (int c = 0; c < m_; ++c) {
+    r[c] = tension_scale_[c] * (t[c] - mid_[c]);
     r[m_ + c] = tension_penalty_ * (std::max(0.0, robot_.tension_min - t[c]) +
                                     std::max(0.0, t[c] - robot_.tension_max(c)));
-  return r;
+  }
 }
 
 RedundancyProblem::State RedundancyProblem::retract(const State& s,
@@ -244,7 +245,7 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
       tangent_basis(s.u[k][i], basis[k * n_aerial_ + i][0], basis[k * n_aerial_ + i][1]);
   // Columns of the newest block from its derivative D (rows x 3) with respect to one point: the
   // platform (i < 0) or UAV i at knot k, chained to the tangent coordinates.
-  using D3 = Eigen::Matrix<double, Eigen::Dynamic, 3>;
+  using D3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, 3, 3>;  // 1 or 3 rows
   auto chain = [&](const D3& D, int k, int i) {
     const int rows = static_cast<int>(D.rows());
     if (platform_moves(k))
@@ -299,25 +300,39 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
   // tension regularity and bounds per knot: central differences in the knot's coordinates (the
   // regular tensions have no closed-form derivative where a bound is active)
   const double h = 1e-6;
+  const int rows = 2 * m_;
+  std::array<double, 64> minus_buf;  // the residuals at the minus side of a difference
+  std::vector<double> minus_heap(rows > 64 ? rows : 0);
+  double* minus = rows > 64 ? minus_heap.data() : minus_buf.data();
+  // column = (r(plus) - r(minus)) / 2h, r(plus) first written into the column itself
+  auto difference = [&](double* column) {
+    for (int q = 0; q < rows; ++q) column[q] = (column[q] - minus[q]) / (2 * h);
+  };
   for (int k = 1; k <= N_; ++k) {
-    const int rows = 2 * m_;
-    Eigen::Map<Eigen::VectorXd>(out.begin(rows), rows) = tension_residuals(s.p[k], s.u[k]);
+    tension_residuals(s.p[k], s.u[k].data(), out.begin(rows));
     if (!jacobians) continue;
     if (platform_moves(k))
       for (int j = 0; j < 3; ++j) {
         const Vec3 e = h * Vec3::Unit(j);
-        Eigen::Map<Eigen::VectorXd>(out.column(p_column(k) + j), rows) =
-            (tension_residuals(s.p[k] + e, s.u[k]) - tension_residuals(s.p[k] - e, s.u[k])) /
-            (2 * h);
+        double* column = out.column(p_column(k) + j);
+        tension_residuals(s.p[k] + e, s.u[k].data(), column);
+        tension_residuals(s.p[k] - e, s.u[k].data(), minus);
+        difference(column);
       }
-    for (int i = 0; i < n_aerial_; ++i)
+    std::vector<Vec3>& u = u_scratch_;
+    u = s.u[k];
+    for (int i = 0; i < n_aerial_; ++i) {
       for (int j = 0; j < 2; ++j) {
-        std::vector<Vec3> plus = s.u[k], minus = s.u[k];
-        plus[i] = (s.u[k][i] + h * basis[k * n_aerial_ + i][j]).normalized();
-        minus[i] = (s.u[k][i] - h * basis[k * n_aerial_ + i][j]).normalized();
-        Eigen::Map<Eigen::VectorXd>(out.column(u_column(k, i) + j), rows) =
-            (tension_residuals(s.p[k], plus) - tension_residuals(s.p[k], minus)) / (2 * h);
+        const Vec3& b = basis[k * n_aerial_ + i][j];
+        double* column = out.column(u_column(k, i) + j);
+        u[i] = (s.u[k][i] + h * b).normalized();
+        tension_residuals(s.p[k], u.data(), column);
+        u[i] = (s.u[k][i] - h * b).normalized();
+        tension_residuals(s.p[k], u.data(), minus);
+        difference(column);
       }
+      u[i] = s.u[k][i];
+    }
   }
   // separating planes: every listed point of a body on the far side of its certificate's plane
   // by the body's margin, (A e - b)^T lambda >= margin
@@ -344,23 +359,29 @@ double RedundancyProblem::cost(const State& s) const {
   return f;
 }
 
+KnotBandedMatrix RedundancyProblem::hessian_shape() const {
+  return KnotBandedMatrix(std::vector<int>(offset_.begin() + 1, offset_.end()), dimension_);
+}
+
 void RedundancyProblem::linearize(const State& s, Eigen::VectorXd& gradient,
-                                  std::vector<Eigen::Triplet<double>>& hessian) const {
+                                  KnotBandedMatrix& hessian) const {
   evaluate(s, scratch_, true);
   gradient = Eigen::VectorXd::Zero(dimension_);
   gradient[dimension_ - 1] += time_weight_;
-  hessian.clear();
+  hessian.set_zero();
   // 2 J^T r and 2 J^T J of each block
   for (const Residuals::Block& b : scratch_.blocks) {
     const Eigen::Map<const Eigen::VectorXd> r(&scratch_.r[b.row0], b.rows);
     const Eigen::Map<const Eigen::MatrixXd> J(&scratch_.J[b.j0], b.rows, b.ncols);
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    const Eigen::VectorXd Jtr = J.transpose() * r;
     for (int a = 0; a < b.ncols; ++a) {
       const int ca = scratch_.cols[b.col0 + a];
-      gradient[ca] += 2.0 * Jtr[a];
-      for (int c = 0; c < b.ncols; ++c)
-        hessian.emplace_back(ca, scratch_.cols[b.col0 + c], 2.0 * JtJ(a, c));
+      gradient[ca] += 2.0 * J.col(a).dot(r);
+      for (int c = 0; c <= a; ++c) {
+        const int cc = scratch_.cols[b.col0 + c];
+        const double v = 2.0 * J.col(a).dot(J.col(c));
+        hessian.add(ca, cc, v);
+        if (c != a) hessian.add(cc, ca, v);
+      }
     }
   }
 }
@@ -399,24 +420,16 @@ RedundancyProblem::State levenberg_marquardt(const RedundancyProblem& problem, i
   constexpr int kDampingAttempts = 20, kHalvings = 4;
   RedundancyProblem::State s = problem.start();
   double f = problem.cost(s), damping = 1e-3;
-  Eigen::VectorXd g;
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  Eigen::VectorXd g, diag(problem.dimension());
+  KnotBandedMatrix H = problem.hessian_shape();
   const int n = problem.dimension();
   for (int it = 0; it < max_iterations; ++it) {
-    problem.linearize(s, g, entries);
-    for (int j = 0; j < n; ++j) entries.emplace_back(j, j, 0.0);  // the damping's entries
-    Eigen::SparseMatrix<double> H(n, n);
-    H.setFromTriplets(entries.begin(), entries.end());
-    const Eigen::VectorXd diag = H.diagonal();
-    ldlt.analyzePattern(H);
+    problem.linearize(s, g, H);
+    for (int j = 0; j < n; ++j) diag[j] = H.diagonal(j);
     bool accepted = false, converged = false;
     for (int attempt = 0; attempt < kDampingAttempts && !accepted; ++attempt) {
-      Eigen::SparseMatrix<double> A = H;
-      for (int j = 0; j < n; ++j) A.coeffRef(j, j) += damping * (1.0 + diag[j]);
-      ldlt.factorize(A);
-      if (ldlt.info() == Eigen::Success) {
-        const Eigen::VectorXd step = -ldlt.solve(g);
+      if (H.factorize(damping * (1.0 + diag.array()).matrix())) {
+        const Eigen::VectorXd step = -H.solve(g);
         double length = 1.0;
         for (int h = 0; h <= kHalvings && !accepted; ++h, length *= 0.5) {
           const RedundancyProblem::State trial = problem.retract(s, length * step);

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCore>
 
 #include "model/geometry.hpp"
 #include "model/robot.hpp"
+#include "optim/knot_banded_matrix.hpp"
 #include "optim/transcription.hpp"
 
 namespace ctap::optim {
@@ -65,10 +65,10 @@ class RedundancyProblem {
   State retract(const State& s, const Eigen::VectorXd& d) const;
 
   double cost(const State& s) const;
-  // Gradient of cost() in tangent coordinates and its Gauss-Newton Hessian (sparse: knots couple
-  // their neighbours and T).
-  void linearize(const State& s, Eigen::VectorXd& gradient,
-                 std::vector<Eigen::Triplet<double>>& hessian) const;
+  // Gradient of cost() in tangent coordinates and its Gauss-Newton Hessian (knots couple their
+  // neighbours and T), into a matrix of hessian_shape().
+  void linearize(const State& s, Eigen::VectorXd& gradient, KnotBandedMatrix& hessian) const;
+  KnotBandedMatrix hessian_shape() const;
   // Writes the state into x: positions, regular tensions (clamped where none are feasible) and T
   // (what the speed limits need at the new positions). Not the certificates.
   void write(const State& s, Eigen::VectorXd& x) const;
@@ -96,7 +96,8 @@ class RedundancyProblem {
   };
   void evaluate(const State& s, Residuals& out, bool jacobians) const;
   Vec3 aerial(const State& s, int k, int i) const;
-  Eigen::VectorXd tension_residuals(const Vec3& p, const std::vector<Vec3>& uk) const;
+  // the 2m tension residuals of a knot's platform p and UAV directions u[0, n_aerial), into r
+  void tension_residuals(const Vec3& p, const Vec3* u, double* r) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
   bool platform_moves(int k) const { return options_.move_platform && k >= 1 && k < N_; }
   int p_column(int k) const { return offset_[k]; }  // platform_moves(k)
@@ -111,6 +112,7 @@ class RedundancyProblem {
   std::vector<Eigen::RowVector3d> plane_normal_;  // per swept body, from x's certificates
   std::vector<double> plane_offset_;
   mutable Residuals scratch_;
+  mutable std::vector<Vec3> aerial_scratch_, u_scratch_;  // tension_residuals', evaluate's
   double path_scale_, motion_scale_;  // sqrt(weight * N) of the path and UAV-motion terms
   Eigen::VectorXd tension_scale_, mid_;
   double time_weight_;

@@ -182,13 +182,12 @@ Eigen::Matrix<double, 6, 1> box_certificate(const std::vector<Vec3>& pts, const 
     return m - d.dot(y);
   };
   Vec3 best = n, g = Vec3::Zero();
-  double best_m = margin(n, nullptr);
+  double best_m = margin(n, &g);  // g: a supergradient at n, kept for the next step
   for (int it = 0; it < 40; ++it) {
-    margin(n, &g);
     const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12);
     if (step.norm() < 1e-12) break;
     n = step.normalized();
-    const double m = margin(n, nullptr);
+    const double m = margin(n, &g);
     if (m > best_m) {
       best_m = m;
       best = n;
@@ -231,6 +230,85 @@ void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
   }
 }
 
+namespace {
+
+// One body's certificate moved to the analytic centre of its feasible set (see
+// center_certificates) in vectors of at most MaxF faces (fixed capacity: no heap allocation for
+// boxes, which the centring meets most). c: A e - b at each of the body's points. False: no
+// strictly feasible start near lambda.
+template <int MaxF>
+bool center_certificate(const Eigen::MatrixXd& A, const std::vector<Eigen::VectorXd>& c_points,
+                        double margin, bool boxed, Eigen::Ref<Eigen::VectorXd> lambda) {
+  using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxF, 1>;
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxF, MaxF>;
+  const int F = static_cast<int>(A.rows());
+  std::vector<Vec> c(c_points.begin(), c_points.end());
+  const Mat M = A * A.transpose();
+  // the barrier of the set {lambda > 0 (< 1), |A^T lambda|^2 < 1, c_q . lambda > margin}
+  auto barrier = [&](const Vec& l, Vec* grad, Mat* hess) {
+    if ((l.array() <= 0.0).any() || (boxed && (l.array() >= 1.0).any())) return kInf;
+    const Vec Ml = M * l;
+    const double q = 1.0 - l.dot(Ml);
+    if (q <= 0.0) return kInf;
+    double phi = -std::log(q);
+    for (const Vec& cq : c) {
+      const double sq = cq.dot(l) - margin;
+      if (sq <= 0.0) return kInf;
+      phi -= std::log(sq);
+    }
+    for (int f = 0; f < F; ++f) phi -= std::log(l[f]) + (boxed ? std::log(1.0 - l[f]) : 0.0);
+    if (grad) {
+      *grad = 2.0 * Ml / q;
+      *hess = 2.0 * M / q + 4.0 * Ml * Ml.transpose() / (q * q);
+      for (const Vec& cq : c) {
+        const double sq = cq.dot(l) - margin;
+        *grad -= cq / sq;
+        *hess += cq * cq.transpose() / (sq * sq);
+      }
+      for (int f = 0; f < F; ++f) {
+        (*grad)[f] -= 1.0 / l[f];
+        (*hess)(f, f) += 1.0 / (l[f] * l[f]);
+        if (boxed) {
+          (*grad)[f] += 1.0 / (1.0 - l[f]);
+          (*hess)(f, f) += 1.0 / ((1.0 - l[f]) * (1.0 - l[f]));
+        }
+      }
+    }
+    return phi;
+  };
+  // a strictly feasible start: the plane shrunk a little, every component lifted a little
+  Vec l;
+  double phi = kInf;
+  for (double shrink : {0.95, 0.99, 0.999})
+    for (double lift : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
+      if (phi < kInf) break;
+      l = (shrink * lambda).array() + lift;
+      phi = barrier(l, nullptr, nullptr);
+    }
+  if (phi >= kInf) return false;
+  // damped Newton on the barrier (smooth, strictly convex on the set)
+  Vec grad;
+  Mat hess;
+  for (int it = 0; it < 50; ++it) {
+    barrier(l, &grad, &hess);
+    const Vec d = -hess.ldlt().solve(grad);
+    const double decrement = -grad.dot(d);
+    if (!(decrement > 1e-12)) break;
+    double a = 1.0, trial = kInf;
+    for (; a > 1e-8; a *= 0.5) {
+      trial = barrier(l + a * d, nullptr, nullptr);
+      if (trial <= phi - 0.25 * a * decrement) break;
+    }
+    if (a <= 1e-8) break;
+    l += a * d;
+    phi = trial;
+  }
+  lambda = l;
+  return true;
+}
+
+}  // namespace
+
 int Transcription::center_certificates(Eigen::VectorXd& x) const {
   int centered = 0;
   std::vector<Eigen::VectorXd> c;
@@ -238,71 +316,12 @@ int Transcription::center_certificates(Eigen::VectorXd& x) const {
     const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
     const Halfspaces& h = obstacle.halfspaces();
     const int F = static_cast<int>(h.A.rows());
-    const bool boxed = obstacle.is_cuboid();  // certificates also <= 1
     c.clear();
     for (const PointRef& e : s.points) c.push_back(h.A * e.eval(x.data()) - h.b);
-    const Eigen::MatrixXd M = h.A * h.A.transpose();
-    // the barrier of the set {lambda > 0 (< 1), |A^T lambda|^2 < 1, c_q . lambda > margin}
-    auto barrier = [&](const Eigen::VectorXd& l, Eigen::VectorXd* grad, Eigen::MatrixXd* hess) {
-      if ((l.array() <= 0.0).any() || (boxed && (l.array() >= 1.0).any())) return kInf;
-      const Eigen::VectorXd Ml = M * l;
-      const double q = 1.0 - l.dot(Ml);
-      if (q <= 0.0) return kInf;
-      double phi = -std::log(q);
-      for (const Eigen::VectorXd& cq : c) {
-        const double sq = cq.dot(l) - s.margin;
-        if (sq <= 0.0) return kInf;
-        phi -= std::log(sq);
-      }
-      for (int f = 0; f < F; ++f) phi -= std::log(l[f]) + (boxed ? std::log(1.0 - l[f]) : 0.0);
-      if (grad) {
-        *grad = 2.0 * Ml / q;
-        *hess = 2.0 * M / q + 4.0 * Ml * Ml.transpose() / (q * q);
-        for (const Eigen::VectorXd& cq : c) {
-          const double sq = cq.dot(l) - s.margin;
-          *grad -= cq / sq;
-          *hess += cq * cq.transpose() / (sq * sq);
-        }
-        for (int f = 0; f < F; ++f) {
-          (*grad)[f] -= 1.0 / l[f];
-          (*hess)(f, f) += 1.0 / (l[f] * l[f]);
-          if (boxed) {
-            (*grad)[f] += 1.0 / (1.0 - l[f]);
-            (*hess)(f, f) += 1.0 / ((1.0 - l[f]) * (1.0 - l[f]));
-          }
-        }
-      }
-      return phi;
-    };
-    // a strictly feasible start: x's plane shrunk a little, every component lifted a little
-    Eigen::VectorXd l;
-    double phi = kInf;
-    for (double shrink : {0.95, 0.99, 0.999})
-      for (double lift : {1e-2, 1e-3, 1e-4, 1e-5, 1e-6}) {
-        if (phi < kInf) break;
-        l = (shrink * x.segment(s.dual, F)).array() + lift;
-        phi = barrier(l, nullptr, nullptr);
-      }
-    if (phi >= kInf) continue;
-    // damped Newton on the barrier (smooth, strictly convex on the set)
-    Eigen::VectorXd grad;
-    Eigen::MatrixXd hess;
-    for (int it = 0; it < 50; ++it) {
-      barrier(l, &grad, &hess);
-      const Eigen::VectorXd d = -hess.ldlt().solve(grad);
-      const double decrement = -grad.dot(d);
-      if (!(decrement > 1e-12)) break;
-      double a = 1.0, trial = kInf;
-      for (; a > 1e-8; a *= 0.5) {
-        trial = barrier(l + a * d, nullptr, nullptr);
-        if (trial <= phi - 0.25 * a * decrement) break;
-      }
-      if (a <= 1e-8) break;
-      l += a * d;
-      phi = trial;
-    }
-    x.segment(s.dual, F) = l;
-    ++centered;
+    auto lambda = x.segment(s.dual, F);
+    const bool boxed = obstacle.is_cuboid();  // certificates also <= 1
+    centered += F <= 6 ? center_certificate<6>(h.A, c, s.margin, boxed, lambda)
+                       : center_certificate<Eigen::Dynamic>(h.A, c, s.margin, boxed, lambda);
   }
   return centered;
 }

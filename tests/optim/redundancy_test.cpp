@@ -128,7 +128,7 @@ TEST(Redundancy, GradientMatchesFiniteDifferences) {
           infeasible += !solve_tensions(s.robot, st.p[k], a).feasible;
         }
         Eigen::VectorXd g;
-        std::vector<Eigen::Triplet<double>> h;
+        KnotBandedMatrix h = problem.hessian_shape();
         problem.linearize(st, g, h);
         // d cost / dT: the time weight alone where no step exceeds its limit (the small shake at
         // the long T), less where some do
@@ -288,6 +288,52 @@ TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
   ASSERT_TRUE(warm.ok());
   EXPECT_EQ(warm.initial_guess, "line");
   EXPECT_NE(warm.iterations, plain.iterations);
+}
+
+// The Levenberg-Marquardt matrix's factorization against a dense one: J^T J of random residual
+// rows that each touch two neighbouring blocks and the last coordinate (as the reduced problem's
+// do), blocks of uneven and zero size, a shift on the diagonal; then an indefinite matrix of the
+// shape is refused, and an entry between blocks that are not neighbours is a logic error.
+TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> normal;
+  const std::vector<int> starts{0, 5, 5, 12, 19, 24};  // sizes 5, 0, 7, 7, 5 and 3
+  const int n = 28;                                     // the last coordinate: 27
+  KnotBandedMatrix H(starts, n);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(200, n);
+  std::uniform_int_distribution<int> pick(0, static_cast<int>(starts.size()) - 2);
+  for (int r = 0; r < J.rows(); ++r) {
+    int b = pick(rng);
+    if (starts[b + 1] == starts[b]) ++b;  // the empty block's neighbours couple directly
+    const int end = b + 2 < static_cast<int>(starts.size()) ? starts[b + 2] : n - 1;
+    for (int c = starts[b]; c < end; ++c) J(r, c) = normal(rng);
+    J(r, n - 1) = normal(rng);
+  }
+  const Eigen::MatrixXd M = J.transpose() * J;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (M(i, j) != 0.0) H.add(i, j, M(i, j));
+  EXPECT_LT((H.dense() - M).norm(), 1e-12 * M.norm());
+  Eigen::VectorXd shift(n);
+  for (int i = 0; i < n; ++i) shift[i] = 1e-3 * (1.0 + H.diagonal(i));
+  ASSERT_TRUE(H.factorize(shift));
+  const Eigen::MatrixXd A = M + Eigen::MatrixXd(shift.asDiagonal());
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) b[i] = normal(rng);
+    const Eigen::VectorXd x = H.solve(b);
+    EXPECT_LT((A * x - b).norm(), 1e-10 * b.norm());
+    EXPECT_LT((x - A.ldlt().solve(b)).norm(), 1e-8 * x.norm());
+  }
+  // indefinite: a negative entry on the last coordinate's diagonal, then inside a block
+  Eigen::VectorXd minus = Eigen::VectorXd::Zero(n);
+  minus[n - 1] = -2.0 * M(n - 1, n - 1);
+  EXPECT_FALSE(H.factorize(minus));
+  minus.setZero();
+  minus[14] = -2.0 * M(14, 14);
+  EXPECT_FALSE(H.factorize(minus));
+  EXPECT_THROW(H.add(0, 20, 1.0), std::logic_error);  // blocks 0 and 3
+  EXPECT_THROW(H.add(n, 0, 1.0), std::logic_error);
 }
 
 }  // namespace
