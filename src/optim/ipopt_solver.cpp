@@ -6,6 +6,7 @@
 
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
+#include <IpUtils.hpp>
 
 #include "optim/kkt_solver.hpp"
 #include "optim/multipliers.hpp"
@@ -13,6 +14,9 @@
 #include "optim/redundancy.hpp"
 
 namespace ctap::optim {
+
+// reads of Ipopt's clocks on this thread, through the replacements at the end of this file
+thread_local long t_clock_reads = 0;
 
 const char* to_string(SolveStatus s) {
   switch (s) {
@@ -346,7 +350,9 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   std::unique_lock<std::mutex> mumps_turn(g_mumps, std::defer_lock);
   if (options.linear_solver == "mumps") mumps_turn.lock();
   const auto t_ipopt = std::chrono::steady_clock::now();
+  const long clock_reads = t_clock_reads;
   st = app->OptimizeTNLP(adapter);
+  result.ipopt_clock_reads = t_clock_reads - clock_reads;
   if (mumps_turn.owns_lock()) mumps_turn.unlock();
   const auto t_end = std::chrono::steady_clock::now();
   result.solve_time_s = std::chrono::duration<double>(t_end - t_start).count();
@@ -385,3 +391,28 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
 }
 
 }  // namespace ctap::optim
+
+// Ipopt 3.11's profiling clocks. Its timed tasks call CpuTime(), SysTime() and WallclockTime() at
+// every start and end, thousands of times a solve, and the first two are getrusage system calls
+// (about 1.3 us each on these machines): 20 % of a solve with the LDL KKT solver. Ipopt 3.14
+// stopped timing by default for this reason (coin-or/Ipopt#299); 3.11 has no option, but calls
+// these through its PLT, so these definitions replace its own in every process that links ctap:
+// a monotonic clock for both CPU and wall time, no system time. Ipopt's printed "CPU secs" are
+// then wall seconds; ctap's CPU limit is measured on the solving thread's clock (Adapter).
+namespace Ipopt {
+
+Number CpuTime() {
+  return WallclockTime();
+}
+
+Number SysTime() {
+  return 0.0;
+}
+
+Number WallclockTime() {
+  ++ctap::optim::t_clock_reads;
+  static const auto t0 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace Ipopt

@@ -71,8 +71,9 @@ struct OptimizerResult {
   SolveStatus status = SolveStatus::kFailed;
   std::string ipopt_status;  // Ipopt's own name, e.g. "Solve_Succeeded"
   int iterations = 0;
-  double solve_time_s = 0.0;  // wall time of the Ipopt call, setup included
-  double ipopt_time_s = 0.0;  // of which inside Ipopt (its iterations and linear algebra)
+  double solve_time_s = 0.0;   // wall time of the Ipopt call, setup included
+  double ipopt_time_s = 0.0;   // of which inside Ipopt (its iterations and linear algebra)
+  long ipopt_clock_reads = 0;  // Ipopt's profiling-clock reads, served by ctap's (ipopt_solver.cpp)
   double objective = 0.0;
   double constraint_violation = 0.0;
   std::string initial_guess;  // which start was used

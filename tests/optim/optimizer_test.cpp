@@ -176,6 +176,14 @@ TEST(Optimizer, LdlAndMumpsReachTheSameOptimum) {
   EXPECT_NEAR(l.plan.duration(), m.plan.duration(), 1e-4 * m.plan.duration());
 }
 
+// Ipopt reads its profiling clocks through ctap's replacements (a monotonic clock, not
+// getrusage: ipopt_solver.cpp), several times per iteration; ctap itself never calls them.
+TEST(Optimizer, IpoptReadsCtapsClocks) {
+  const OptimizerResult r = optimize(realworld_scenario(), OptimizerOptions{});
+  ASSERT_TRUE(r.ok()) << r.ipopt_status;
+  EXPECT_GT(r.ipopt_clock_reads, 10L * r.iterations);
+}
+
 // Solves in two threads at once give exactly the sequential results, with either KKT solver
 // (MUMPS's take turns).
 TEST(Optimizer, ConcurrentSolvesEqualSequentialOnes) {
