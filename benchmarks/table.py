@@ -18,16 +18,18 @@ def table(path):
           f"wall time {s['wall_time_s']:.0f} s")
     print()
     print("| planner | success | failures | overloads | worst tension / rating | time median [s] "
-          "| p95 [s] | iterations (median) | path median [m] | path / bound (median) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| p95 [s] | in Ipopt median [s] | iterations (median) | path median [m] | path / bound (median) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for name in s["planner_order"]:
         e = s["planners"][name]
         fails = ", ".join(f"{k} {v}" for k, v in e["failures"].items() if v) or "–"
         w = e.get("worst_tension")
         worst = f"{w['ratio']:.2f} ({w['cable']}, {w['scenario']})" if w else "–"
         it = e.get("iterations", {}).get("median")
+        solver = e.get("solver_time_s", {}).get("median")
         print(f"| `{name}` | {e['successes']}/{e['runs']} | {fails} | {e.get('overloads', 0)} | "
               f"{worst} | {seconds(e['planning_time_s']['median'])} | {seconds(e['planning_time_s']['p95'])} | "
+              f"{seconds(solver)} | "
               f"{'–' if it is None else f'{it:g}'} | {fmt(e['path_length_m']['median'])} | "
               f"{fmt(e['path_length_ratio']['median'])} |")
     print()

@@ -70,6 +70,7 @@ class HybridPlanner : public OfflinePlanner {
       o.plan = ro.trajectory;
       o.planning_time_s = r.solve_time_s + guess_s;
       o.iterations = r.iterations;
+      o.solver_time_s = r.ipopt_time_s;
       o.solver_status = r.ipopt_status;
       o.initial_guess = guess_name;
       note = "unrefined: the optimizer failed (" + why + "); the learned rollout is the plan";

@@ -179,7 +179,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["wall_time_s"] = wall_time_s;
   s["planners"] = json::object();
   for (const std::string& p : spec.planners) {
-    std::vector<double> time, length, ratio, iters, dec_mean, dec_max, track_rms, track_max;
+    std::vector<double> time, solver_time, length, ratio, iters, dec_mean, dec_max, track_rms,
+        track_max;
     int n = 0, ok = 0, overloads = 0;
     json worst_tension;
     json failures = json::object();
@@ -191,6 +192,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
       time.push_back(r["planning_time_s"]);
       if (r.contains("solver") && r["solver"]["iterations"].get<int>() >= 0)
         iters.push_back(r["solver"]["iterations"]);
+      if (r.contains("solver") && r["solver"].contains("time_s"))
+        solver_time.push_back(r["solver"]["time_s"]);
       if (r.contains("decision_time_s")) {
         dec_mean.push_back(r["decision_time_s"]["mean"]);
         dec_max.push_back(r["decision_time_s"]["max"]);
@@ -223,6 +226,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
                             {"mean", number_or_null(mean(time))},
                             {"p95", number_or_null(quantile(time, 0.95))},
                             {"max", number_or_null(quantile(time, 1.0))}};
+    if (!solver_time.empty())  // of the planning time, inside the NLP solver
+      e["solver_time_s"] = {{"median", quantile(solver_time, 0.5)}, {"mean", mean(solver_time)}};
     if (!dec_mean.empty())
       e["decision_time_s"] = {{"median", number_or_null(quantile(dec_mean, 0.5))},
                               {"max", number_or_null(quantile(dec_max, 1.0))}};
@@ -369,7 +374,8 @@ void write_bench_outputs(const std::string& dir, const json& s) {
                                         "max_tension_cable",
                                         "initial_guess"};
     for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c];
-    f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note\n";
+    // solver_time_s last: columns are only ever added at the end
+    f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note,solver_time_s\n";
     for (const json& r : s["runs"]) {
       for (size_t c = 0; c < cols.size(); ++c)
         f << (c ? "," : "") << (r.contains(cols[c]) ? csv_field(r[cols[c]]) : "");
@@ -378,7 +384,9 @@ void write_bench_outputs(const std::string& dir, const json& s) {
         << (solver ? csv_field(r["solver"]["status"]) : "") << ","
         << (dec ? csv_field(r["decision_time_s"]["mean"]) : "") << ","
         << (dec ? csv_field(r["decision_time_s"]["max"]) : "") << ","
-        << (r.contains("note") ? csv_field(r["note"]) : "") << "\n";
+        << (r.contains("note") ? csv_field(r["note"]) : "") << ","
+        << (solver && r["solver"].contains("time_s") ? csv_field(r["solver"]["time_s"]) : "")
+        << "\n";
     }
   }
   write_ompl_log(dir + "/benchmark.log", s);

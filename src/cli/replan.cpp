@@ -58,7 +58,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   std::vector<Vec3> velocity(seen.size(), Vec3::Zero());
   double seen_at = 0.0;
 
-  double solve_total = 0.0, solve_max = 0.0;
+  double solve_total = 0.0, solve_max = 0.0, ipopt_total = 0.0;
   int solves = 0, failed = 0, iterations = 0;
   std::string last_status;
   // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
@@ -85,6 +85,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
     solve_total += s;
+    ipopt_total += r.ipopt_time_s;
     solve_max = std::max(solve_max, s);
     ++solves;
     iterations += r.iterations;
@@ -136,6 +137,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   }
   r.planner = name();
   r.planning_time_s = solve_total;
+  r.solver_time_s = ipopt_total;
   r.iterations = iterations;
   r.initial_guess = "previous plan";
   char note[200];

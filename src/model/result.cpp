@@ -183,6 +183,7 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
   r.planner = planner;
   r.planning_time_s = outcome.planning_time_s;
   r.iterations = outcome.iterations;
+  r.solver_time_s = outcome.solver_time_s;
   r.solver_status = outcome.solver_status;
   r.initial_guess = outcome.initial_guess;
   r.note = outcome.note;
@@ -227,8 +228,10 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   j["min_clearance_m"] = r.min_clearance_m;
   j["min_clearance_body"] = r.min_clearance_body;
   j["reach_time_s"] = r.reach_time_s;
-  if (r.iterations >= 0 || !r.solver_status.empty())
+  if (r.iterations >= 0 || !r.solver_status.empty()) {
     j["solver"] = {{"iterations", r.iterations}, {"status", r.solver_status}};
+    if (r.solver_time_s >= 0.0) j["solver"]["time_s"] = r.solver_time_s;
+  }
   if (!r.initial_guess.empty()) j["initial_guess"] = r.initial_guess;
   if (!r.note.empty()) j["note"] = r.note;
   j["tracking"] = {{"platform_rms_m", r.tracking.platform_rms},

@@ -23,6 +23,7 @@ struct PlanOutcome {
   Trajectory plan;
   double planning_time_s = 0.0;
   int iterations = -1;  // optimizer iterations (-1: not an optimizer)
+  double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   std::string initial_guess;
   std::string note;  // fallbacks taken, etc.
@@ -83,6 +84,7 @@ struct PlanResult {
   std::string min_clearance_body;
   double reach_time_s = -1.0;  // simulated time of first reaching the target
   int iterations = -1;
+  double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   std::string initial_guess;
   std::string note;

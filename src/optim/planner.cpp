@@ -11,6 +11,7 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   o.plan = r.plan;
   o.planning_time_s = r.solve_time_s;
   o.iterations = r.iterations;
+  o.solver_time_s = r.ipopt_time_s;
   o.solver_status = r.ipopt_status;
   o.initial_guess = r.initial_guess;
   if (!r.ok()) {
@@ -56,6 +57,7 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
   faces.transcription.max_margin_certificates = false;
   OptimizerResult again = optimize(scenario, faces, guess, guess_name);
   again.solve_time_s += r.solve_time_s;
+  again.ipopt_time_s += r.ipopt_time_s;
   again.iterations += r.iterations;
   again.initial_guess += " (restarted with face certificates)";
   return again;

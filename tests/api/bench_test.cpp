@@ -70,6 +70,11 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
     EXPECT_TRUE(e.contains(k)) << k;
   EXPECT_EQ(e["success_rate"], 1.0);
   EXPECT_GE(s["runs"][0]["path_length_ratio"].get<double>(), 1.0);
+  // the time inside Ipopt: part of the planning time, per run and per planner
+  const double in_ipopt = s["runs"][0]["solver"]["time_s"];
+  EXPECT_GT(in_ipopt, 0.0);
+  EXPECT_LE(in_ipopt, s["runs"][0]["planning_time_s"].get<double>());
+  EXPECT_EQ(e["solver_time_s"]["median"], in_ipopt);
   EXPECT_EQ(s["hybrid_start"], "resolved");  // the run's settings are recorded
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
