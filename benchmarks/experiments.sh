@@ -22,9 +22,23 @@ run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
 run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
-# the KKT solver inside Ipopt, both in one go, then the paper run again on both cores
-run kkt/mumps --count 100 --seed 1 --planners opt,hybrid --linear-solver mumps
-run kkt/ldl --count 100 --seed 1 --planners opt,hybrid --linear-solver ldl
+# the KKT solver inside Ipopt: MUMPS and LDL interleaved ten cases at a time (shards, then
+# merged), so that the machine's drift falls on both alike; then the paper run on both cores
+if [ "$only" = all ] || [ "$only" = kkt ]; then
+  echo "== kkt: ctap bench --count 100 --seed 1 --planners opt,hybrid --linear-solver" \
+    "mumps|ldl, 10 interleaved shards" >&2
+  rm -rf out/kkt
+  for i in $(seq 1 10); do
+    for solver in mumps ldl; do
+      "$ctap" bench --count 100 --seed 1 --planners opt,hybrid --linear-solver "$solver" \
+        --shard "$i/10" --out "out/kkt/shards-$solver" >/dev/null
+    done
+  done
+  for solver in mumps ldl; do
+    "$ctap" bench merge out/kkt/shards-$solver/shard-* --out "out/kkt/$solver" >/dev/null
+    python3 benchmarks/table.py "out/kkt/$solver"
+  done
+fi
 run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2
 # the reward ablation: each policy without execution margins, as trained
 for p in shipped no_goal no_collision no_coordination; do
