@@ -116,13 +116,15 @@ void add_bench(CLI::App& app) {
     std::vector<nlohmann::json> shards;
     for (const std::string& d : a->merge_in) {
       const std::string path = d + "/summary.json";
-      try {
-        shards.push_back(nlohmann::json::parse(read_text_file(path)));
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(path + ": not a summary file: " + e.what());
-      }
+      shards.push_back(parse_json_text(read_text_file(path), path));
     }
-    const nlohmann::json s = merge_summaries(shards);
+    nlohmann::json s;
+    try {
+      s = merge_summaries(shards);
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError("bench merge: a shard's summary.json lacks what `ctap bench` writes: " +
+                       std::string(e.what()));
+    }
     write_bench_outputs(a->merge_out, s);
     print_table(s, std::cout);
     std::cout << "merged " << shards.size() << " shards into " << a->merge_out << "\n";

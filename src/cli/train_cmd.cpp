@@ -32,13 +32,8 @@ void add_train(CLI::App& app) {
     std::string cfg_path = a->config;
     if (cfg_path.empty() && !a->resume.empty()) cfg_path = a->resume + "/config.json";
     if (!cfg_path.empty()) {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(read_text_file(cfg_path));
-      } catch (const nlohmann::json::parse_error& e) {
-        throw InputError(cfg_path + ": malformed JSON: " + e.what());
-      }
-      config = rl::TrainConfig::from_json(j, cfg_path);
+      config =
+          rl::TrainConfig::from_json(parse_json_text(read_text_file(cfg_path), cfg_path), cfg_path);
     }
     if (a->steps > 0) config.total_steps = a->steps;
     std::cerr << "ctap train: " << config.total_steps << " steps into " << dir

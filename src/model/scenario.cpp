@@ -2,7 +2,9 @@
 
 #include "model/statics.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -48,8 +50,12 @@ class Reader {
     return {j_.at(key), source_, child_path(key)};
   }
   Reader at(size_t i) const { return {j_.at(i), source_, path_ + "[" + std::to_string(i) + "]"}; }
-  size_t array_size(const std::string& expected) const {
+  // the size of an array, at most `max` (ctap's input limits: scenario.hpp)
+  size_t array_size(const std::string& expected, size_t max = SIZE_MAX) const {
     if (!j_.is_array()) fail(expected);
+    if (j_.size() > max)
+      fail_plain("expected " + expected + ", at most " + std::to_string(max) + " of them, got " +
+                 std::to_string(j_.size()));
     return j_.size();
   }
 
@@ -86,8 +92,8 @@ class Reader {
     }
     return v;
   }
-  std::vector<Vec3> vec3_list() const {
-    const size_t n = array_size("a list of [x, y, z] positions");
+  std::vector<Vec3> vec3_list(size_t max) const {
+    const size_t n = array_size("a list of [x, y, z] positions", max);
     std::vector<Vec3> out;
     for (size_t i = 0; i < n; ++i) out.push_back(at(i).vec3());
     return out;
@@ -121,13 +127,22 @@ class Reader {
 };
 
 // JSON has no NaN or Infinity; files written by other tools still contain them. Quote such bare
-// tokens so the strict reader can name the key that holds one.
-std::string quote_non_finite_tokens(const std::string& text) {
+// tokens so the strict reader can name the key that holds one. Also refuses nesting deeper than
+// kMaxJsonDepth (nothing ctap reads nests deeper than 8; printing and destroying a value recurse
+// once per level).
+std::string quote_non_finite_tokens(const std::string& text, const std::string& source) {
   std::string out;
   out.reserve(text.size());
   bool in_string = false;
+  int depth = 0;
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
+    if (!in_string && (c == '[' || c == '{') && ++depth > kMaxJsonDepth) {
+      const size_t line = 1 + std::count(text.begin(), text.begin() + i, '\n');
+      throw InputError(source + ": malformed JSON at line " + std::to_string(line) +
+                       ": nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+    }
+    if (!in_string && (c == ']' || c == '}')) --depth;
     if (in_string) {
       out += c;
       if (c == '\\' && i + 1 < text.size())
@@ -182,9 +197,14 @@ std::string quote_non_finite_tokens(const std::string& text) {
   return out;
 }
 
+}  // namespace
+
 json parse_json_text(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxInputBytes)
+    throw InputError(source + ": " + std::to_string(text.size()) + " bytes; at most " +
+                     std::to_string(kMaxInputBytes) + " are read");
   try {
-    return json::parse(quote_non_finite_tokens(text));
+    return json::parse(quote_non_finite_tokens(text, source));
   } catch (const json::parse_error& e) {
     // e.byte is the position of the error; report it as line and column
     size_t line = 1, col = 1;
@@ -204,6 +224,8 @@ json parse_json_text(const std::string& text, const std::string& source) {
   }
 }
 
+namespace {
+
 RobotParams read_robot(const Reader& r) {
   RobotParams robot;
   r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
@@ -211,12 +233,12 @@ RobotParams read_robot(const Reader& r) {
                     "winch_stiffness", "winch_damping", "max_acceleration",
                     "planning_tension_fraction"});
   if (r.has("ground_anchors")) {
-    robot.ground_anchors = r["ground_anchors"].vec3_list();
+    robot.ground_anchors = r["ground_anchors"].vec3_list(kMaxCables);
     if (robot.ground_anchors.empty()) r["ground_anchors"].fail("at least one anchor");
   }
   if (r.has("aerial_cable_lengths")) {
     const Reader l = r["aerial_cable_lengths"];
-    const size_t n = l.array_size("a list of positive cable lengths");
+    const size_t n = l.array_size("a list of positive cable lengths", kMaxCables);
     if (n == 0) l.fail("at least one cable length");
     robot.aerial_cable_lengths.clear();
     for (size_t i = 0; i < n; ++i) robot.aerial_cable_lengths.push_back(l.at(i).positive());
@@ -245,10 +267,11 @@ Obstacle read_obstacle(const Reader& r) {
   if (r.has("vertices") || r.has("faces")) {
     if (r.has("center") || r.has("size"))
       r.fail_plain("give either center and size (a cuboid) or vertices and faces (a mesh)");
-    const std::vector<Vec3> vertices = r["vertices"].vec3_list();
+    const std::vector<Vec3> vertices = r["vertices"].vec3_list(kMaxMeshVertices);
     const Reader f = r["faces"];
     std::vector<std::array<int, 3>> faces;
-    for (size_t i = 0; i < f.array_size("a list of [i, j, k] vertex indices"); ++i) {
+    for (size_t i = 0; i < f.array_size("a list of [i, j, k] vertex indices", 2 * kMaxMeshVertices);
+         ++i) {
       const Reader fi = f.at(i);
       if (fi.array_size("3 vertex indices") != 3) fi.fail("3 vertex indices");
       std::array<int, 3> tri{};
@@ -302,13 +325,13 @@ Scenario scenario_from_json(const json& j, const std::string& source) {
   if (r.has("robot")) s.robot = read_robot(r["robot"]);
   if (r.has("obstacles")) {
     const Reader o = r["obstacles"];
-    for (size_t i = 0; i < o.array_size("a list of obstacles"); ++i)
+    for (size_t i = 0; i < o.array_size("a list of obstacles", kMaxObstacles); ++i)
       s.obstacles.push_back(read_obstacle(o.at(i)));
   }
   s.start = r["start"].vec3();
   s.target = r["target"].vec3();
   if (r.has("start_aerial")) {
-    s.start_aerial = r["start_aerial"].vec3_list();
+    s.start_aerial = r["start_aerial"].vec3_list(kMaxCables);
     if (static_cast<int>(s.start_aerial.size()) != s.robot.n_aerial())
       r["start_aerial"].fail(std::to_string(s.robot.n_aerial()) + " UAV positions (one per cable)");
   } else {
@@ -417,9 +440,17 @@ Scenario parse_scenario(const std::string& text, const std::string& source) {
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // in pieces, so that a file over the limit (or an endless pipe) is refused without reading it
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxInputBytes)
+      throw InputError(path + ": larger than " + std::to_string(kMaxInputBytes >> 20) +
+                       " MiB; ctap reads no input that large");
+  }
+  if (in.bad()) throw InputError(path + ": cannot read file");
+  return text;
 }
 
 void write_text_file(const std::string& path, const std::string& text) {
@@ -440,7 +471,7 @@ Suite parse_suite(const std::string& text, const std::string& source) {
   Suite suite;
   suite.name = r.has("name") ? r["name"].string() : "suite";
   const Reader list = r["scenarios"];
-  for (size_t i = 0; i < list.array_size("a list of scenarios"); ++i)
+  for (size_t i = 0; i < list.array_size("a list of scenarios", kMaxScenarios); ++i)
     suite.scenarios.push_back(scenario_from_json(
         j.at("scenarios").at(i), source + ": scenarios[" + std::to_string(i) + "]"));
   return suite;

@@ -1,6 +1,7 @@
 // Scenarios and suites: the files users write (interface.md), with strict validation.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -63,8 +64,20 @@ nlohmann::json to_json(const Scenario& s);
 nlohmann::json to_json(const Suite& s);
 nlohmann::json to_json(const RobotParams& r);
 
-// Read a whole file; throws InputError naming it when it cannot be read.
+// Limits of what ctap reads: any input larger or deeper is bad input, not an allocation or a
+// recursion without bound.
+constexpr size_t kMaxInputBytes = size_t{64} << 20;  // a file
+constexpr int kMaxJsonDepth = 64;                    // nesting of JSON arrays and objects
+constexpr size_t kMaxObstacles = 1000;               // per scenario
+constexpr size_t kMaxMeshVertices = 10000;           // per obstacle (and faces)
+constexpr size_t kMaxScenarios = 100000;             // per suite
+constexpr size_t kMaxCables = 16;                    // aerial, and ground
+
+// Read a whole file (at most kMaxInputBytes); throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::string& path);
+// Parse JSON text (NaN and Infinity tokens kept for the readers to name); throws InputError with
+// the line and column of a syntax error, for inputs over the limits above too.
+nlohmann::json parse_json_text(const std::string& text, const std::string& source);
 // Write a whole file; throws InputError naming it when it cannot be written.
 void write_text_file(const std::string& path, const std::string& text);
 

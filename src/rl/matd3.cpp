@@ -644,7 +644,9 @@ void Trainer::restore() {
   const std::string dst = dir_ + "/checkpoint";
   if (!fs::exists(dst + "/state.json"))
     throw InputError(dst + ": no checkpoint to resume from (state.json missing)");
-  const json st = json::parse(read_text_file(dst + "/state.json"));
+  const json st = parse_json_text(read_text_file(dst + "/state.json"), dst + "/state.json");
+  if (!st.is_object() || !st.contains("config"))
+    throw InputError(dst + "/state.json: expected an object with the run's config");
   // the same run: only its schedule may change (training for longer, with less noise, at the
   // final obstacle sizes, evaluated and kept differently); networks, rewards, learning and seeds
   // may not (keys added to TrainConfig since the checkpoint take their defaults)

@@ -128,11 +128,7 @@ Policy load_policy(const std::string& path) {
     fail("checksum mismatch: the file is corrupt or truncated");
   if (16 + static_cast<size_t>(len) > bytes.size() - 8) fail("header length beyond the file");
   Policy p;
-  try {
-    p.header = nlohmann::json::parse(bytes.substr(16, len));
-  } catch (const nlohmann::json::exception& e) {
-    fail(std::string("header is not JSON: ") + e.what());
-  }
+  p.header = parse_json_text(bytes.substr(16, len), path + ": header");
   size_t pos = 16 + len;
   const size_t end = bytes.size() - 8;
   try {
@@ -146,6 +142,9 @@ Policy load_policy(const std::string& path) {
       for (size_t l = 0; l + 1 < layers.size(); ++l) {
         const int in = layers[l], out = layers[l + 1];
         if (in <= 0 || out <= 0) fail("layer sizes must be positive");
+        // (bounded before multiplying: the weights must fit in the file anyway)
+        if (static_cast<size_t>(in) > end || static_cast<size_t>(out) > end)
+          fail("a layer size beyond the file's size");
         const size_t need = (static_cast<size_t>(in) * out + out) * sizeof(float);
         if (pos + need > end) fail("weights end before the sizes in the header say");
         Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> W(out, in);

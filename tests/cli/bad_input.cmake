@@ -14,6 +14,8 @@ set(cases
   "cable_type.json|robot.aerial_cable_lengths[1]: expected a positive number"
   "start_ratings.json|robot.tension_max_aerial: the start needs"
   "start_pretension.json|robot.tension_max_ground: the start needs 10.3 N on cable ground0"
+  "deep_nesting.json|malformed JSON at line 1: nested deeper than 64 levels"
+  "too_many_obstacles.json|obstacles: expected a list of obstacles, at most 1000 of them, got 1001"
 )
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")

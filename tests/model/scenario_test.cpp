@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include <nlohmann/json.hpp>
 
 #include "model/lower_bound.hpp"
@@ -79,7 +82,9 @@ INSTANTIATE_TEST_SUITE_P(
                               "target: expected a point inside the workspace"},
                       BadCase{"anchor_inside.json", "robot.ground_anchors[0]"},
                       BadCase{"aerial_count.json", "start_aerial"},
-                      BadCase{"cable_type.json", "robot.aerial_cable_lengths[1]"}),
+                      BadCase{"cable_type.json", "robot.aerial_cable_lengths[1]"},
+                      BadCase{"deep_nesting.json", "nested deeper than 64 levels"},
+                      BadCase{"too_many_obstacles.json", "at most 1000 of them, got 1001"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) {
       const std::string f = param_info.param.file;
       return f.substr(0, f.find('.'));
@@ -110,6 +115,46 @@ TEST(Scenario, BadFaceIndexIsNamed) {
     EXPECT_NE(std::string(e.what()).find("obstacles[0].faces[3][2]"), std::string::npos)
         << e.what();
   }
+}
+
+// Inputs over ctap's limits are refused before they are read or built (scenario.hpp): a file
+// over kMaxInputBytes, a mesh or a robot beyond its counts.
+TEST(Scenario, InputsOverTheLimitsAreBadInput) {
+  const std::string big = ::testing::TempDir() + "ctap_big.json";
+  {
+    std::ofstream f(big, std::ios::binary);
+    const std::string block(1 << 20, ' ');
+    for (size_t mb = 0; mb <= kMaxInputBytes >> 20; ++mb) f << block;
+  }
+  auto error = [](auto&& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error([&] { load_scenario(big); }).find("larger than 64 MiB"), std::string::npos);
+  std::filesystem::remove(big);
+  EXPECT_NE(
+      error([] { parse_scenario(std::string(kMaxInputBytes + 1, ' '), "text"); }).find("at most"),
+      std::string::npos);
+  std::string vertices = "[";
+  for (size_t i = 0; i <= kMaxMeshVertices; ++i)
+    vertices += (i ? ",[0,0," : "[0,0,") + std::to_string(i) + "]";
+  vertices += "]";
+  EXPECT_NE(error([&] {
+              parse_scenario(R"({"obstacles": [{"vertices": )" + vertices + R"(, "faces": []}]})",
+                             "mesh.json");
+            }).find("obstacles[0].vertices: expected a list of [x, y, z] positions, at most"),
+            std::string::npos);
+  std::string lengths = "[";
+  for (size_t i = 0; i <= kMaxCables; ++i) lengths += std::string(i ? "," : "") + "1.0";
+  EXPECT_NE(
+      error([&] {
+        parse_scenario(R"({"robot": {"aerial_cable_lengths": )" + lengths + "]}}", "r.json");
+      }).find("robot.aerial_cable_lengths: expected a list of positive cable lengths, at most 16"),
+      std::string::npos);
 }
 
 TEST(PaperSuite, DeterministicPerSeed) {

@@ -61,6 +61,42 @@ TEST(Policy, CorruptOrForeignFilesAreRejectedClearly) {
   }
 }
 
+// A well-formed file (magic, version, checksum) around a hostile header: what a fuzzer or a
+// careless tool writes. Sizes that would allocate without bound, deep nesting, wrong types.
+TEST(Policy, HostileHeadersInValidFilesAreBadInput) {
+  auto file = [](const std::string& header, size_t weight_bytes) {
+    std::string b("CTAPPOL\0", 8);
+    const std::uint32_t version = 1, len = static_cast<std::uint32_t>(header.size());
+    b.append(reinterpret_cast<const char*>(&version), 4);
+    b.append(reinterpret_cast<const char*>(&len), 4);
+    b += header;
+    b += std::string(weight_bytes, '\0');
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a, as the format's checksum
+    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+    b.append(reinterpret_cast<const char*>(&h), 8);
+    return b;
+  };
+  const std::string path = tmp_path("hostile.ctp");
+  auto expect_error = [&](const std::string& header, size_t weight_bytes, const std::string& what) {
+    std::ofstream(path, std::ios::binary) << file(header, weight_bytes);
+    try {
+      load_policy(path);
+      ADD_FAILURE() << "accepted: " << header.substr(0, 80);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  // 2^31 - 1 squared times four bytes wraps a 64-bit size: refused before multiplying
+  expect_error(
+      R"({"negative_slope":0.01,"agents":[{"name":"a","layers":[2147483647,2147483647]}]})", 64,
+      "a layer size beyond the file's size");
+  expect_error(R"({"negative_slope":0.01,"agents":[{"name":"a","layers":[3,2]}]})", 4,
+               "weights end before");
+  expect_error(std::string(100, '[') + std::string(100, ']'), 0, "nested deeper than 64");
+  expect_error(R"({"negative_slope":"x","agents":[]})", 0, "header lacks a field");
+  expect_error("{not json", 0, "malformed JSON");
+}
+
 TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
   const Policy p = random_policy(RobotParams{}, {32, 32}, 3);
   DecentralizedTeam threaded(p, true), sequential(p, false);
