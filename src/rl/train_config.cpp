@@ -1,0 +1,164 @@
+#include "rl/train_config.hpp"
+
+#include <algorithm>
+#include <type_traits>
+
+#include "model/scenario.hpp"
+
+namespace ctap::rl {
+
+using nlohmann::json;
+
+json TrainConfig::to_json() const {
+  json j;
+  j["seed"] = seed;
+  j["hidden"] = hidden;
+  j["negative_slope"] = negative_slope;
+  j["actor_lr"] = actor_lr;
+  j["critic_lr"] = critic_lr;
+  j["batch"] = batch;
+  j["gamma"] = gamma;
+  j["tau"] = tau;
+  j["policy_noise"] = policy_noise;
+  j["noise_clip"] = noise_clip;
+  j["policy_delay"] = policy_delay;
+  j["exploration_noise"] = exploration_noise;
+  j["exploration_noise_final"] = exploration_noise_final;
+  j["buffer_size"] = buffer_size;
+  j["warmup_steps"] = warmup_steps;
+  j["envs"] = envs;
+  j["updates_per_step"] = updates_per_step;
+  j["total_steps"] = total_steps;
+  j["phase1"] = phase1;
+  j["phase2"] = phase2;
+  j["curriculum_start"] = curriculum_start;
+  j["curriculum_end"] = curriculum_end;
+  j["episode_time"] = episode_time;
+  j["backend"] = backend;
+  j["eval_every"] = eval_every;
+  j["eval_episodes"] = eval_episodes;
+  j["keep_snapshots"] = keep_snapshots;
+  j["checkpoint_every"] = checkpoint_every;
+  j["obstacle_free"] = obstacle_free;
+  j["end_on_overload"] = end_on_overload;
+  j["target_max_distance"] = target_max_distance;
+  j["init_from"] = init_from;
+  j["reward"] = {{"goal", reward.goal},
+                 {"collision", reward.collision},
+                 {"coordination", reward.coordination},
+                 {"progress", reward.progress},
+                 {"reach_bonus", reward.reach_bonus},
+                 {"step_cost", reward.step_cost},
+                 {"collision_penalty", reward.collision_penalty},
+                 {"collision_margin", reward.collision_margin},
+                 {"shaping", reward.shaping},
+                 {"shaping_margin", reward.shaping_margin},
+                 {"slack", reward.slack},
+                 {"tension", reward.tension},
+                 {"separation", reward.separation},
+                 {"blocked_penalty", reward.blocked_penalty},
+                 {"broken_penalty", reward.broken_penalty},
+                 {"overload_penalty", reward.overload_penalty}};
+  return j;
+}
+
+namespace {
+
+template <class T>
+void read_key(const json& j, const std::string& key, T& out, const std::string& where) {
+  if (!j.contains(key)) return;
+  try {
+    out = j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw InputError(where + ": " + key + ": expected " +
+                     (std::is_same_v<T, bool> ? "true or false" : "a number or list of numbers") +
+                     ", got " + j.at(key).dump());
+  }
+}
+
+}  // namespace
+
+TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
+  TrainConfig c;
+  if (!j.is_object()) throw InputError(source + ": expected a JSON object");
+  const json defaults = c.to_json();
+  for (const auto& [k, v] : j.items())
+    if (!defaults.contains(k)) throw InputError(source + ": " + k + ": unknown key");
+  read_key(j, "seed", c.seed, source);
+  read_key(j, "hidden", c.hidden, source);
+  read_key(j, "negative_slope", c.negative_slope, source);
+  read_key(j, "actor_lr", c.actor_lr, source);
+  read_key(j, "critic_lr", c.critic_lr, source);
+  read_key(j, "batch", c.batch, source);
+  read_key(j, "gamma", c.gamma, source);
+  read_key(j, "tau", c.tau, source);
+  read_key(j, "policy_noise", c.policy_noise, source);
+  read_key(j, "noise_clip", c.noise_clip, source);
+  read_key(j, "policy_delay", c.policy_delay, source);
+  read_key(j, "exploration_noise", c.exploration_noise, source);
+  read_key(j, "exploration_noise_final", c.exploration_noise_final, source);
+  read_key(j, "buffer_size", c.buffer_size, source);
+  read_key(j, "warmup_steps", c.warmup_steps, source);
+  read_key(j, "envs", c.envs, source);
+  read_key(j, "updates_per_step", c.updates_per_step, source);
+  read_key(j, "total_steps", c.total_steps, source);
+  read_key(j, "phase1", c.phase1, source);
+  read_key(j, "phase2", c.phase2, source);
+  read_key(j, "curriculum_start", c.curriculum_start, source);
+  read_key(j, "curriculum_end", c.curriculum_end, source);
+  read_key(j, "episode_time", c.episode_time, source);
+  read_key(j, "backend", c.backend, source);
+  read_key(j, "init_from", c.init_from, source);
+  read_key(j, "eval_every", c.eval_every, source);
+  read_key(j, "eval_episodes", c.eval_episodes, source);
+  read_key(j, "keep_snapshots", c.keep_snapshots, source);
+  read_key(j, "checkpoint_every", c.checkpoint_every, source);
+  read_key(j, "obstacle_free", c.obstacle_free, source);
+  read_key(j, "end_on_overload", c.end_on_overload, source);
+  read_key(j, "target_max_distance", c.target_max_distance, source);
+  if (j.contains("reward")) {
+    const json& r = j.at("reward");
+    const std::string w = source + ": reward";
+    if (!r.is_object()) throw InputError(w + ": expected an object");
+    for (const auto& [k, v] : r.items())
+      if (!defaults["reward"].contains(k)) throw InputError(w + "." + k + ": unknown key");
+    read_key(r, "goal", c.reward.goal, w);
+    read_key(r, "collision", c.reward.collision, w);
+    read_key(r, "coordination", c.reward.coordination, w);
+    read_key(r, "progress", c.reward.progress, w);
+    read_key(r, "reach_bonus", c.reward.reach_bonus, w);
+    read_key(r, "step_cost", c.reward.step_cost, w);
+    read_key(r, "collision_penalty", c.reward.collision_penalty, w);
+    read_key(r, "collision_margin", c.reward.collision_margin, w);
+    read_key(r, "shaping", c.reward.shaping, w);
+    read_key(r, "shaping_margin", c.reward.shaping_margin, w);
+    read_key(r, "slack", c.reward.slack, w);
+    read_key(r, "tension", c.reward.tension, w);
+    read_key(r, "separation", c.reward.separation, w);
+    read_key(r, "blocked_penalty", c.reward.blocked_penalty, w);
+    read_key(r, "broken_penalty", c.reward.broken_penalty, w);
+    read_key(r, "overload_penalty", c.reward.overload_penalty, w);
+  }
+  auto check = [&](bool ok, const std::string& key, const std::string& expected) {
+    if (!ok) throw InputError(source + ": " + key + ": expected " + expected);
+  };
+  check(!c.hidden.empty() &&
+            std::all_of(c.hidden.begin(), c.hidden.end(), [](int h) { return h > 0; }),
+        "hidden", "a non-empty list of positive layer widths");
+  check(c.batch > 0, "batch", "a positive batch size");
+  check(c.backend == "mujoco" || c.backend == "quasi_static", "backend",
+        "\"mujoco\" or \"quasi_static\"");
+  check(c.envs > 0, "envs", "a positive number of environments");
+  check(c.total_steps > 0, "total_steps", "a positive number of steps");
+  check(c.buffer_size >= c.batch, "buffer_size", "at least the batch size");
+  check(c.gamma > 0 && c.gamma < 1, "gamma", "a discount in (0, 1)");
+  check(c.tau > 0 && c.tau <= 1, "tau", "a value in (0, 1]");
+  check(c.policy_delay >= 1, "policy_delay", "at least 1");
+  check(c.curriculum_start.size() == 3 && c.curriculum_end.size() == 3, "curriculum_start",
+        "3 sizes [length, width, height] (and curriculum_end too)");
+  check(c.phase1 >= 0 && c.phase2 >= 0 && c.phase1 + c.phase2 <= 1, "phase1",
+        "fractions phase1 + phase2 <= 1");
+  return c;
+}
+
+}  // namespace ctap::rl

@@ -1,0 +1,61 @@
+// The training run's configuration (the JSON of `ctap train --config`), without libtorch.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "model/env.hpp"
+
+namespace ctap::rl {
+
+// Every hyper-parameter in one place. Defaults: the paper where it says (learning rates, batch,
+// leaky-ReLU MLPs with tanh output, phases, curriculum), ours where it does not.
+struct TrainConfig {
+  std::uint64_t seed = 1;
+  std::vector<int> hidden{128, 128, 128};  // paper: 3 x 256; narrower fits this 2-core budget
+  float negative_slope = 0.01f;
+  double actor_lr = 1e-3, critic_lr = 1e-4;  // paper
+  int batch = 256;                           // paper
+  double gamma = 0.98;
+  double tau = 0.005;                           // soft target updates
+  double policy_noise = 0.2, noise_clip = 0.5;  // target-policy smoothing, in action units
+  int policy_delay = 2;                         // actor and target updates every 2 critic updates
+  double exploration_noise = 0.2;               // Gaussian, in action units, decays to the final
+  double exploration_noise_final = 0.05;
+  long buffer_size = 400000;
+  long warmup_steps = 5000;             // random actions before learning
+  int envs = 8;                         // environments stepped together
+  double updates_per_step = 0.25;       // gradient updates per environment transition
+  long total_steps = 1000000;           // environment transitions
+  double phase1 = 0.15, phase2 = 0.15;  // fractions: no obstacle, then small obstacles
+  // curriculum of phase 3: the largest obstacle grows from the first to the second
+  std::vector<double> curriculum_start{0.2, 0.2, 0.1}, curriculum_end{0.6, 0.6, 1.2};
+  double episode_time = 30.0;  // [s] per training episode (then truncated)
+  // the MuJoCo simulation (the judge itself; cables slightly elastic) or the quasi-static model
+  // (exact statics; motions the cables forbid are blocked)
+  std::string backend = "mujoco";
+  RewardConfig reward;
+  long eval_every = 50000;  // transitions between evaluations
+  int eval_episodes = 40;   // seeded validation cases (quasi-static)
+  // also export the actors at every evaluation as snapshots/policy-STEP.ctp (to choose among them
+  // on a larger validation suite afterwards)
+  bool keep_snapshots = false;
+  long checkpoint_every = 50000;
+  bool obstacle_free = false;  // train on phase 1 only (the small-task test)
+  // an overloaded cable ends the episode as the judge ends a run (false: only the tension
+  // reward sees it, a gentler task for early training)
+  bool end_on_overload = true;
+  double target_max_distance = 1e9;  // targets within this of the start [m]
+  // fine-tuning: start from the networks (and optimizer states) of this run folder's checkpoint
+  // instead of a random initialization ("" : random, from `seed`)
+  std::string init_from;
+
+  nlohmann::json to_json() const;
+  // Strict: unknown keys and wrong types are InputError naming `source` and the key.
+  static TrainConfig from_json(const nlohmann::json& j, const std::string& source);
+};
+
+}  // namespace ctap::rl
