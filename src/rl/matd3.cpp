@@ -441,22 +441,22 @@ void Trainer::checkpoint() {
       torch::save(x, tmp + "/agent" + std::to_string(i) + "_" + part + ".pt");
     });
   replay_.save(tmp + "/replay.bin");
-  json st;
-  st["step"] = step_;
-  st["episodes"] = episodes_;
-  st["updates"] = updates_;
-  st["update_debt"] = update_debt_;
-  st["best_eval"] = best_eval_;
-  st["last_eval"] = last_eval_;
-  st["wall_s"] =
+  CheckpointState st;
+  st.step = step_;
+  st.episodes = episodes_;
+  st.updates = updates_;
+  st.update_debt = update_debt_;
+  st.best_eval = best_eval_;
+  st.last_eval = last_eval_;
+  st.wall_s =
       wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  st["config"] = c_.to_json();
+  st.config = c_;
   // the generator state, so noise and sampling continue as they would have
-  st["rng"] = rng_.state();
+  st.rng = rng_.state();
   // environments restart fresh episodes on resume (their in-flight episodes are dropped)
   {
     std::ofstream f(tmp + "/state.json");
-    f << st.dump();
+    f << st.to_json().dump();
   }
   fs::remove_all(dst + ".old");
   if (fs::exists(dst)) fs::rename(dst, dst + ".old");
@@ -489,13 +489,13 @@ void Trainer::restore() {
   const std::string dst = dir_ + "/checkpoint";
   if (!fs::exists(dst + "/state.json"))
     throw InputError(dst + ": no checkpoint to resume from (state.json missing)");
-  const json st = parse_json_text(read_text_file(dst + "/state.json"), dst + "/state.json");
-  if (!st.is_object() || !st.contains("config"))
-    throw InputError(dst + "/state.json: expected an object with the run's config");
+  const CheckpointState st = CheckpointState::from_json(
+      parse_json_text(read_text_file(dst + "/state.json"), dst + "/state.json"),
+      dst + "/state.json");
   // the same run: only its schedule may change (training for longer, with less noise, at the
   // final obstacle sizes, evaluated and kept differently); networks, rewards, learning and seeds
   // may not (keys added to TrainConfig since the checkpoint take their defaults)
-  json saved = TrainConfig::from_json(st["config"], dst + "/state.json").to_json();
+  json saved = st.config.to_json();
   json now = c_.to_json();
   std::string changed;
   for (const auto& [key, value] : now.items()) {
@@ -510,14 +510,14 @@ void Trainer::restore() {
   load_networks(dst);
   // the replay buffer is large and may be left out of a shipped checkpoint: then it refills
   if (fs::exists(dst + "/replay.bin")) replay_.load(dst + "/replay.bin");
-  step_ = st["step"];
-  episodes_ = st["episodes"];
-  updates_ = st["updates"];
-  update_debt_ = st["update_debt"];
-  best_eval_ = st["best_eval"];
-  last_eval_ = st["last_eval"];
-  wall_before_ = st["wall_s"];
-  rng_.set_state(st["rng"].get<std::array<std::uint64_t, 4>>());
+  step_ = st.step;
+  episodes_ = st.episodes;
+  updates_ = st.updates;
+  update_debt_ = st.update_debt;
+  best_eval_ = st.best_eval;
+  last_eval_ = st.last_eval;
+  wall_before_ = st.wall_s;
+  rng_.set_state(st.rng);
   torch::manual_seed(static_cast<std::uint64_t>(c_.seed + step_));
   // drop log rows written after the checkpoint by the run that stopped
   for (const char* name : {"/train_log.csv", "/eval_log.csv"}) {

@@ -112,7 +112,10 @@ void save_policy(const Policy& policy, const std::string& path) {
 }
 
 Policy load_policy(const std::string& path) {
-  const std::string bytes = read_text_file(path);
+  return parse_policy(read_text_file(path), path);
+}
+
+Policy parse_policy(const std::string& bytes, const std::string& path) {
   auto fail = [&](const std::string& what) { throw InputError(path + ": " + what); };
   if (bytes.size() < 8 + 8 + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     fail("not a ctap policy file (expected the magic bytes CTAPPOL)");

@@ -47,6 +47,8 @@ Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, s
 // Throws InputError naming the file and what is wrong (not a policy file, version, sizes,
 // truncated, checksum mismatch).
 Policy load_policy(const std::string& path);
+// The same from the file's bytes, `source` naming them in messages.
+Policy parse_policy(const std::string& bytes, const std::string& source);
 void save_policy(const Policy& policy, const std::string& path);
 
 }  // namespace ctap::rl

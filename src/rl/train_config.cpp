@@ -158,7 +158,48 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
         "3 sizes [length, width, height] (and curriculum_end too)");
   check(c.phase1 >= 0 && c.phase2 >= 0 && c.phase1 + c.phase2 <= 1, "phase1",
         "fractions phase1 + phase2 <= 1");
+  // sizes that allocate: bounded, so that a typo is an error and not an out-of-memory
+  check(c.hidden.size() <= 16 &&
+            std::all_of(c.hidden.begin(), c.hidden.end(), [](int h) { return h <= 4096; }),
+        "hidden", "at most 16 layers of at most 4096 units");
+  check(c.batch <= 65536, "batch", "a batch of at most 65536");
+  check(c.envs <= 256, "envs", "at most 256 environments");
+  check(c.buffer_size <= 10000000, "buffer_size", "at most 10,000,000 transitions");
+  check(c.eval_episodes >= 0 && c.eval_episodes <= 100000, "eval_episodes",
+        "0 to 100,000 episodes");
   return c;
+}
+
+json CheckpointState::to_json() const {
+  return {{"step", step},
+          {"episodes", episodes},
+          {"updates", updates},
+          {"update_debt", update_debt},
+          {"best_eval", best_eval},
+          {"last_eval", last_eval},
+          {"wall_s", wall_s},
+          {"config", config.to_json()},
+          {"rng", rng}};
+}
+
+CheckpointState CheckpointState::from_json(const json& j, const std::string& source) {
+  if (!j.is_object()) throw InputError(source + ": expected a JSON object");
+  CheckpointState s;
+  for (const char* key : {"step", "episodes", "updates", "update_debt", "best_eval", "last_eval",
+                          "wall_s", "config", "rng"})
+    if (!j.contains(key)) throw InputError(source + ": " + key + ": missing key");
+  read_key(j, "step", s.step, source);
+  read_key(j, "episodes", s.episodes, source);
+  read_key(j, "updates", s.updates, source);
+  read_key(j, "update_debt", s.update_debt, source);
+  read_key(j, "best_eval", s.best_eval, source);
+  read_key(j, "last_eval", s.last_eval, source);
+  read_key(j, "wall_s", s.wall_s, source);
+  read_key(j, "rng", s.rng, source);
+  if (s.step < 0 || s.episodes < 0 || s.updates < 0)
+    throw InputError(source + ": step, episodes and updates: expected non-negative counts");
+  s.config = TrainConfig::from_json(j.at("config"), source + ": config");
+  return s;
 }
 
 }  // namespace ctap::rl

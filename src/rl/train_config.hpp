@@ -1,6 +1,7 @@
 // The training run's configuration (the JSON of `ctap train --config`), without libtorch.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -56,6 +57,18 @@ struct TrainConfig {
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.
   static TrainConfig from_json(const nlohmann::json& j, const std::string& source);
+};
+
+// A checkpoint's metadata (checkpoint/state.json): the run's configuration and where it stopped.
+struct CheckpointState {
+  TrainConfig config;
+  long step = 0, episodes = 0, updates = 0;
+  double update_debt = 0.0, best_eval = -1.0, last_eval = -1.0, wall_s = 0.0;
+  std::array<std::uint64_t, 4> rng{};  // the trainer's generator
+
+  nlohmann::json to_json() const;
+  // Strict: every key required, with its type; InputError naming `source` and the key.
+  static CheckpointState from_json(const nlohmann::json& j, const std::string& source);
 };
 
 }  // namespace ctap::rl

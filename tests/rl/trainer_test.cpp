@@ -43,6 +43,30 @@ TEST(Trainer, ConfigIsStrict) {
   EXPECT_EQ(c.hidden, (std::vector<int>{64, 64}));
   EXPECT_FALSE(c.reward.goal);
   EXPECT_EQ(TrainConfig::from_json(c.to_json(), "round trip").to_json(), c.to_json());
+  // sizes that would allocate without bound
+  EXPECT_THROW(TrainConfig::from_json({{"hidden", {1000000000}}}, "cfg.json"), InputError);
+  EXPECT_THROW(TrainConfig::from_json({{"buffer_size", 1000000000000L}}, "cfg.json"), InputError);
+  EXPECT_THROW(TrainConfig::from_json({{"envs", 100000}}, "cfg.json"), InputError);
+}
+
+// The committed checkpoint's metadata reads strictly and round-trips; a missing or mistyped key
+// is bad input naming it (a resume reads nothing unchecked).
+TEST(Trainer, CheckpointStateIsStrict) {
+  const std::string path = std::string(CTAP_SOURCE_DIR) + "/data/policy/checkpoint/state.json";
+  const nlohmann::json j = parse_json_text(read_text_file(path), path);
+  const CheckpointState st = CheckpointState::from_json(j, path);
+  EXPECT_GT(st.step, 0);
+  EXPECT_EQ(CheckpointState::from_json(st.to_json(), "round trip").to_json(), st.to_json());
+  nlohmann::json missing = j;
+  missing.erase("rng");
+  EXPECT_THROW(CheckpointState::from_json(missing, "state.json"), InputError);
+  nlohmann::json mistyped = j;
+  mistyped["step"] = "many";
+  EXPECT_THROW(CheckpointState::from_json(mistyped, "state.json"), InputError);
+  mistyped = j;
+  mistyped["rng"] = {1, 2};
+  EXPECT_THROW(CheckpointState::from_json(mistyped, "state.json"), InputError);
+  EXPECT_THROW(CheckpointState::from_json(nlohmann::json::array(), "state.json"), InputError);
 }
 
 // A run small enough for a test: checkpoints and evaluations every 2,000 steps.
