@@ -16,6 +16,8 @@ add_executable(ctap_tests
   model/env_test.cpp
   rl/policy_test.cpp
   rl/trainer_test.cpp
+  fuzz/corpus_test.cpp
+  fuzz/targets.cpp
 )
 target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

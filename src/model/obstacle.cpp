@@ -1,6 +1,9 @@
 #include "model/obstacle.hpp"
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
+#include <utility>
 
 #include <fcl/narrowphase/distance.h>
 #include <Eigen/Geometry>
@@ -42,6 +45,8 @@ constexpr double kProbeRadius = 1e-7;
 
 Obstacle Obstacle::cuboid(const Vec3& bottom_center, const Vec3& size) {
   Obstacle o;
+  o.bottom_center_ = bottom_center;
+  o.size_ = size;
   o.box_.lo = {bottom_center.x() - 0.5 * size.x(), bottom_center.y() - 0.5 * size.y(),
                bottom_center.z()};
   o.box_.hi = o.box_.lo + size;
@@ -91,6 +96,15 @@ Obstacle Obstacle::convex_mesh(std::vector<Vec3> vertices, std::vector<std::arra
     for (size_t k = 0; k < normals.size(); ++k)
       if (normals[k].dot(v) > offsets[k] + 1e-7 * scale)
         throw std::invalid_argument("the faces do not bound a convex solid");
+  // a closed surface: every edge between exactly two faces (FCL's convex shape requires it)
+  std::map<std::pair<int, int>, int> edges;
+  for (const auto& f : faces)
+    for (int e = 0; e < 3; ++e) ++edges[std::minmax(f[e], f[(e + 1) % 3])];
+  for (const auto& [edge, count] : edges)
+    if (count != 2)
+      throw std::invalid_argument("the faces do not close a surface: edge " +
+                                  std::to_string(edge.first) + "-" + std::to_string(edge.second) +
+                                  " is in " + std::to_string(count) + " faces, expected 2");
   o.halfspaces_.A.resize(static_cast<Eigen::Index>(normals.size()), 3);
   o.halfspaces_.b.resize(static_cast<Eigen::Index>(normals.size()));
   for (size_t k = 0; k < normals.size(); ++k) {

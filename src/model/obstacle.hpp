@@ -26,11 +26,13 @@ class Obstacle {
   static Obstacle convex_mesh(std::vector<Vec3> vertices, std::vector<std::array<int, 3>> faces);
 
   bool is_cuboid() const { return mesh_ == nullptr; }
-  // cuboid parameters (for a mesh: its bounding box)
+  // cuboid parameters, as given (so that a scenario writes back exactly as it was read); for a
+  // mesh, its bounding box's
   Vec3 bottom_center() const {
+    if (is_cuboid()) return bottom_center_;
     return {0.5 * (box_.lo.x() + box_.hi.x()), 0.5 * (box_.lo.y() + box_.hi.y()), box_.lo.z()};
   }
-  Vec3 size() const { return box_.hi - box_.lo; }
+  Vec3 size() const { return is_cuboid() ? size_ : Vec3(box_.hi - box_.lo); }
   const Aabb& bounds() const { return box_; }
   const Halfspaces& halfspaces() const { return halfspaces_; }
   const std::vector<Vec3>& mesh_vertices() const;
@@ -46,6 +48,7 @@ class Obstacle {
  private:
   struct Mesh;
   Aabb box_;
+  Vec3 bottom_center_ = Vec3::Zero(), size_ = Vec3::Zero();  // a cuboid's
   Halfspaces halfspaces_;
   std::shared_ptr<const Mesh> mesh_;
 };

@@ -1,8 +1,11 @@
 #include "rl/policy.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "model/env.hpp"
 #include "model/random.hpp"
@@ -135,9 +138,21 @@ Policy parse_policy(const std::string& bytes, const std::string& path) {
   size_t pos = 16 + len;
   const size_t end = bytes.size() - 8;
   try {
-    const float slope = p.header.at("negative_slope").get<float>();
+    // numbers checked before they are converted (nlohmann casts out-of-range ones unchecked)
+    const nlohmann::json& s = p.header.at("negative_slope");
+    if (!s.is_number() || !(std::abs(s.get<double>()) < 1e3))
+      fail("negative_slope: expected a slope");
+    const float slope = s.get<float>();
+    if (!p.header.at("agents").is_array()) fail("agents: expected a list");
     for (const auto& a : p.header.at("agents")) {
-      const auto layers = a.at("layers").get<std::vector<int>>();
+      const nlohmann::json& sizes = a.at("layers");
+      if (!sizes.is_array() ||
+          !std::all_of(sizes.begin(), sizes.end(), [](const nlohmann::json& v) {
+            return v.is_number_integer() && v.get<std::int64_t>() > 0 &&
+                   v.get<std::int64_t>() <= std::numeric_limits<int>::max();
+          }))
+        fail("agents: layers: expected a list of positive integer sizes");
+      const auto layers = sizes.get<std::vector<int>>();
       if (layers.size() < 2)
         fail("agent " + a.at("name").get<std::string>() + ": fewer than 2 layer sizes");
       Mlp m;

@@ -1,6 +1,11 @@
 #include "rl/train_config.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <tuple>
 #include <type_traits>
 
 #include "model/scenario.hpp"
@@ -64,16 +69,44 @@ json TrainConfig::to_json() const {
 
 namespace {
 
+// whether `v` converts to T without loss of range (nlohmann casts numbers unchecked: a double
+// beyond an integer's or a float's range is undefined behaviour, a boolean becomes 0 or 1)
+template <class T>
+bool representable(const json& v) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return v.is_boolean();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>() <= std::numeric_limits<T>::max();
+    if (!v.is_number_integer()) return false;
+    const std::int64_t i = v.get<std::int64_t>();
+    return std::is_signed_v<T>
+               ? i >= std::numeric_limits<T>::min() && i <= std::numeric_limits<T>::max()
+               : i >= 0;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return v.is_number() && std::abs(v.get<double>()) <= std::numeric_limits<T>::max();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return v.is_string();
+  } else {  // std::vector or std::array of the above
+    using E = typename T::value_type;
+    if (!v.is_array()) return false;
+    if constexpr (!std::is_same_v<T, std::vector<E>>)
+      if (v.size() != std::tuple_size_v<T>) return false;
+    return std::all_of(v.begin(), v.end(), [](const json& e) { return representable<E>(e); });
+  }
+}
+
 template <class T>
 void read_key(const json& j, const std::string& key, T& out, const std::string& where) {
   if (!j.contains(key)) return;
-  try {
-    out = j.at(key).get<T>();
-  } catch (const json::exception&) {
+  const json& v = j.at(key);
+  if (!representable<T>(v))
     throw InputError(where + ": " + key + ": expected " +
-                     (std::is_same_v<T, bool> ? "true or false" : "a number or list of numbers") +
-                     ", got " + j.at(key).dump());
-  }
+                     (std::is_same_v<T, bool>          ? "true or false"
+                      : std::is_same_v<T, std::string> ? "a string"
+                      : std::is_arithmetic_v<T>        ? "a number within the key's range"
+                                                       : "a list of numbers within range") +
+                     ", got " + v.dump().substr(0, 80));
+  out = v.get<T>();
 }
 
 }  // namespace

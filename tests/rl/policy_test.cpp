@@ -93,7 +93,10 @@ TEST(Policy, HostileHeadersInValidFilesAreBadInput) {
   expect_error(R"({"negative_slope":0.01,"agents":[{"name":"a","layers":[3,2]}]})", 4,
                "weights end before");
   expect_error(std::string(100, '[') + std::string(100, ']'), 0, "nested deeper than 64");
-  expect_error(R"({"negative_slope":"x","agents":[]})", 0, "header lacks a field");
+  expect_error(R"({"negative_slope":"x","agents":[]})", 0, "negative_slope: expected a slope");
+  expect_error(R"({"negative_slope":0.01,"agents":[{"name":"a","layers":[45,1e30]}]})", 0,
+               "layers: expected a list of positive integer sizes");
+  expect_error(R"({"agents":[]})", 0, "header lacks a field");
   expect_error("{not json", 0, "malformed JSON");
 }
 

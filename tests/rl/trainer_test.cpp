@@ -49,6 +49,23 @@ TEST(Trainer, ConfigIsStrict) {
   EXPECT_THROW(TrainConfig::from_json({{"envs", 100000}}, "cfg.json"), InputError);
 }
 
+// Every training configuration committed under data/ (the shipped policy's, its fine-tunings,
+// the ablations') still reads under the strict rules.
+TEST(Trainer, CommittedConfigsRead) {
+  int read = 0;
+  for (const auto& e :
+       std::filesystem::recursive_directory_iterator(std::string(CTAP_SOURCE_DIR) + "/data")) {
+    const std::string path = e.path().string();
+    if (e.path().extension() != ".json" || e.path().filename() == "state.json" ||
+        path.find("/scenarios/") != std::string::npos)
+      continue;
+    EXPECT_NO_THROW(TrainConfig::from_json(parse_json_text(read_text_file(path), path), path))
+        << path;
+    ++read;
+  }
+  EXPECT_GE(read, 10);
+}
+
 // The committed checkpoint's metadata reads strictly and round-trips; a missing or mistyped key
 // is bad input naming it (a resume reads nothing unchecked).
 TEST(Trainer, CheckpointStateIsStrict) {
