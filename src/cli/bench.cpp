@@ -395,11 +395,12 @@ void write_bench_outputs(const std::string& dir, const json& s) {
 json merge_summaries(const std::vector<json>& shards) {
   if (shards.empty()) throw InputError("bench merge: no shard summaries given");
   BenchSpec spec;
-  spec.suite = shards.front()["suite"];
-  spec.seed = shards.front()["seed"];
-  spec.planners = shards.front()["planner_order"].get<std::vector<std::string>>();
-  for (const auto& [k, v] : shards.front().value("ipopt", json::object()).items())
-    spec.ipopt.emplace_back(k, v.get<std::string>());
+  const json& first = shards.front();  // (at(): a key missing from a file is an exception)
+  spec.suite = first.at("suite");
+  spec.seed = first.at("seed");
+  spec.planners = first.at("planner_order").get<std::vector<std::string>>();
+  const json ipopt = first.value("ipopt", json::object());  // kept alive for the loop
+  for (const auto& [k, v] : ipopt.items()) spec.ipopt.emplace_back(k, v.get<std::string>());
   spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
   spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
   // shards written before the key existed ran the primal start
@@ -409,16 +410,16 @@ json merge_summaries(const std::vector<json>& shards) {
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
-    if (s["suite"] != shards.front()["suite"] || s["seed"] != shards.front()["seed"] ||
-        s["planner_order"] != shards.front()["planner_order"])
+    if (s.at("suite") != first.at("suite") || s.at("seed") != first.at("seed") ||
+        s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
     for (const char* key :
          {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "linear_solver"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");
-    for (const json& r : s["runs"]) runs.push_back(r);
-    wall = std::max(wall, s["wall_time_s"].get<double>());
+    for (const json& r : s.at("runs")) runs.push_back(r);
+    wall = std::max(wall, s.at("wall_time_s").get<double>());
   }
   return summarize(spec, std::move(runs), wall);
 }
