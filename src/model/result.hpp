@@ -22,7 +22,7 @@ struct PlanOutcome {
   PlanStatus failure = PlanStatus::kSolverFailed;  // why not, when !ok
   Trajectory plan;
   double planning_time_s = 0.0;
-  int iterations = -1;  // optimizer iterations (-1: not an optimizer)
+  int iterations = -1;          // optimizer iterations (-1: not an optimizer)
   double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   std::string initial_guess;

@@ -298,7 +298,7 @@ TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
   std::mt19937 rng(3);
   std::normal_distribution<double> normal;
   const std::vector<int> starts{0, 5, 5, 12, 19, 24};  // sizes 5, 0, 7, 7, 5 and 3
-  const int n = 28;                                     // the last coordinate: 27
+  const int n = 28;                                    // the last coordinate: 27
   KnotBandedMatrix H(starts, n);
   Eigen::MatrixXd J = Eigen::MatrixXd::Zero(200, n);
   std::uniform_int_distribution<int> pick(0, static_cast<int>(starts.size()) - 2);
