@@ -234,16 +234,17 @@ namespace {
 
 // One body's certificate moved to the analytic centre of its feasible set (see
 // center_certificates) in vectors of at most MaxF faces (fixed capacity: no heap allocation for
-// boxes, which the centring meets most). c: A e - b at each of the body's points. False: no
-// strictly feasible start near lambda.
+// boxes, which the centring meets most), for a body's points against the obstacle's faces h.
+// False: no strictly feasible start near lambda.
 template <int MaxF>
-bool center_certificate(const Eigen::MatrixXd& A, const std::vector<Eigen::VectorXd>& c_points,
-                        double margin, bool boxed, Eigen::Ref<Eigen::VectorXd> lambda) {
+bool center_certificate(const Halfspaces& h, const std::vector<Vec3>& points, double margin,
+                        bool boxed, Eigen::Ref<Eigen::VectorXd> lambda) {
   using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxF, 1>;
   using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxF, MaxF>;
-  const int F = static_cast<int>(A.rows());
-  std::vector<Vec> c(c_points.begin(), c_points.end());
-  const Mat M = A * A.transpose();
+  const int F = static_cast<int>(h.A.rows());
+  std::vector<Vec> c;  // A e - b at each point
+  for (const Vec3& e : points) c.push_back(h.A * e - h.b);
+  const Mat M = h.A * h.A.transpose();
   // the barrier of the set {lambda > 0 (< 1), |A^T lambda|^2 < 1, c_q . lambda > margin}
   auto barrier = [&](const Vec& l, Vec* grad, Mat* hess) {
     if ((l.array() <= 0.0).any() || (boxed && (l.array() >= 1.0).any())) return kInf;
@@ -311,17 +312,17 @@ bool center_certificate(const Eigen::MatrixXd& A, const std::vector<Eigen::Vecto
 
 int Transcription::center_certificates(Eigen::VectorXd& x) const {
   int centered = 0;
-  std::vector<Eigen::VectorXd> c;
+  std::vector<Vec3> points;
   for (const SweptBody& s : bodies_) {
     const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
     const Halfspaces& h = obstacle.halfspaces();
     const int F = static_cast<int>(h.A.rows());
-    c.clear();
-    for (const PointRef& e : s.points) c.push_back(h.A * e.eval(x.data()) - h.b);
+    points.clear();
+    for (const PointRef& e : s.points) points.push_back(e.eval(x.data()));
     auto lambda = x.segment(s.dual, F);
     const bool boxed = obstacle.is_cuboid();  // certificates also <= 1
-    centered += F <= 6 ? center_certificate<6>(h.A, c, s.margin, boxed, lambda)
-                       : center_certificate<Eigen::Dynamic>(h.A, c, s.margin, boxed, lambda);
+    centered += F <= 6 ? center_certificate<6>(h, points, s.margin, boxed, lambda)
+                       : center_certificate<Eigen::Dynamic>(h, points, s.margin, boxed, lambda);
   }
   return centered;
 }

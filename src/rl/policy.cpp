@@ -13,19 +13,19 @@
 
 namespace ctap::rl {
 
-namespace {
-
-constexpr char kMagic[8] = {'C', 'T', 'A', 'P', 'P', 'O', 'L', '\0'};
-constexpr std::uint32_t kVersion = 1;
-
-std::uint64_t fnv1a(const std::string& bytes) {
-  std::uint64_t h = 1469598103934665603ULL;
+std::uint64_t policy_checksum(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ULL;  // 64-bit FNV-1a
   for (unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ULL;
   }
   return h;
 }
+
+namespace {
+
+constexpr char kMagic[8] = {'C', 'T', 'A', 'P', 'P', 'O', 'L', '\0'};
+constexpr std::uint32_t kVersion = 1;
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -102,7 +102,7 @@ void save_policy(const Policy& policy, const std::string& path) {
       bytes.append(reinterpret_cast<const char*>(m.biases[l].data()),
                    m.biases[l].size() * sizeof(float));
     }
-  put(bytes, fnv1a(bytes));
+  put(bytes, policy_checksum(bytes));
   // write atomically: a temporary beside the target, then rename
   const std::string tmp = path + ".tmp";
   {
@@ -130,7 +130,7 @@ Policy parse_policy(const std::string& bytes, const std::string& path) {
          std::to_string(kVersion));
   std::uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-  if (fnv1a(bytes.substr(0, bytes.size() - 8)) != stored)
+  if (policy_checksum(bytes.substr(0, bytes.size() - 8)) != stored)
     fail("checksum mismatch: the file is corrupt or truncated");
   if (16 + static_cast<size_t>(len) > bytes.size() - 8) fail("header length beyond the file");
   Policy p;

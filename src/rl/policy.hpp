@@ -12,6 +12,7 @@
 //   u64       FNV-1a hash of every byte before it
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,8 @@ Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, s
 Policy load_policy(const std::string& path);
 // The same from the file's bytes, `source` naming them in messages.
 Policy parse_policy(const std::string& bytes, const std::string& source);
+// The checksum a policy file ends with (64-bit FNV-1a of everything before it).
+std::uint64_t policy_checksum(const std::string& bytes);
 void save_policy(const Policy& policy, const std::string& path);
 
 }  // namespace ctap::rl

@@ -62,8 +62,7 @@ void policy(const std::uint8_t* data, std::size_t size) {
   std::string bytes = text_of(data, size);
   if (!bytes.empty() && !(bytes[0] & 1)) {
     bytes.erase(0, 1);
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a, the format's checksum
-    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    const std::uint64_t h = rl::policy_checksum(bytes);
     bytes.append(reinterpret_cast<const char*>(&h), sizeof h);
   }
   try {

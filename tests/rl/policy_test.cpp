@@ -71,8 +71,7 @@ TEST(Policy, HostileHeadersInValidFilesAreBadInput) {
     b.append(reinterpret_cast<const char*>(&len), 4);
     b += header;
     b += std::string(weight_bytes, '\0');
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a, as the format's checksum
-    for (unsigned char c : b) h = (h ^ c) * 1099511628211ull;
+    const std::uint64_t h = policy_checksum(b);
     b.append(reinterpret_cast<const char*>(&h), 8);
     return b;
   };
