@@ -13,6 +13,7 @@ add_executable(ctap_tests
   sampling/sampler_test.cpp
   api/planners_test.cpp
   api/bench_test.cpp
+  api/time_limit_test.cpp
   model/env_test.cpp
   rl/policy_test.cpp
   rl/trainer_test.cpp

@@ -25,26 +25,41 @@ class HybridPlanner : public OfflinePlanner {
   // estimated multipliers do not pay from OMPL's paths)
   HybridPlanner(rl::Policy policy, double inflation, double inflation_top,
                 optim::OptimizerOptions warm, optim::OptimizerOptions cold,
-                sampling::SamplerOptions sampler)
+                sampling::SamplerOptions sampler, double time_limit_s)
       : policy_(std::move(policy)),
         inflation_(inflation),
         inflation_top_(inflation_top),
         warm_(std::move(warm)),
         cold_(std::move(cold)),
-        sampler_(std::move(sampler)) {}
+        sampler_(std::move(sampler)),
+        time_limit_s_(time_limit_s) {}
   std::string name() const override { return "hybrid"; }
   PlanOutcome plan(const Scenario& scenario) override {
     const auto t0 = std::chrono::steady_clock::now();
-    const rl::Rollout ro =
-        rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_, inflation_top_);
+    const Deadline deadline = Deadline::after(time_limit_s_);
+    const rl::Rollout ro = rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
+                                                inflation_top_, deadline);
     const double rollout_s = seconds_since(t0);
+    if (ro.out_of_time) {
+      PlanOutcome o;
+      o.failure = PlanStatus::kTimeLimit;
+      o.plan = ro.trajectory;  // as far as it got
+      o.planning_time_s = rollout_s;
+      o.initial_guess = "marl rollout";
+      o.note = "the learned rollout stopped at the time limit";
+      return o;
+    }
+    sampling::SamplerOptions sampler = sampler_;
+    sampler.deadline = deadline;
+    optim::OptimizerOptions warm = warm_, cold = cold_;
+    warm.deadline = cold.deadline = deadline;
     std::optional<Trajectory> guess;
     std::string guess_name = "marl rollout", note;
     double guess_s = rollout_s;
     if (ro.last.reached) {
       // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
       // (the warm-start study in benchmarks/README.md)
-      const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler_);
+      const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler);
       guess_s += sc.time_s;
       if (sc.solved) {
         guess = sc.trajectory;
@@ -54,16 +69,20 @@ class HybridPlanner : public OfflinePlanner {
       }
     } else {
       note = "learned rollout did not reach the target; fell back to the sampling seed";
-      const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler_);
+      const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler);
       guess_s += sr.time_s;
       guess_name = "ompl";
       if (sr.solved) guess = sr.trajectory;
     }
     const optim::OptimizerResult r =
-        optim::optimize_with_restart(scenario, ro.last.reached ? warm_ : cold_, guess, guess_name);
+        optim::optimize_with_restart(scenario, ro.last.reached ? warm : cold, guess, guess_name);
     PlanOutcome o = optim::to_outcome(scenario, r);
     o.planning_time_s += guess_s;
-    if (!o.ok && ro.last.reached) {
+    if (r.deadline_passed) {
+      // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
+      if (ro.last.reached) o.plan = ro.trajectory;
+      note = "stopped at the time limit";
+    } else if (!o.ok && ro.last.reached) {
       const std::string why = o.note.empty() ? o.solver_status : o.note;
       o = PlanOutcome{};
       o.ok = true;
@@ -85,6 +104,7 @@ class HybridPlanner : public OfflinePlanner {
   double inflation_, inflation_top_;
   optim::OptimizerOptions warm_, cold_;
   sampling::SamplerOptions sampler_;
+  double time_limit_s_;
 };
 
 }  // namespace
@@ -105,19 +125,26 @@ std::vector<std::string> planner_names() {
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   sampling::SamplerOptions sampler = options.sampler;
   sampler.seed = options.seed;
+  const double limit = options.time_limit_s;
+  if (!(limit >= 0.0))  // NaN too
+    throw InputError("--time-limit: expected seconds >= 0 (0: none), got " + std::to_string(limit));
   if (options.planner == "opt")
-    return std::make_unique<optim::OptimizationPlanner>(options.optimizer);
+    return std::make_unique<optim::OptimizationPlanner>(options.optimizer, nullptr, "opt", limit);
   if (options.planner == "opt-ompl") {
     // the optimizer warm-started from the sampling planner's path
-    auto guess = [sampler](const Scenario& s, std::string& name, double& seconds) {
+    auto guess = [sampler](const Scenario& s, const Deadline& deadline, std::string& name,
+                           double& seconds) {
       name = "ompl";
-      const sampling::SamplerResult r = sampling::sample_path(s, sampler);
+      sampling::SamplerOptions o = sampler;
+      o.deadline = deadline;
+      const sampling::SamplerResult r = sampling::sample_path(s, o);
       seconds = r.time_s;
       return r.solved ? std::optional<Trajectory>(r.trajectory) : std::nullopt;
     };
-    return std::make_unique<optim::OptimizationPlanner>(options.optimizer, guess, "opt-ompl");
+    return std::make_unique<optim::OptimizationPlanner>(options.optimizer, guess, "opt-ompl",
+                                                        limit);
   }
-  if (options.planner == "ompl") return std::make_unique<sampling::SamplingPlanner>(sampler);
+  if (options.planner == "ompl") return std::make_unique<sampling::SamplingPlanner>(sampler, limit);
   if (options.planner == "marl" || options.planner == "hybrid" || options.planner == "replan") {
     for (const auto& [flag, m] : {std::pair{"--marl-inflation", options.marl_inflation},
                                   std::pair{"--marl-inflation-top", options.marl_inflation_top}})
@@ -131,6 +158,7 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
       ReplanOptions ro;
       ro.obstacle_inflation = options.marl_inflation;
       ro.obstacle_inflation_top = options.marl_inflation_top;
+      ro.time_limit_s = limit;
       std::optional<rl::Policy> policy;
       if (have_policy) policy = rl::load_policy(path);
       return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), ro);
@@ -144,6 +172,7 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
       rl::MarlOptions mo;
       mo.obstacle_inflation = options.marl_inflation;
       mo.obstacle_inflation_top = options.marl_inflation_top;
+      mo.wall_time_limit_s = limit;
       return std::make_unique<rl::MarlPlanner>(std::move(policy), mo);
     }
     const std::vector<std::string> starts = hybrid_start_names();
@@ -159,7 +188,7 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     }
     return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
                                            options.marl_inflation_top, warm, options.optimizer,
-                                           sampler);
+                                           sampler, limit);
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

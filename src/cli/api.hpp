@@ -40,6 +40,10 @@ struct PlanOptions {
   // kHybridResolvedMaxResidual); the sampling fallback always takes the primal start;
   // benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
+  // [s] of wall time (<= 0 or infinite: none, the default). Offline planners (opt, opt-ompl,
+  // ompl, hybrid) stop planning by then with status time_limit and the best they have as the
+  // plan, not executed; online ones (marl, replan) end their episode, simulation included.
+  double time_limit_s = 0.0;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -19,6 +20,15 @@
 namespace ctap {
 
 using nlohmann::json;
+
+std::optional<int> clutter_boxes(const std::string& suite) {
+  const std::string kind = "clutter";
+  if (suite.size() <= kind.size() || suite.size() > kind.size() + 4 || suite.rfind(kind, 0) != 0)
+    return std::nullopt;
+  for (size_t i = kind.size(); i < suite.size(); ++i)
+    if (!std::isdigit(static_cast<unsigned char>(suite[i]))) return std::nullopt;
+  return std::stoi(suite.substr(kind.size()));
+}
 
 Suite bench_suite(const BenchSpec& spec) {
   if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise") {
@@ -38,6 +48,8 @@ Suite bench_suite(const BenchSpec& spec) {
     return s;
   }
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
+  if (const std::optional<int> boxes = clutter_boxes(spec.suite))
+    return generate_clutter_suite(spec.count, *boxes, spec.seed);
   return load_suite(spec.suite);
 }
 
@@ -104,6 +116,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.marl_inflation = spec.marl_inflation;
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
+      opt.time_limit_s = spec.time_limit_s;
       try {
         const PlanResult r = solve(s, opt);
         records[t] = run_record(i, s, r);
@@ -149,8 +162,9 @@ json number_or_null(double v) {
   return std::isfinite(v) ? json(v) : json(nullptr);
 }
 
-const char* kStatuses[] = {"reached",    "collision",     "timeout",
-                           "infeasible", "solver_failed", "overload"};
+// (new statuses go last: benchmark.log's enum values are their positions)
+const char* kStatuses[] = {"reached",       "collision", "timeout",   "infeasible",
+                           "solver_failed", "overload",  "time_limit"};
 constexpr int kStatusCount = sizeof(kStatuses) / sizeof(kStatuses[0]);
 
 }  // namespace
@@ -172,6 +186,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["marl_inflation_top"] = spec.marl_inflation_top;
   s["hybrid_start"] = spec.hybrid_start;
   s["linear_solver"] = spec.linear_solver;
+  s["time_limit_s"] = spec.time_limit_s;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -292,7 +307,7 @@ void write_ompl_log(const std::string& path, const json& s) {
     << s["seed"] << "; every run executed and judged in the MuJoCo simulation\n|>>>\n";
   f << "<<<|\n" << cpu_model() << "\n|>>>\n";
   f << s["seed"] << " is the random seed\n";
-  f << 60 << " seconds per run\n";
+  f << s.value("time_limit_s", 0.0) << " seconds per run\n";
   f << 0 << " MB per run\n";
   f << s["count"] << " runs per planner\n";
   f << s["wall_time_s"].get<double>() << " seconds spent to collect the data\n";
@@ -407,14 +422,16 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
   // shards written before the key existed ran MUMPS
   spec.linear_solver = shards.front().value("linear_solver", std::string("mumps"));
+  // shards written before the key existed had no time limit
+  spec.time_limit_s = shards.front().value("time_limit_s", 0.0);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
     if (s.at("suite") != first.at("suite") || s.at("seed") != first.at("seed") ||
         s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
-    for (const char* key :
-         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "linear_solver"})
+    for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start",
+                            "linear_solver", "time_limit_s"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

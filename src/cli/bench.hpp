@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,9 +12,14 @@
 
 namespace ctap {
 
+// [s] bench's default time limit per run (PlanOptions::time_limit_s): far above any run of the
+// generated suites, so that one bad case cannot stall a suite.
+inline constexpr double kBenchTimeLimit = 60.0;
+
 struct BenchSpec {
   // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
-  // "noise" (1 cm noise on what learned agents observe), or a suite file
+  // "noise" (1 cm noise on what learned agents observe), "clutterN" (N small boxes,
+  // generate_clutter_suite), or a suite file
   std::string suite = "paper";
   int count = 100;  // paper suite size
   std::uint64_t seed = 1;
@@ -27,8 +33,11 @@ struct BenchSpec {
   std::string hybrid_start = kDefaultHybridStart;                       // PlanOptions
   std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
   int jobs = 1;  // runs at once, in threads; the results do not depend on it
+  double time_limit_s = kBenchTimeLimit;  // per run (0: none)
 };
 
+// N of a "clutterN" suite name (at most 4 digits), else nullopt.
+std::optional<int> clutter_boxes(const std::string& suite);
 // The suite's scenarios (every one, before sharding).
 Suite bench_suite(const BenchSpec& spec);
 // The simulation settings of case `index` of the suite (failures, sensor noise).

@@ -87,8 +87,9 @@ void add_bench(CLI::App& app) {
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--suite", a->spec.suite,
-                  "paper | realworld | dynamic | failure | noise | FILE.json (default paper)");
-  cmd->add_option("--count", a->spec.count, "Cases of the paper suite (default 100)")
+                  "paper | realworld | dynamic | failure | noise | clutterN (N small boxes) | "
+                  "FILE.json (default paper)");
+  cmd->add_option("--count", a->spec.count, "Cases of a generated suite (default 100)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
@@ -106,6 +107,11 @@ void add_bench(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
+      ->capture_default_str();
+  cmd->add_option("--time-limit", a->spec.time_limit_s,
+                  "Wall-clock seconds per run (0: none); a run that reaches it ends with status "
+                  "time_limit")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");

@@ -62,6 +62,7 @@ void add_plan(CLI::App& app) {
     std::string linear_solver = optim::OptimizerOptions().linear_solver;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
+    double time_limit = 0.0;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -83,6 +84,11 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
+  cmd->add_option("--time-limit", a->time_limit,
+                  "Wall-clock seconds for planning (0: none, the default): the planner stops "
+                  "with status time_limit and the best it has (not executed); marl and replan "
+                  "end their episode")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->add_option("--tensions-svg", a->tensions_svg,
@@ -99,6 +105,7 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
+    opt.time_limit_s = a->time_limit;
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())

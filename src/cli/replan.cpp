@@ -61,9 +61,12 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   double solve_total = 0.0, solve_max = 0.0, ipopt_total = 0.0;
   int solves = 0, failed = 0, iterations = 0;
   std::string last_status;
+  const Deadline deadline = Deadline::after(options_.time_limit_s);
   // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
   // from q (the straight line when there is no policy or the rollout fails)
-  optim::OptimizerOptions resolve = optimizer_;
+  optim::OptimizerOptions first = optimizer_;
+  first.deadline = deadline;
+  optim::OptimizerOptions resolve = first;
   if (options_.mu_based_resolves) {
     resolve.mu_based_bound_multipliers = true;
     resolve.mu_init = 1e-4;
@@ -76,8 +79,9 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
     if (!g && policy_ && guess_name == "marl rollout") {
-      const rl::Rollout ro = rl::planning_rollout(
-          *policy_, local, sim.seed, options_.obstacle_inflation, options_.obstacle_inflation_top);
+      const rl::Rollout ro =
+          rl::planning_rollout(*policy_, local, sim.seed, options_.obstacle_inflation,
+                               options_.obstacle_inflation_top, deadline);
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
@@ -96,12 +100,15 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
 
   // the first plan: from the start, obstacles where they are (their motion not yet seen)
   const Configuration start{scenario.start, scenario.start_aerial};
-  std::optional<Trajectory> plan = plan_from(optimizer_, start, std::nullopt, "straight line");
-  if (!plan && policy_) plan = plan_from(optimizer_, start, std::nullopt, "marl rollout");
+  std::optional<Trajectory> plan = plan_from(first, start, std::nullopt, "straight line");
+  if (!plan && policy_ && !deadline.passed())
+    plan = plan_from(first, start, std::nullopt, "marl rollout");
   PlanResult r;
+  bool out_of_time = false;
   if (!plan) {
     r.scenario_name = scenario.name;
-    r.status = PlanStatus::kSolverFailed;
+    out_of_time = deadline.passed();
+    r.status = out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kSolverFailed;
     r.solver_status = last_status;
   } else {
     double plan_t0 = 0.0;
@@ -109,6 +116,10 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       const double until = std::min(kTimeLimit, ex.time() + options_.period);
       if (!ex.track(*plan, plan_t0, until, true) || ex.reached() || ex.time() >= kTimeLimit - 1e-9)
         break;
+      if (deadline.passed()) {
+        out_of_time = true;
+        break;
+      }
       // what the planner sees now: obstacle velocities from the last period
       const std::vector<Obstacle> now = ex.simulator().obstacles();
       for (size_t o = 0; o < now.size(); ++o)
@@ -121,7 +132,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if ((q.platform - scenario.target).norm() < robot.reach_tolerance) continue;
       std::optional<Trajectory> next =
           plan_from(resolve, q, remainder(robot, *plan, t_plan), "previous plan");
-      if (!next && policy_) next = plan_from(resolve, q, std::nullopt, "marl rollout");
+      if (!next && policy_ && !deadline.passed())
+        next = plan_from(resolve, q, std::nullopt, "marl rollout");
       if (next) {
         plan = next;
         plan_t0 = ex.time();
@@ -134,6 +146,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       ex.track(*plan, plan_t0, std::min(kTimeLimit, ex.time() + 1.0));
     r = ex.result(ex.commanded());
     r.solver_status = last_status;
+    if (out_of_time && r.status == PlanStatus::kTimeout) r.status = PlanStatus::kTimeLimit;
   }
   r.planner = name();
   r.planning_time_s = solve_total;
@@ -146,6 +159,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
                 "%.3f s, max %.3f s",
                 solves, options_.period, failed, solves ? solve_total / solves : 0.0, solve_max);
   r.note = note;
+  if (out_of_time) r.note += "; the episode stopped at the time limit";
   r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
                                                         scenario.obstacles, robot.planning.platform)
                                     .length;

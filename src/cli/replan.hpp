@@ -20,6 +20,7 @@ struct ReplanOptions {
   // the learned rollout's obstacle margins (EnvConfig)
   double obstacle_inflation = kDefaultObstacleInflation;
   double obstacle_inflation_top = kDefaultObstacleInflationTop;
+  double time_limit_s = 0.0;  // [s] of wall time for the episode, simulation included (<= 0: none)
 };
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they

@@ -22,6 +22,8 @@ const char* to_string(PlanStatus s) {
       return "solver_failed";
     case PlanStatus::kOverload:
       return "overload";
+    case PlanStatus::kTimeLimit:
+      return "time_limit";
   }
   return "solver_failed";
 }

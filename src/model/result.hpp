@@ -13,7 +13,17 @@
 
 namespace ctap {
 
-enum class PlanStatus { kReached, kCollision, kTimeout, kInfeasible, kSolverFailed, kOverload };
+// kTimeout: the run did not reach the target within the judge's 60 s of simulated time;
+// kTimeLimit: the planner stopped at its wall-clock time limit (PlanOptions::time_limit_s).
+enum class PlanStatus {
+  kReached,
+  kCollision,
+  kTimeout,
+  kInfeasible,
+  kSolverFailed,
+  kOverload,
+  kTimeLimit
+};
 const char* to_string(PlanStatus s);
 
 // What an offline planner hands over before anything is executed.

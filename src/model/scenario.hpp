@@ -96,4 +96,12 @@ std::optional<Scenario> random_case(class Rng& rng, int index, const CaseRanges&
 // statically feasible and clear of the obstacle. Deterministic per (count, seed).
 Suite generate_paper_suite(int count, std::uint64_t seed);
 
+// A cluttered case: `boxes` small cuboids (0.08-0.2 m wide, 0.2-0.7 m tall) scattered over the
+// disc of radius 1.8 m around the start (0, 0, 0.5), none over the start or the target; the
+// target 0.8-1.6 m from the start, 0.3-1.0 m up. Nullopt when the start or the target is
+// infeasible (draw again).
+std::optional<Scenario> clutter_case(class Rng& rng, int index, int boxes);
+// `count` cluttered cases ("clutterN-000", ...), deterministic per (count, boxes, seed).
+Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed);
+
 }  // namespace ctap

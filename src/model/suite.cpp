@@ -69,4 +69,58 @@ Suite generate_paper_suite(int count, std::uint64_t seed) {
   return suite;
 }
 
+std::optional<Scenario> clutter_case(Rng& rng, int index, int boxes) {
+  Scenario s;
+  s.start = {0.0, 0.0, 0.5};
+  s.start_aerial = default_aerial_placement(s.robot, s.start);
+  // target in the annulus 0.8-1.6 m around the start, 0.3-1.0 m up
+  const double rt = std::sqrt(rng.uniform(0.8 * 0.8, 1.6 * 1.6)), at = rng.uniform(0, 2 * M_PI);
+  s.target = {rt * std::cos(at), rt * std::sin(at), rng.uniform(0.3, 1.0)};
+  // boxes anywhere in the disc of radius 1.8 m, except over the start and the target
+  for (int b = 0; b < boxes; ++b) {
+    const double w = rng.uniform(0.08, 0.2), l = rng.uniform(0.08, 0.2);
+    const double h = rng.uniform(0.2, 0.7);
+    const double rc = 1.8 * std::sqrt(rng.uniform()), ac = rng.uniform(0, 2 * M_PI);
+    const Vec3 c(rc * std::cos(ac), rc * std::sin(ac), 0.0);
+    const double keep = 0.25 + 0.5 * std::max(w, l);  // horizontal distance from start, target
+    if (std::hypot(c.x() - s.start.x(), c.y() - s.start.y()) < keep ||
+        std::hypot(c.x() - s.target.x(), c.y() - s.target.y()) < keep) {
+      --b;  // drawn again from the same stream
+      continue;
+    }
+    s.obstacles.push_back(Obstacle::cuboid(c, {w, l, h}));
+  }
+  char name[48];
+  std::snprintf(name, sizeof(name), "clutter%d-%03d", boxes, index);
+  s.name = name;
+  const RobotParams& robot = s.robot;
+  if (!robot.workspace.contains(s.target)) return std::nullopt;
+  if (!check_configuration(robot, s.obstacles, s.start_configuration(), robot.planning).valid())
+    return std::nullopt;
+  if (!find_placement(robot, s.obstacles, s.target, Rng::derive(index, 7))) return std::nullopt;
+  try {
+    validate_scenario(s, "clutter suite");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  return s;
+}
+
+Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed) {
+  if (boxes < 0 || boxes > static_cast<int>(kMaxObstacles))
+    throw InputError("clutter suite: expected 0 to " + std::to_string(kMaxObstacles) +
+                     " boxes, got " + std::to_string(boxes));
+  Suite suite;
+  suite.name = "clutter" + std::to_string(boxes);
+  for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)
+      throw InputError("clutter suite: no feasible start and target among " +
+                       std::to_string(attempt) + " draws of " + std::to_string(boxes) + " boxes");
+    Rng rng(Rng::derive(seed, 0x10000 + attempt));
+    if (auto s = clutter_case(rng, static_cast<int>(suite.scenarios.size()), boxes))
+      suite.scenarios.push_back(std::move(*s));
+  }
+  return suite;
+}
+
 }  // namespace ctap

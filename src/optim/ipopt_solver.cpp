@@ -82,16 +82,18 @@ double thread_cpu_seconds() {
 }
 
 // Debian's MUMPS is not safe to call from several threads at once: its solves take turns.
-std::mutex g_mumps;
+std::timed_mutex g_mumps;
 
 class Adapter : public Ipopt::TNLP {
  public:
-  Adapter(const Nlp& nlp, Eigen::VectorXd x0, const Multipliers* mult, double cpu_limit_s)
+  Adapter(const Nlp& nlp, Eigen::VectorXd x0, const Multipliers* mult, double cpu_limit_s,
+          Deadline deadline)
       : nlp_(nlp),
         x0_(std::move(x0)),
         mult_(mult),
         cpu_limit_s_(cpu_limit_s),
-        cpu_start_s_(thread_cpu_seconds()) {
+        cpu_start_s_(thread_cpu_seconds()),
+        deadline_(deadline) {
     nlp_.bounds(g_lo_, g_hi_);
     // record the sparsity once, at the start point
     nlp_.jacobian(x0_.data(), jac_);
@@ -188,6 +190,17 @@ class Adapter : public Ipopt::TNLP {
       out_of_time_ = true;
       return false;
     }
+    if (deadline_.set()) {
+      // no iteration begun that would end after the deadline, judged by the recent ones (the
+      // longest, decaying: one with a long line search does not stop all that follow)
+      const auto now = std::chrono::steady_clock::now();
+      if (iter > 0) recent_s_ = std::max(seconds_since(last_), 0.7 * recent_s_);
+      last_ = now;
+      if (deadline_.remaining_s() <= recent_s_) {
+        out_of_time_ = deadline_passed_ = true;
+        return false;
+      }
+    }
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn status, Index n, const Number* x, const Number* z_L,
@@ -212,7 +225,10 @@ class Adapter : public Ipopt::TNLP {
   double objective_ = 0.0;
   int iterations_ = 0;
   double cpu_limit_s_, cpu_start_s_;
-  bool out_of_time_ = false;
+  Deadline deadline_;
+  std::chrono::steady_clock::time_point last_;
+  double recent_s_ = 0.0;  // [s] the recent iterations' length
+  bool out_of_time_ = false, deadline_passed_ = false;
 };
 
 // Sets an Ipopt option given as text, typed by Ipopt's registry; bad names and values are input
@@ -292,11 +308,25 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
       x0 = std::move(centred);
     }
   }
+  // the deadline passed before Ipopt starts: the start point is the best there is
+  auto stop_at_deadline = [&](const char* where) {
+    result.status = SolveStatus::kTimeLimit;
+    result.deadline_passed = true;
+    result.ipopt_status = std::string("Time limit (") + where + ")";
+    result.x = x0;
+    result.constraint_violation = tr.nlp().violation(x0.data());
+    result.plan = tr.trajectory(x0);
+    result.solve_time_s = seconds_since(t_start);
+  };
+  if (options.deadline.passed()) {
+    stop_at_deadline("before the solve");
+    return result;
+  }
   Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0,
                                                  use_mult    ? multipliers
                                                  : estimated ? &estimate.multipliers
                                                              : nullptr,
-                                                 options.max_cpu_time);
+                                                 options.max_cpu_time, options.deadline);
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
@@ -347,18 +377,35 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     result.ipopt_status = "Initialization_Failed";
     return result;
   }
-  std::unique_lock<std::mutex> mumps_turn(g_mumps, std::defer_lock);
-  if (options.linear_solver == "mumps") mumps_turn.lock();
+  std::unique_lock<std::timed_mutex> mumps_turn(g_mumps, std::defer_lock);
+  if (options.linear_solver == "mumps") {
+    if (!options.deadline.set()) {
+      mumps_turn.lock();
+    } else if (!mumps_turn.try_lock_for(
+                   std::chrono::duration<double>(options.deadline.remaining_s()))) {
+      stop_at_deadline("waiting for MUMPS");
+      return result;
+    }
+  }
   const auto t_ipopt = std::chrono::steady_clock::now();
   const long clock_reads = t_clock_reads;
-  st = app->OptimizeTNLP(adapter);
+  {
+    const kkt::ScopedDeadline refuse_late_factorizations(options.deadline);
+    st = app->OptimizeTNLP(adapter);
+  }
   result.ipopt_clock_reads = t_clock_reads - clock_reads;
   if (mumps_turn.owns_lock()) mumps_turn.unlock();
   const auto t_end = std::chrono::steady_clock::now();
   result.solve_time_s = std::chrono::duration<double>(t_end - t_start).count();
   result.ipopt_time_s = std::chrono::duration<double>(t_end - t_ipopt).count();
-  if (adapter->out_of_time_) adapter->status_ = Ipopt::CPUTIME_EXCEEDED;
-  result.ipopt_status = ipopt_name(adapter->status_);
+  // stopped by the deadline: in the callback, or by a factorization refused
+  result.deadline_passed = adapter->deadline_passed_ ||
+                           (options.deadline.passed() && adapter->status_ != Ipopt::SUCCESS &&
+                            adapter->status_ != Ipopt::STOP_AT_ACCEPTABLE_POINT);
+  if (adapter->out_of_time_ || result.deadline_passed) adapter->status_ = Ipopt::CPUTIME_EXCEEDED;
+  // (Ipopt 3.14's name for its max_wall_time)
+  result.ipopt_status =
+      result.deadline_passed ? "Maximum_WallTime_Exceeded" : ipopt_name(adapter->status_);
   result.iterations = adapter->iterations_;
   switch (adapter->status_) {
     case Ipopt::SUCCESS:

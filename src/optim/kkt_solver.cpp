@@ -72,7 +72,22 @@ void permuted_upper(int n, int nz, const int* irn, const int* icn, const int* pi
   }
 }
 
+thread_local const Deadline* t_deadline = nullptr;
+
+bool deadline_passed(int* info) {
+  if (!t_deadline || !t_deadline->passed()) return false;
+  info[0] = kDeadlinePassed;
+  return true;
+}
+
 }  // namespace
+
+ScopedDeadline::ScopedDeadline(const Deadline& deadline) : previous_(t_deadline) {
+  t_deadline = &deadline;
+}
+ScopedDeadline::~ScopedDeadline() {
+  t_deadline = previous_;
+}
 
 void ma27id(int* icntl, double* cntl) {
   std::fill(icntl, icntl + 30, 0);
@@ -93,6 +108,7 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
     info[1] = n < 1 ? n : nz;
     return;
   }
+  if (deadline_passed(info)) return;
   int ignored = 0;
   for (int k = 0; k < nz; ++k) ignored += !valid_entry(irn[k], icn[k], n);
 
@@ -169,6 +185,7 @@ void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* l
             double* /*cntl*/, int* info) {
   std::fill(info, info + 20, 0);
   const int n = *n_, nz = *nz_;
+  if (deadline_passed(info)) return;
   const int* perm = ikeep;
   int* parent = ikeep + n;
   const int nnz_l = ikeep[3 * n - 1];

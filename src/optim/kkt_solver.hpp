@@ -11,12 +11,32 @@
 // regularize further. The inertia is exact whenever the factorization completes (Sylvester).
 #pragma once
 
+#include "model/stopwatch.hpp"
+
 namespace ctap::optim::kkt {
+
+// INFO[0] of an analysis or factorization refused because the calling thread's deadline passed
+// (Ipopt takes it for a fatal error and ends the solve).
+constexpr int kDeadlinePassed = -90;
+
+// While one lives, the analyses and factorizations of this thread are refused once `deadline`
+// has passed (a solve's time limit: a factorization cannot be stopped midway, but none starts
+// late). Scopes nest; the innermost one holds.
+class ScopedDeadline {
+ public:
+  explicit ScopedDeadline(const Deadline& deadline);
+  ~ScopedDeadline();
+  ScopedDeadline(const ScopedDeadline&) = delete;
+  ScopedDeadline& operator=(const ScopedDeadline&) = delete;
+
+ private:
+  const Deadline* previous_;
+};
 
 // MA27's arguments, 1-based (Fortran) indices, the meaning of each INFO entry as in MA27 where
 // Ipopt reads it: INFO[0] status (0 ok, -3 IW too small, -4 A too small, -5 singular),
-// INFO[1] the size needed after -3/-4, INFO[4]/INFO[5] the A and IW sizes the factorization
-// needs (after analysis), INFO[14] the number of negative pivots.
+// INFO[1] the size needed after -3/-4, kDeadlinePassed (ScopedDeadline), INFO[4]/INFO[5] the A and
+// IW sizes the factorization needs (after analysis), INFO[14] the number of negative pivots.
 void ma27id(int* icntl, double* cntl);
 void ma27ad(int* n, int* nz, const int* irn, const int* icn, int* iw, int* liw, int* ikeep,
             int* iw1, int* nsteps, int* iflag, int* icntl, double* cntl, int* info, double* ops);

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "model/scenario.hpp"
+#include "model/stopwatch.hpp"
 #include "model/trajectory.hpp"
 #include "optim/redundancy.hpp"
 #include "optim/transcription.hpp"
@@ -22,6 +23,9 @@ struct OptimizerOptions {
   double acceptable_tolerance = 1e-4;
   int max_iterations = 400;
   double max_cpu_time = 10.0;  // [s] of the solving thread's CPU time: bounded on hopeless problems
+  // Stop by this moment with kTimeLimit and the iterate reached (PlanOptions::time_limit_s): no
+  // iteration is begun that would end after it, judged by the longest of the recent ones.
+  Deadline deadline;
   // Barrier start and bound-multiplier start. The warm-start study (benchmarks/README.md): a
   // mu-based start (z = mu / slack) with mu 1e-4 lowers the suite's median but raises its mean
   // and tail and the real-world case's time, so Ipopt's defaults stay.
@@ -82,6 +86,7 @@ struct OptimizerResult {
   Trajectory plan;  // the knots as a trajectory
   Eigen::VectorXd x;
   Multipliers multipliers;
+  bool deadline_passed = false;  // kTimeLimit came from OptimizerOptions::deadline
   bool ok() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 

@@ -15,8 +15,9 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   o.solver_status = r.ipopt_status;
   o.initial_guess = r.initial_guess;
   if (!r.ok()) {
-    o.failure =
-        r.status == SolveStatus::kInfeasible ? PlanStatus::kInfeasible : PlanStatus::kSolverFailed;
+    o.failure = r.status == SolveStatus::kInfeasible  ? PlanStatus::kInfeasible
+                : r.status == SolveStatus::kTimeLimit ? PlanStatus::kTimeLimit
+                                                      : PlanStatus::kSolverFailed;
     return o;
   }
   // re-check between knots the way the plan is executed: actuators interpolated linearly, the
@@ -53,6 +54,7 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
                                       const std::string& guess_name) {
   OptimizerResult r = optimize(scenario, options, guess, guess_name);
   if (r.status != SolveStatus::kIterationLimit && r.status != SolveStatus::kTimeLimit) return r;
+  if (r.deadline_passed) return r;
   OptimizerOptions faces = options;
   faces.transcription.max_margin_certificates = false;
   OptimizerResult again = optimize(scenario, faces, guess, guess_name);
@@ -64,18 +66,20 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
 }
 
 PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
+  OptimizerOptions options = options_;
+  options.deadline = Deadline::after(time_limit_s_);
   std::optional<Trajectory> guess;
   std::string guess_name = "straight line";
   double guess_time = 0.0;
   std::string note;
   if (guess_) {
-    guess = guess_(scenario, guess_name, guess_time);
+    guess = guess_(scenario, options.deadline, guess_name, guess_time);
     if (!guess) {
       note = guess_name + " gave no initial guess; fell back to the straight line";
       guess_name = "straight line";
     }
   }
-  const OptimizerResult r = optimize_with_restart(scenario, options_, guess, guess_name);
+  const OptimizerResult r = optimize_with_restart(scenario, options, guess, guess_name);
   PlanOutcome o = to_outcome(scenario, r);
   // the transcription's knots fix the path and its speeds, not how velocities change at them:
   // start and stop at rest, and turn no faster than the actuators can

@@ -9,16 +9,20 @@
 
 namespace ctap::optim {
 
-// Produces an initial guess for a scenario (e.g. the sampling planner), or nullopt when it cannot;
-// the string names it in the result.
-using GuessProvider =
-    std::function<std::optional<Trajectory>(const Scenario&, std::string& name, double& seconds)>;
+// Produces an initial guess for a scenario (e.g. the sampling planner) by the deadline, or nullopt
+// when it cannot; the string names it in the result.
+using GuessProvider = std::function<std::optional<Trajectory>(const Scenario&, const Deadline&,
+                                                              std::string& name, double& seconds)>;
 
 class OptimizationPlanner : public OfflinePlanner {
  public:
+  // `time_limit_s`: of each plan() call, guess included (<= 0 or infinite: none)
   explicit OptimizationPlanner(OptimizerOptions options = {}, GuessProvider guess = nullptr,
-                               std::string name = "opt")
-      : options_(std::move(options)), guess_(std::move(guess)), name_(std::move(name)) {}
+                               std::string name = "opt", double time_limit_s = 0.0)
+      : options_(std::move(options)),
+        guess_(std::move(guess)),
+        name_(std::move(name)),
+        time_limit_s_(time_limit_s) {}
   std::string name() const override { return name_; }
   // The guess's own compute time counts as planning time. A failed guess falls back to the
   // straight line (noted in the result).
@@ -28,10 +32,12 @@ class OptimizationPlanner : public OfflinePlanner {
   OptimizerOptions options_;
   GuessProvider guess_;
   std::string name_;
+  double time_limit_s_;
 };
 
-// optimize(), and when that stops at the iteration or time limit, once more from the same guess
-// with face-plane certificates (another start for the duals); times and iterations add up.
+// optimize(), and when that stops at the iteration or CPU-time limit, once more from the same
+// guess with face-plane certificates (another start for the duals); times and iterations add up.
+// Not after the deadline.
 OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerOptions& options,
                                       const std::optional<Trajectory>& guess,
                                       const std::string& guess_name);

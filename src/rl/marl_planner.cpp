@@ -9,7 +9,7 @@
 namespace ctap::rl {
 
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
-                bool threaded, std::uint64_t seed) {
+                bool threaded, std::uint64_t seed, const Deadline& deadline) {
   MultiAgentEnv env(scenario.robot, env_config);
   if (policy.observation_size() != env.observation_size() ||
       static_cast<int>(policy.actors.size()) != env.num_agents())
@@ -38,6 +38,10 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
       r.truncated = st.truncated[0];
       break;
     }
+    if (deadline.passed()) {
+      r.out_of_time = true;
+      break;
+    }
   }
   r.latencies = team.latencies();
   r.cables = cables.report();
@@ -46,14 +50,15 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
 }
 
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
-                         double obstacle_inflation, double obstacle_inflation_top) {
+                         double obstacle_inflation, double obstacle_inflation_top,
+                         const Deadline& deadline) {
   EnvConfig env;
   env.backend = EnvBackend::kQuasiStatic;
   env.time_limit = kTimeLimit;
   env.obstacle_inflation = obstacle_inflation;
   env.obstacle_inflation_top = obstacle_inflation_top;
   env.end_on_overload = false;
-  return rollout(policy, scenario, env, false, seed);
+  return rollout(policy, scenario, env, false, seed, deadline);
 }
 
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
@@ -64,7 +69,8 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   env.time_limit = options_.time_limit;
   env.obstacle_inflation = options_.obstacle_inflation;
   env.obstacle_inflation_top = options_.obstacle_inflation_top;
-  const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed);
+  const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed,
+                             Deadline::after(options_.wall_time_limit_s));
 
   PlanResult r;
   r.planner = name();
@@ -99,6 +105,9 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   } else if (ro.last.reached) {
     r.status = PlanStatus::kReached;
     r.reach_time_s = r.trajectory.t.back();
+  } else if (ro.out_of_time) {
+    r.status = PlanStatus::kTimeLimit;
+    r.note = "the episode stopped at the time limit";
   } else {
     r.status = PlanStatus::kTimeout;
     if (ro.last.out_of_bounds) r.note = "the platform left the workspace";

@@ -6,13 +6,15 @@
 
 #include "model/env.hpp"
 #include "model/result.hpp"
+#include "model/stopwatch.hpp"
 #include "rl/policy.hpp"
 
 namespace ctap::rl {
 
 struct MarlOptions {
-  bool threaded = true;                                   // one thread per agent
-  double time_limit = 60.0;                               // [s] simulated (interface.md "Success")
+  bool threaded = true;            // one thread per agent
+  double time_limit = 60.0;        // [s] simulated (interface.md "Success")
+  double wall_time_limit_s = 0.0;  // [s] of wall time for the episode (<= 0: none; PlanOptions)
   double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
   double obstacle_inflation_top = kDefaultObstacleInflationTop;
 };
@@ -25,16 +27,18 @@ struct Rollout {
   std::vector<CableReport> cables;  // the judge's tension figures over the episode
   std::optional<Overload> overload;
   std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
+  bool out_of_time = false;                    // ended by the deadline
 };
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
-                std::uint64_t seed);
+                std::uint64_t seed, const Deadline& deadline = {});
 
 // The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
 // time limit, agents run sequentially; an overload does not end it (the optimizer re-chooses the
 // tensions).
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
                          double obstacle_inflation = kDefaultObstacleInflation,
-                         double obstacle_inflation_top = kDefaultObstacleInflationTop);
+                         double obstacle_inflation_top = kDefaultObstacleInflationTop,
+                         const Deadline& deadline = {});
 
 class MarlPlanner : public Planner {
  public:

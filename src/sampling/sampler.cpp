@@ -2,6 +2,7 @@
 // each UAV on its cable sphere.
 #include "sampling/sampler.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -91,9 +92,12 @@ class SeededSampler : public ob::StateSampler {
 };
 
 // deterministic shortcutting: seeded random pairs of waypoints, a shortcut kept when its motion is
-// valid; a bounded number of attempts (not a time limit) so the result repeats per seed
-void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& rng, int attempts) {
+// valid; a bounded number of attempts (not a time limit) so the result repeats per seed, unless
+// the deadline ends it first (false then)
+bool shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& rng, int attempts,
+              const Deadline& deadline) {
   for (int attempt = 0; attempt < attempts; ++attempt) {
+    if (deadline.passed()) return false;
     auto& states = path.getStates();
     const int n = static_cast<int>(states.size());
     if (n < 3) break;
@@ -104,6 +108,7 @@ void shortcut(const ob::SpaceInformationPtr& si, og::PathGeometric& path, Rng& r
     for (int k = i + 1; k < j; ++k) si->freeState(states[k]);
     states.erase(states.begin() + i + 1, states.begin() + j);
   }
+  return true;
 }
 
 // The configuration space of a scenario with its validity checker (clearance with `radii`).
@@ -153,13 +158,16 @@ struct Problem {
     ss->getSpaceInformation()->setStateValidityCheckingResolution(options.resolution);
   }
   // shortcut, densify, shortcut again (later shortcuts can start from mid-segment points), then
-  // densify to the output spacing and time-parameterise
-  Trajectory finish(og::PathGeometric& path, const SamplerOptions& options, int* states) {
+  // densify to the output spacing and time-parameterise; `shortened` false when the deadline cut
+  // the shortcutting short
+  Trajectory finish(og::PathGeometric& path, const SamplerOptions& options, int* states,
+                    bool* shortened) {
     const auto& si = ss->getSpaceInformation();
     Rng rng(Rng::derive(options.seed, 77));
-    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    *shortened = shortcut(si, path, rng, options.shortcut_attempts / 2, options.deadline);
     path.interpolate(std::max<unsigned>(2, static_cast<unsigned>(std::ceil(path.length() / 0.1))));
-    shortcut(si, path, rng, options.shortcut_attempts / 2);
+    *shortened =
+        *shortened && shortcut(si, path, rng, options.shortcut_attempts / 2, options.deadline);
     path.interpolate(std::max<unsigned>(
         2, static_cast<unsigned>(std::ceil(path.length() / options.waypoint_spacing))));
     std::vector<Configuration> configs;
@@ -191,7 +199,7 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
   geo.from_configuration(scenario.start_configuration(), start.get());
   ss.setStartState(start);
   auto goals = std::make_shared<ob::GoalStates>(si);
-  for (int g = 0; g < options.goal_placements; ++g) {
+  for (int g = 0; g < options.goal_placements && !options.deadline.passed(); ++g) {
     const auto place = goal_placement(scenario, options, g);
     if (!place) continue;
     ob::ScopedState<> s(geo.space);
@@ -199,7 +207,10 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
     if (si->isValid(s.get())) goals->addState(s);
   }
   if (!goals->hasStates() || !si->isValid(start.get())) {
-    result.status = goals->hasStates() ? "Invalid start" : "Invalid goal";
+    result.out_of_time = options.deadline.passed();
+    result.status = result.out_of_time   ? "Time limit (placing the goal)"
+                    : goals->hasStates() ? "Invalid start"
+                                         : "Invalid goal";
     result.time_s = seconds_since(t0);
     return result;
   }
@@ -216,13 +227,25 @@ SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& option
     planner = rrt;
   }
   ss.setPlanner(planner);
-  const ob::PlannerStatus st = ss.solve(options.time_limit);
+  const double budget = std::min(options.time_limit, options.deadline.remaining_s());
+  const ob::PlannerStatus st = ss.solve(budget);
   result.status = st.asString();
   if (st == ob::PlannerStatus::EXACT_SOLUTION) {
     og::PathGeometric path = ss.getSolutionPath();
     // the platform ends exactly at the target (the goal state's position)
-    result.trajectory = problem.finish(path, options, &result.states);
+    result.trajectory = problem.finish(path, options, &result.states, &result.shortened);
     result.solved = true;
+  } else if (budget < options.time_limit) {
+    // stopped by the deadline: the best it has is OMPL's approximate path, as it is
+    result.out_of_time = true;
+    result.status = "Time limit (" + result.status + ")";
+    if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+      std::vector<Configuration> configs;
+      for (const ob::State* s : ss.getSolutionPath().getStates())
+        configs.push_back(geo.to_configuration(s));
+      result.states = static_cast<int>(configs.size());
+      result.trajectory = time_parameterize(robot, configs, options.speed_margin);
+    }
   }
   result.time_s = seconds_since(t0);
   return result;
@@ -289,7 +312,7 @@ SamplerResult shortcut_path(const Scenario& scenario, const Trajectory& path,
     result.time_s = seconds_since(t0);
     return result;
   }
-  result.trajectory = problem.finish(geometric, options, &result.states);
+  result.trajectory = problem.finish(geometric, options, &result.states, &result.shortened);
   result.solved = true;
   result.status = "Shortcut";
   result.time_s = seconds_since(t0);

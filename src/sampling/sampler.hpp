@@ -8,6 +8,7 @@
 
 #include "model/configuration.hpp"
 #include "model/scenario.hpp"
+#include "model/stopwatch.hpp"
 #include "model/trajectory.hpp"
 
 namespace ctap::sampling {
@@ -22,14 +23,19 @@ struct SamplerOptions {
   int shortcut_attempts = 600;     // seeded shortcutting after the solve
   double waypoint_spacing = 0.02;  // [m] of state-space distance between output samples
   double speed_margin = 0.85;      // time-parameterisation at this fraction of the limits
+  // Stop by this moment (PlanOptions::time_limit_s): the OMPL solve gets at most what is left,
+  // shortcutting stops early (default: none)
+  Deadline deadline;
 };
 
 struct SamplerResult {
-  bool solved = false;    // an exact path start -> target
-  std::string status;     // OMPL's planner status, e.g. "Exact solution"
-  double time_s = 0.0;    // wall time: goal placement, planning, simplification
-  int states = 0;         // waypoints in the output
-  Trajectory trajectory;  // time-parameterised at the speed limits
+  bool solved = false;       // an exact path start -> target
+  std::string status;        // OMPL's planner status, e.g. "Exact solution"
+  double time_s = 0.0;       // wall time: goal placement, planning, simplification
+  int states = 0;            // waypoints in the output
+  Trajectory trajectory;     // time-parameterised at the speed limits
+  bool out_of_time = false;  // the deadline came before an exact path (trajectory: OMPL's best)
+  bool shortened = true;     // false: the deadline cut shortcutting short
 };
 
 SamplerResult sample_path(const Scenario& scenario, const SamplerOptions& options);
