@@ -1,14 +1,51 @@
 // ctap train: MATD3 training of the decentralized planner.
+#include <dlfcn.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "cli/commands.hpp"
 #include "model/scenario.hpp"
 #include "rl/matd3.hpp"
+#include "rl/train_module.hpp"
 
 namespace ctap::cli {
+
+namespace {
+
+// The trainer (libtorch) is loaded only now: CTAP_TRAIN_MODULE, or libctap_train.so beside the
+// executable (the build folder), or in the library folder of an installed tree.
+CtapTrainEntry load_trainer() {
+  std::vector<std::string> tried;
+  if (const char* env = std::getenv("CTAP_TRAIN_MODULE")) {
+    tried.push_back(env);
+  } else {
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec).parent_path();
+    tried.push_back((exe / "libctap_train.so").string());
+    tried.push_back((exe.parent_path() / "lib" / "ctap" / "libctap_train.so").string());
+  }
+  std::string errors;
+  for (const std::string& path : tried) {
+    if (!std::filesystem::exists(path)) {
+      errors += "\n  " + path + ": no such file";
+      continue;
+    }
+    if (void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+      if (void* entry = dlsym(handle, kTrainModuleEntry))
+        return reinterpret_cast<CtapTrainEntry>(entry);
+      errors += "\n  " + path + ": no " + kTrainModuleEntry;
+    } else {
+      errors += "\n  " + path + ": " + dlerror();
+    }
+  }
+  throw std::runtime_error("cannot load the trainer module (libtorch):" + errors);
+}
+
+}  // namespace
 
 void add_train(CLI::App& app) {
   auto* cmd = app.add_subcommand(
@@ -39,7 +76,8 @@ void add_train(CLI::App& app) {
     std::cerr << "ctap train: " << config.total_steps << " steps into " << dir
               << (a->resume.empty() ? "" : " (resuming)") << "\n";
     const bool tty = isatty(2);
-    rl::train(config, dir, !a->resume.empty(), [tty](const rl::TrainProgress& p) {
+    const CtapTrainEntry train = load_trainer();
+    const rl::TrainProgressFn progress = [tty](const rl::TrainProgress& p) {
       const int width = 24;
       const int filled = static_cast<int>(width * p.step / std::max(1L, p.total));
       std::fprintf(stderr,
@@ -53,7 +91,8 @@ void add_train(CLI::App& app) {
       std::fprintf(stderr, "  %.0f steps/s  %.0fs, eta %.0fs%s", p.steps_per_s, p.wall_s, eta,
                    tty ? "   " : "\n");
       std::fflush(stderr);
-    });
+    };
+    train(&config, dir.c_str(), !a->resume.empty(), &progress);
     if (tty) std::fputc('\n', stderr);
     std::cout << "trained: " << dir << "/policy.ctp (log " << dir << "/train_log.csv, plot " << dir
               << "/rewards.svg)\n";

@@ -10,3 +10,10 @@ find_package(Torch REQUIRED)
 add_library(ctap_rl_trainer matd3.cpp)
 add_library(ctap::rl_trainer ALIAS ctap_rl_trainer)
 target_link_libraries(ctap_rl_trainer PUBLIC ctap::rl PRIVATE ${TORCH_LIBRARIES} ctap_warnings)
+
+# libctap_train.so: the trainer behind `ctap train`, loaded at run time so that nothing else
+# maps libtorch (train_module.hpp)
+add_library(ctap_train_module MODULE train_module.cpp)
+set_target_properties(ctap_train_module PROPERTIES OUTPUT_NAME ctap_train
+                      LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(ctap_train_module PRIVATE ctap_rl_trainer ctap_warnings)
