@@ -40,6 +40,9 @@ add_test(NAME cli.bench_ompl_log COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:c
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_outputs.cmake)
 add_test(NAME cli.bench_mpirun_shards COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_mpirun.cmake)
+add_test(NAME cli.bench_resume_after_kill
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_resume.sh $<TARGET_FILE:ctap>
+                 ${CMAKE_CURRENT_BINARY_DIR}/bench-resume)
 add_test(NAME cli.train_module COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_module.cmake)
 

@@ -83,8 +83,61 @@ json run_record(int index, const Scenario& s, const PlanResult& r) {
   return j;
 }
 
+namespace {
+
+// The settings a journal's runs were made with: every key of the summary but the results.
+json journal_spec(const BenchSpec& spec) {
+  json s = summarize(spec, json::array(), 0.0);
+  for (const char* key : {"runs", "planners", "count", "wall_time_s"}) s.erase(key);
+  s["count_generated"] = spec.count;
+  s["shard"] = spec.shard;
+  s["shards"] = spec.shards;
+  return s;
+}
+
+std::string journal_file(const BenchJournal& journal, int index, const std::string& planner) {
+  return journal.dir + "/case-" + std::to_string(index) + "-" + planner + ".json";
+}
+
+// Opens the journal: on resume, the records it holds for `wanted` (index, planner) runs, by
+// position; otherwise it is emptied. Settings that differ from the journal's are bad input.
+std::vector<json> open_journal(const BenchJournal& journal, const BenchSpec& spec,
+                               const std::vector<std::pair<int, std::string>>& wanted) {
+  namespace fs = std::filesystem;
+  std::vector<json> found(wanted.size());
+  if (journal.dir.empty()) return found;
+  std::error_code ec;
+  fs::create_directories(journal.dir, ec);
+  if (ec) throw InputError(journal.dir + ": cannot create the journal folder: " + ec.message());
+  const std::string spec_path = journal.dir + "/spec.json";
+  const json settings = journal_spec(spec);
+  if (journal.resume && fs::exists(spec_path)) {
+    const json before = parse_json_text(read_text_file(spec_path), spec_path);
+    for (const auto& [key, value] : settings.items())
+      if (before.value(key, json()) != value)
+        throw InputError(spec_path + ": key '" + key + "': the run to resume had " +
+                         before.value(key, json()).dump() + ", this one " + value.dump() +
+                         " (same settings expected, or start without --resume)");
+    for (size_t k = 0; k < wanted.size(); ++k) {
+      const std::string path = journal_file(journal, wanted[k].first, wanted[k].second);
+      if (!fs::exists(path)) continue;
+      json r = parse_json_text(read_text_file(path), path);
+      if (r.value("index", -1) == wanted[k].first && r.value("planner", "") == wanted[k].second)
+        found[k] = std::move(r);
+    }
+    return found;
+  }
+  for (const auto& entry : fs::directory_iterator(journal.dir, ec))
+    if (entry.path().filename().string().rfind("case-", 0) == 0) fs::remove(entry.path(), ec);
+  write_text_file_atomic(spec_path, settings.dump(1) + "\n");
+  return found;
+}
+
+}  // namespace
+
 nlohmann::json run_bench(const BenchSpec& spec,
-                         const std::function<void(int, int, const std::string&)>& progress) {
+                         const std::function<void(int, int, const std::string&)>& progress,
+                         const BenchJournal& journal) {
   for (const std::string& p : spec.planners) {
     PlanOptions probe;
     probe.planner = p;
@@ -97,13 +150,23 @@ nlohmann::json run_bench(const BenchSpec& spec,
     if (i % spec.shards == spec.shard - 1) mine.push_back(i);
   const int planners = static_cast<int>(spec.planners.size());
   const int total = static_cast<int>(mine.size()) * planners;
-  std::vector<json> records(total);
+  std::vector<std::pair<int, std::string>> wanted;
+  for (int t = 0; t < total; ++t)
+    wanted.emplace_back(mine[t / planners], spec.planners[t % planners]);
+  std::vector<json> records = open_journal(journal, spec, wanted);
+  std::vector<int> todo;
+  for (int t = 0; t < total; ++t)
+    if (records[t].is_null()) todo.push_back(t);
   std::atomic<int> next{0};
   std::mutex report;
-  int done = 0;
+  int done = total - static_cast<int>(todo.size());
+  if (progress && done > 0)
+    progress(done, total, "resumed: " + std::to_string(done) + " done before");
   std::exception_ptr failure;
+  const int to_run = static_cast<int>(todo.size());
   auto work = [&] {
-    for (int t = next++; t < total; t = next++) {
+    for (int n = next++; n < to_run; n = next++) {
+      const int t = todo[n];
       const int i = mine[t / planners];
       const std::string& p = spec.planners[t % planners];
       const Scenario& s = suite.scenarios[i];
@@ -120,17 +183,19 @@ nlohmann::json run_bench(const BenchSpec& spec,
       try {
         const PlanResult r = solve(s, opt);
         records[t] = run_record(i, s, r);
+        if (!journal.dir.empty())
+          write_text_file_atomic(journal_file(journal, i, p), records[t].dump() + "\n");
         const std::lock_guard<std::mutex> lock(report);
         if (progress) progress(++done, total, s.name + " " + p + (r.success ? " ok" : " FAILED"));
       } catch (...) {
         const std::lock_guard<std::mutex> lock(report);
         if (!failure) failure = std::current_exception();
-        next = total;  // the others stop after their current run
+        next = to_run;  // the others stop after their current run
       }
     }
   };
   std::vector<std::thread> pool;
-  for (int k = 1; k < std::min(spec.jobs, total); ++k) pool.emplace_back(work);
+  for (int k = 1; k < std::min(spec.jobs, to_run); ++k) pool.emplace_back(work);
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
@@ -363,11 +428,7 @@ void write_bench_outputs(const std::string& dir, const json& s) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create the output folder: " + ec.message());
-  {
-    std::ofstream f(dir + "/summary.json");
-    if (!f) throw InputError(dir + "/summary.json: cannot open for writing");
-    f << s.dump(1) << "\n";
-  }
+  write_text_file_atomic(dir + "/summary.json", s.dump(1) + "\n");
   {
     std::ofstream f(dir + "/runs.csv");
     const std::vector<std::string> cols{"index",

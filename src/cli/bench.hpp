@@ -50,11 +50,21 @@ nlohmann::json run_record(int index, const Scenario& s, const PlanResult& r);
 // The summary of interface.md from run records (any order; sorted by case, then planner order).
 nlohmann::json summarize(const BenchSpec& spec, nlohmann::json runs, double wall_time_s);
 
+// Where finished runs are kept while a bench runs, so that a killed run can be resumed: each
+// run's record as DIR/case-INDEX-PLANNER.json, written atomically, and the settings as
+// DIR/spec.json.
+struct BenchJournal {
+  std::string dir;      // empty: no journal
+  bool resume = false;  // keep the runs DIR already holds (same settings) and run the rest
+};
+
 // Run the spec's shard of the suite: every case with every planner, `jobs` runs at a time.
 // `progress` is called after each run with (runs done, runs in all, a one-line description),
-// from one thread at a time.
+// from one thread at a time. With a journal, every finished run is written there; resuming
+// skips those found, and the summary is the one an uninterrupted run gives (timings aside).
 nlohmann::json run_bench(const BenchSpec& spec,
-                         const std::function<void(int, int, const std::string&)>& progress = {});
+                         const std::function<void(int, int, const std::string&)>& progress = {},
+                         const BenchJournal& journal = {});
 
 // Write DIR/summary.json, DIR/runs.csv and DIR/benchmark.log (OMPL's format).
 void write_bench_outputs(const std::string& dir, const nlohmann::json& summary);

@@ -84,6 +84,7 @@ void add_bench(CLI::App& app) {
     std::string planners = "opt,ompl", out = "bench-out", shard;
     std::vector<std::string> merge_in, ipopt;
     std::string merge_out = "bench-out";
+    bool resume = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--suite", a->spec.suite,
@@ -115,6 +116,9 @@ void add_bench(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
+  cmd->add_flag("--resume", a->resume,
+                "Continue a run that stopped (killed, crashed) in the same --out: the runs it "
+                "finished (OUT/cases/) are kept, the rest are run; the settings must match");
   auto* merge = cmd->add_subcommand("merge", "Join shard outputs into one summary");
   merge->add_option("dirs", a->merge_in, "Shard output folders")->required();
   merge->add_option("--out", a->merge_out, "Output folder (default bench-out)");
@@ -141,15 +145,17 @@ void add_bench(CLI::App& app) {
     spec.planners = split(a->planners, ',');
     if (!a->shard.empty()) parse_shard(a->shard, spec);
     spec.ipopt = ipopt_pairs(a->ipopt);
-    std::unique_ptr<Progress> bar;
-    const nlohmann::json summary =
-        run_bench(spec, [&](int done, int total, const std::string& what) {
-          if (!bar) bar = std::make_unique<Progress>("bench " + spec.suite, total);
-          bar->update(done, what);
-        });
     // shards write beside each other, for `ctap bench merge OUT/shard-*`
     const std::string out =
         spec.shards > 1 ? a->out + "/shard-" + std::to_string(spec.shard) : a->out;
+    std::unique_ptr<Progress> bar;
+    const nlohmann::json summary = run_bench(
+        spec,
+        [&](int done, int total, const std::string& what) {
+          if (!bar) bar = std::make_unique<Progress>("bench " + spec.suite, total);
+          bar->update(done, what);
+        },
+        BenchJournal{out + "/cases", a->resume});
     write_bench_outputs(out, summary);
     print_table(summary, std::cout);
     std::cout << "wrote " << out << "/summary.json, runs.csv, benchmark.log\n";

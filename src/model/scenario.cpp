@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -458,6 +459,14 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (!out) throw InputError(path + ": cannot open for writing");
   out << text;
   if (!out) throw InputError(path + ": write failed");
+}
+
+void write_text_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  write_text_file(tmp, text);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw InputError(path + ": cannot replace it: " + ec.message());
 }
 
 Scenario load_scenario(const std::string& path) {

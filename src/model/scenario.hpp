@@ -80,6 +80,9 @@ std::string read_text_file(const std::string& path);
 nlohmann::json parse_json_text(const std::string& text, const std::string& source);
 // Write a whole file; throws InputError naming it when it cannot be written.
 void write_text_file(const std::string& path, const std::string& text);
+// The same, atomically: written beside it as PATH.tmp, then renamed over it (a reader, or a
+// process killed midway, sees the old file or the new one, never a part).
+void write_text_file_atomic(const std::string& path, const std::string& text);
 
 // Ranges of a random case around one cuboid obstacle (defaults: the paper suite's).
 struct CaseRanges {

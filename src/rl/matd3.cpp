@@ -187,15 +187,6 @@ Scenario draw_scenario(Rng& rng, const CaseRanges& ranges) {
   }
 }
 
-void write_text_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-  }
-  fs::rename(tmp, path);
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -528,7 +519,7 @@ void Trainer::restore() {
     for (bool header = true; std::getline(in, line); header = false)
       if (header || std::atol(line.c_str()) <= step_) kept += line + "\n";
     in.close();
-    write_text_atomic(path, kept);
+    write_text_file_atomic(path, kept);
   }
 }
 
@@ -551,7 +542,7 @@ void Trainer::write_plots() {
       series[i].y.push_back(v[7 + i]);
     }
   }
-  write_text_atomic(
+  write_text_file_atomic(
       dir_ + "/rewards.svg",
       svg_line_chart("Accumulated reward per agent (mean of the last 100 episodes)",
                      "training step (environment transitions)", "accumulated reward", series));
@@ -565,7 +556,7 @@ void Trainer::run(bool resume, const std::function<void(const TrainProgress&)>& 
     load_networks(c_.init_from + "/checkpoint");
   }
   t0_ = std::chrono::steady_clock::now();
-  write_text_atomic(dir_ + "/config.json", c_.to_json().dump(2) + "\n");
+  write_text_file_atomic(dir_ + "/config.json", c_.to_json().dump(2) + "\n");
   const bool fresh_log = !resume || !fs::exists(dir_ + "/train_log.csv");
   log_.open(dir_ + "/train_log.csv", fresh_log ? std::ios::trunc : std::ios::app);
   eval_log_.open(dir_ + "/eval_log.csv", fresh_log ? std::ios::trunc : std::ios::app);

@@ -103,15 +103,7 @@ void save_policy(const Policy& policy, const std::string& path) {
                    m.biases[l].size() * sizeof(float));
     }
   put(bytes, policy_checksum(bytes));
-  // write atomically: a temporary beside the target, then rename
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw InputError(path + ": cannot open for writing");
-    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!f) throw InputError(path + ": write failed");
-  }
-  std::filesystem::rename(tmp, path);
+  write_text_file_atomic(path, bytes);
 }
 
 Policy load_policy(const std::string& path) {
