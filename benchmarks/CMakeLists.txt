@@ -1,7 +1,12 @@
 find_package(benchmark REQUIRED)
+find_package(CLI11 REQUIRED)
 add_executable(ctap_micro micro.cpp)
 target_link_libraries(ctap_micro PRIVATE ctap_blas_first ctap::ctap ctap::rl benchmark::benchmark ctap_warnings)
 
 
 add_executable(ctap_warmstart warm_start.cpp)
 target_link_libraries(ctap_warmstart PRIVATE ctap_blas_first ctap::ctap ctap::rl ctap_warnings)
+
+# the soak: many plans in one process, memory sampled, results against fresh processes
+add_executable(ctap_soak soak.cpp)
+target_link_libraries(ctap_soak PRIVATE ctap_blas_first ctap::ctap ctap::rl CLI11::CLI11 ctap_warnings)

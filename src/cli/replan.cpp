@@ -62,6 +62,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   int solves = 0, failed = 0, iterations = 0;
   std::string last_status;
   const Deadline deadline = Deadline::after(options_.time_limit_s);
+  bool out_of_time = false;  // the deadline stopped a solve or the episode
   // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
   // from q (the straight line when there is no policy or the rollout fails)
   optim::OptimizerOptions first = optimizer_;
@@ -86,6 +87,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       name = "marl rollout";
     }
     const optim::OptimizerResult r = optim::optimize(local, solver, g, name);
+    out_of_time = out_of_time || r.deadline_passed;
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
     solve_total += s;
@@ -101,13 +103,11 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // the first plan: from the start, obstacles where they are (their motion not yet seen)
   const Configuration start{scenario.start, scenario.start_aerial};
   std::optional<Trajectory> plan = plan_from(first, start, std::nullopt, "straight line");
-  if (!plan && policy_ && !deadline.passed())
+  if (!plan && policy_ && !out_of_time)
     plan = plan_from(first, start, std::nullopt, "marl rollout");
   PlanResult r;
-  bool out_of_time = false;
   if (!plan) {
     r.scenario_name = scenario.name;
-    out_of_time = deadline.passed();
     r.status = out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kSolverFailed;
     r.solver_status = last_status;
   } else {
@@ -116,10 +116,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       const double until = std::min(kTimeLimit, ex.time() + options_.period);
       if (!ex.track(*plan, plan_t0, until, true) || ex.reached() || ex.time() >= kTimeLimit - 1e-9)
         break;
-      if (deadline.passed()) {
-        out_of_time = true;
-        break;
-      }
+      if (deadline.passed()) out_of_time = true;
+      if (out_of_time) break;
       // what the planner sees now: obstacle velocities from the last period
       const std::vector<Obstacle> now = ex.simulator().obstacles();
       for (size_t o = 0; o < now.size(); ++o)
@@ -132,7 +130,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if ((q.platform - scenario.target).norm() < robot.reach_tolerance) continue;
       std::optional<Trajectory> next =
           plan_from(resolve, q, remainder(robot, *plan, t_plan), "previous plan");
-      if (!next && policy_ && !deadline.passed())
+      if (!next && policy_ && !out_of_time)
         next = plan_from(resolve, q, std::nullopt, "marl rollout");
       if (next) {
         plan = next;

@@ -79,8 +79,22 @@ struct Node {
 PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
                                   const std::vector<Obstacle>& obstacles, double clearance) {
   constexpr double kEps = 1e-9;
+  // a path around fewer obstacles is no longer: the nearest ones to the straight line suffice
+  // for a bound, and keep the visibility graph small in clutter
+  std::vector<const Obstacle*> near;
+  for (const Obstacle& o : obstacles) near.push_back(&o);
+  if (near.size() > kMaxBoundObstacles) {
+    std::vector<std::pair<double, size_t>> by_distance;
+    for (size_t i = 0; i < obstacles.size(); ++i)
+      by_distance.emplace_back(segment_box_distance(start, target, obstacles[i].bounds()), i);
+    std::stable_sort(by_distance.begin(), by_distance.end());
+    near.clear();
+    for (size_t k = 0; k < kMaxBoundObstacles; ++k)
+      near.push_back(&obstacles[by_distance[k].second]);
+  }
   std::vector<Blocker> blockers;
-  for (const Obstacle& o : obstacles) {
+  for (const Obstacle* obstacle : near) {
+    const Obstacle& o = *obstacle;
     if (!o.is_cuboid()) {
       blockers.push_back(mesh_blocker(o));
       continue;

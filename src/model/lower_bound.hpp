@@ -18,7 +18,10 @@ struct PathBound {
 // used as it is. The geodesic around these polyhedra is found on a visibility graph over points on
 // their edges, then its bend points are slid along their edges to the local optimum. Because the
 // polyhedra lie inside the true clearance region, the result is a lower bound up to the
-// discretisation of the edges (well under a millimetre for obstacles of this size).
+// discretisation of the edges (well under a millimetre for obstacles of this size). With more than
+// kMaxBoundObstacles obstacles, only that many nearest to the straight line are used: a looser
+// bound, found in bounded time.
+inline constexpr size_t kMaxBoundObstacles = 4;
 PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
                                   const std::vector<Obstacle>& obstacles, double clearance);
 

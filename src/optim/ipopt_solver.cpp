@@ -1,4 +1,5 @@
 // The Ipopt adapter: the only file that includes Ipopt.
+#include <atomic>
 #include <chrono>
 #include <ctime>
 #include <mutex>
@@ -83,6 +84,11 @@ double thread_cpu_seconds() {
 
 // Debian's MUMPS is not safe to call from several threads at once: its solves take turns.
 std::timed_mutex g_mumps;
+
+// [s] per NLP variable from the Adapter's start to Ipopt's first iterate (sparsity, ordering,
+// the first factorizations: one piece that cannot be cut short), as last seen in this process;
+// the start value is this machine's (2 cores of an EPYC: 0.35 s for 62,000 variables).
+std::atomic<double> g_setup_s_per_variable{6e-6};
 
 class Adapter : public Ipopt::TNLP {
  public:
@@ -184,6 +190,8 @@ class Adapter : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    if (iter == 0 && nlp_.n > 0)
+      g_setup_s_per_variable = seconds_since(created_) / static_cast<double>(nlp_.n);
     // Ipopt 3.11's max_cpu_time counts the whole process's CPU time, so solves running in
     // other threads would shorten it: the limit is checked here on this thread's clock
     if (thread_cpu_seconds() - cpu_start_s_ > cpu_limit_s_) {
@@ -226,7 +234,7 @@ class Adapter : public Ipopt::TNLP {
   int iterations_ = 0;
   double cpu_limit_s_, cpu_start_s_;
   Deadline deadline_;
-  std::chrono::steady_clock::time_point last_;
+  std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now(), last_;
   double recent_s_ = 0.0;  // [s] the recent iterations' length
   bool out_of_time_ = false, deadline_passed_ = false;
 };
@@ -320,6 +328,10 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   };
   if (options.deadline.passed()) {
     stop_at_deadline("before the solve");
+    return result;
+  }
+  if (options.deadline.remaining_s() < g_setup_s_per_variable * tr.nlp().n) {
+    stop_at_deadline("too little time left for the solve's setup");
     return result;
   }
   Ipopt::SmartPtr<Adapter> adapter = new Adapter(tr.nlp(), x0,
