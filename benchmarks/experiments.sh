@@ -3,7 +3,7 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
-#                                        kkt jobs
+#                                        kkt jobs timelimit
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -37,6 +37,32 @@ if [ "$only" = all ] || [ "$only" = kkt ]; then
   for solver in mumps ldl; do
     "$ctap" bench merge out/kkt/shards-$solver/shard-* --out "out/kkt/$solver" >/dev/null
     python3 benchmarks/table.py "out/kkt/$solver"
+  done
+fi
+# time limits: `ctap plan --time-limit 0.5`, the whole command timed, on three 64-box scenes and
+# an infeasible start, every planner
+if [ "$only" = all ] || [ "$only" = timelimit ]; then
+  echo "== timelimit: ctap plan SCENE --planner P --time-limit 0.5" >&2
+  mkdir -p out/timelimit
+  "$ctap" suite --clutter 64 --count 3 --seed 1 --out out/timelimit/clutter64.json 2>/dev/null
+  python3 - <<'PY'
+import json
+s = json.load(open("out/timelimit/clutter64.json"))
+for c in s["scenarios"]:
+    json.dump(c, open(f"out/timelimit/{c['name']}.json", "w"))
+PY
+  echo "| scene | planner | status | planning [s] | command [s] |"
+  echo "|---|---|---|---|---|"
+  for scene in out/timelimit/clutter64-00{0,1,2}.json tests/data/infeasible_start.json; do
+    for p in opt opt-ompl ompl hybrid marl replan; do
+      t0=$(date +%s.%N)
+      line=$("$ctap" plan "$scene" --planner "$p" --time-limit 0.5)
+      t1=$(date +%s.%N)
+      status=$(echo "$line" | sed -n 's/.*(\(.*\))$/\1/p' | head -1)
+      planning=$(echo "$line" | sed -n 's/ *planning time *\([0-9.]*\) s.*/\1/p')
+      printf "| %s | %s | %s | %s | %.2f |\n" "$(basename "$scene" .json)" "$p" "$status" \
+        "$planning" "$(awk "BEGIN { print $t1 - $t0 }")"
+    done
   done
 fi
 run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2

@@ -202,7 +202,9 @@ class Adapter : public Ipopt::TNLP {
       // no iteration begun that would end after the deadline, judged by the recent ones (the
       // longest, decaying: one with a long line search does not stop all that follow)
       const auto now = std::chrono::steady_clock::now();
-      if (iter > 0) recent_s_ = std::max(seconds_since(last_), 0.7 * recent_s_);
+      // (before the first: a third of the setup, which factorizes about three times)
+      recent_s_ = iter > 0 ? std::max(seconds_since(last_), 0.7 * recent_s_)
+                           : seconds_since(created_) / 3.0;
       last_ = now;
       if (deadline_.remaining_s() <= recent_s_) {
         out_of_time_ = deadline_passed_ = true;

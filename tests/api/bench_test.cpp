@@ -106,6 +106,20 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
 namespace ctap {
 namespace {
 
+TEST(Bench, ClutterSuitesByName) {
+  EXPECT_EQ(clutter_boxes("clutter64"), 64);
+  EXPECT_EQ(clutter_boxes("clutter0"), 0);
+  for (const char* other : {"clutter", "clutter6x", "clutter123456", "paper", "x/clutter8.json"})
+    EXPECT_FALSE(clutter_boxes(other).has_value()) << other;
+  BenchSpec spec;
+  spec.suite = "clutter16";
+  spec.count = 3;
+  const Suite s = bench_suite(spec);
+  ASSERT_EQ(s.scenarios.size(), 3u);
+  EXPECT_EQ(s.scenarios[2].obstacles.size(), 16u);
+  EXPECT_EQ(s.name, "clutter16");
+}
+
 TEST(Bench, RobustnessSuitesVaryWhatTheyShould) {
   BenchSpec spec;
   spec.count = 6;

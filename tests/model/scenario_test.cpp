@@ -168,6 +168,32 @@ TEST(PaperSuite, DeterministicPerSeed) {
     EXPECT_EQ(to_json(a.scenarios[k]).dump(), to_json(longer.scenarios[k]).dump());
 }
 
+TEST(ClutterSuite, ScenesFollowTheirRangesAndRepeatPerSeed) {
+  const Suite a = generate_clutter_suite(4, 32, 7), b = generate_clutter_suite(4, 32, 7);
+  EXPECT_EQ(to_json(a).dump(), to_json(b).dump());
+  EXPECT_NE(to_json(a).dump(), to_json(generate_clutter_suite(4, 32, 8)).dump());
+  ASSERT_EQ(a.scenarios.size(), 4u);
+  EXPECT_EQ(a.scenarios[0].name, "clutter32-000");
+  for (const Scenario& s : a.scenarios) {
+    ASSERT_EQ(s.obstacles.size(), 32u);
+    for (const Obstacle& o : s.obstacles) {
+      const Vec3 size = o.size();
+      EXPECT_GE(std::min(size.x(), size.y()), 0.08);
+      EXPECT_LE(std::max(size.x(), size.y()), 0.2);
+      EXPECT_GE(size.z(), 0.2);
+      EXPECT_LE(size.z(), 0.7);
+      EXPECT_LE(o.bottom_center().head<2>().norm(), 1.8 + 1e-12);
+    }
+    const double d = (s.target - s.start).head<2>().norm();
+    EXPECT_GE(d, 0.8 - 1e-12);
+    EXPECT_LE(d, 1.6 + 1e-12);
+    EXPECT_TRUE(check_configuration(s.robot, s.obstacles, s.start_configuration(), s.robot.planning)
+                    .valid());
+    EXPECT_TRUE(find_placement(s.robot, s.obstacles, s.target, 1).has_value());
+  }
+  EXPECT_THROW(generate_clutter_suite(1, 100000, 1), InputError);
+}
+
 TEST(PaperSuite, CasesFollowTheProtocol) {
   const Suite suite = generate_paper_suite(100, 1);
   ASSERT_EQ(suite.scenarios.size(), 100u);
