@@ -87,8 +87,9 @@ std::timed_mutex g_mumps;
 
 // [s] per NLP variable from the Adapter's start to Ipopt's first iterate (sparsity, ordering,
 // the first factorizations: one piece that cannot be cut short), as last seen in this process;
-// the start value is this machine's (2 cores of an EPYC: 0.35 s for 62,000 variables).
-std::atomic<double> g_setup_s_per_variable{6e-6};
+// the start value is this machine's with a margin (2 cores of an EPYC: 0.48 s for 67,500
+// variables, 7 us each).
+std::atomic<double> g_setup_s_per_variable{8e-6};
 
 class Adapter : public Ipopt::TNLP {
  public:
