@@ -10,6 +10,7 @@ add_executable(ctap_tests
   optim/optimizer_test.cpp
   optim/kkt_solver_test.cpp
   optim/redundancy_test.cpp
+  optim/screening_test.cpp
   sampling/sampler_test.cpp
   api/planners_test.cpp
   api/bench_test.cpp

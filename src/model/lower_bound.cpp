@@ -134,21 +134,25 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
       }
     }
 
-  // Dijkstra from the start (index 0) to the target (index 1), visibility tested on demand
+  // A* from the start (index 0) to the target (index 1), visibility tested on demand; the
+  // straight-line distance to the target is a consistent heuristic, so the first time the target
+  // is taken from the queue its distance is the shortest
   const int n = static_cast<int>(nodes.size());
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity()), to_go(n);
+  for (int v = 0; v < n; ++v) to_go[v] = (target - nodes[v].p).norm();
   std::vector<int> prev(n, -1);
   std::vector<bool> done(n, false);
-  using Item = std::pair<double, int>;
+  using Item = std::pair<double, int>;  // distance so far plus to go, node
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   dist[0] = 0.0;
-  queue.push({0.0, 0});
+  queue.push({to_go[0], 0});
   while (!queue.empty()) {
-    const auto [d, u] = queue.top();
+    const int u = queue.top().second;
     queue.pop();
     if (done[u]) continue;
     done[u] = true;
     if (u == 1) break;
+    const double d = dist[u];
     for (int v = 1; v < n; ++v) {
       if (done[v]) continue;
       const double nd = d + (nodes[v].p - nodes[u].p).norm();
@@ -156,7 +160,7 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
       if (!visible(nodes[u].p, nodes[v].p)) continue;
       dist[v] = nd;
       prev[v] = u;
-      queue.push({nd, v});
+      queue.push({nd + to_go[v], v});
     }
   }
   if (!done[1]) {

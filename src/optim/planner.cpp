@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "model/statics.hpp"
+#include "optim/screening.hpp"
 
 namespace ctap::optim {
 
@@ -52,12 +53,12 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
 OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerOptions& options,
                                       const std::optional<Trajectory>& guess,
                                       const std::string& guess_name) {
-  OptimizerResult r = optimize(scenario, options, guess, guess_name);
+  OptimizerResult r = optimize_screened(scenario, options, guess, guess_name);
   if (r.status != SolveStatus::kIterationLimit && r.status != SolveStatus::kTimeLimit) return r;
   if (r.deadline_passed) return r;
   OptimizerOptions faces = options;
   faces.transcription.max_margin_certificates = false;
-  OptimizerResult again = optimize(scenario, faces, guess, guess_name);
+  OptimizerResult again = optimize_screened(scenario, faces, guess, guess_name);
   again.solve_time_s += r.solve_time_s;
   again.ipopt_time_s += r.ipopt_time_s;
   again.iterations += r.iterations;

@@ -27,6 +27,10 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   record(env.tensions());
   CableMonitor cables(scenario.robot);
   for (;;) {
+    if (deadline.passed()) {  // no step begun after it
+      r.out_of_time = true;
+      break;
+    }
     const std::vector<Eigen::VectorXf> actions = team.act(obs);
     EnvStep st = env.step(actions);
     record(st.info.tensions);
@@ -36,10 +40,6 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
     if (st.terminated[0] || st.truncated[0]) {
       r.terminated = st.terminated[0];
       r.truncated = st.truncated[0];
-      break;
-    }
-    if (deadline.passed()) {
-      r.out_of_time = true;
       break;
     }
   }

@@ -14,7 +14,7 @@ namespace {
 
 const std::string kData = std::string(CTAP_SOURCE_DIR) + "/tests/data/";
 
-// 64 small boxes: the optimizer alone runs about 6 s on it
+// 64 small boxes: the optimizer runs about 0.5 s on it (screened)
 Scenario clutter64() {
   return generate_clutter_suite(1, 64, 1).scenarios.front();
 }
@@ -48,7 +48,7 @@ TEST(TimeLimit, DeadlineCountsDown) {
 TEST(TimeLimit, OptimizerPlannersStopWithTheBestTheyHave) {
   const Scenario s = clutter64();
   for (const char* planner : {"opt", "opt-ompl", "hybrid"}) {
-    const PlanResult r = solve_within(s, planner, 0.3);
+    const PlanResult r = solve_within(s, planner, 0.05);
     EXPECT_EQ(r.status, PlanStatus::kTimeLimit) << planner << ": " << r.note;
     EXPECT_FALSE(r.success) << planner;
     EXPECT_LT(r.planning_time_s, 3.0) << planner;
@@ -79,10 +79,10 @@ TEST(TimeLimit, SamplingPlannerStopsBeforeItsOwnLimit) {
 }
 
 TEST(TimeLimit, OnlinePlannersEndTheirEpisode) {
-  // the learned agents' episode (its MuJoCo model alone takes longer than 0.01 s to build), the
+  // the learned agents' episode (its MuJoCo model alone takes longer than 1 us to build), the
   // replanner's first solve
   for (const auto& [planner, s, limit] :
-       {std::tuple<std::string, Scenario, double>{"marl", realworld_scenario(), 0.01},
+       {std::tuple<std::string, Scenario, double>{"marl", realworld_scenario(), 1e-6},
         {"replan", clutter64(), 0.2}}) {
     const auto t0 = std::chrono::steady_clock::now();
     const PlanResult r = solve_within(s, planner, limit);
