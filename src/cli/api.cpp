@@ -37,8 +37,12 @@ class HybridPlanner : public OfflinePlanner {
   PlanOutcome plan(const Scenario& scenario) override {
     const auto t0 = std::chrono::steady_clock::now();
     const Deadline deadline = Deadline::after(time_limit_s_);
-    const rl::Rollout ro = rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
-                                                inflation_top_, deadline);
+    // a policy trained for another team: no rollout, the sampling seed instead
+    const std::string other_team = rl::team_mismatch(policy_, scenario.robot);
+    const rl::Rollout ro = other_team.empty()
+                               ? rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
+                                                      inflation_top_, deadline)
+                               : rl::Rollout{};
     const double rollout_s = seconds_since(t0);
     if (ro.out_of_time) {
       PlanOutcome o;
@@ -68,7 +72,10 @@ class HybridPlanner : public OfflinePlanner {
         guess = ro.trajectory;
       }
     } else {
-      note = "learned rollout did not reach the target; fell back to the sampling seed";
+      note = other_team.empty()
+                 ? "learned rollout did not reach the target; fell back to the sampling seed"
+                 : "the policy is for another team (" + other_team +
+                       "); fell back to the sampling seed";
       const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler);
       guess_s += sr.time_s;
       guess_name = "ompl";

@@ -52,6 +52,7 @@ Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double fr
 }  // namespace
 
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
+  if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
   const RobotParams& robot = scenario.robot;
   Executor ex(scenario, sim);
   std::vector<Obstacle> seen = ex.simulator().obstacles();

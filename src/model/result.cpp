@@ -1,6 +1,7 @@
 #include "model/result.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,10 @@ const char* to_string(PlanStatus s) {
       return "overload";
     case PlanStatus::kTimeLimit:
       return "time_limit";
+    case PlanStatus::kInfeasibleStart:
+      return "infeasible_start";
+    case PlanStatus::kInfeasibleTarget:
+      return "infeasible_target";
   }
   return "solver_failed";
 }
@@ -170,6 +175,46 @@ PlanResult execute_plan(const Scenario& scenario, const Trajectory& plan, const 
   Executor ex(scenario, sim);
   ex.track(plan, 0.0, std::min(kTimeLimit, plan.t.back() + settle_time));
   return ex.result(plan);
+}
+
+std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
+                                               const std::string& planner) {
+  const RobotParams& robot = scenario.robot;
+  std::ostringstream why;
+  PlanStatus status = PlanStatus::kInfeasibleStart;
+  const ConfigurationCheck start =
+      check_configuration(robot, scenario.obstacles, scenario.start_configuration(), robot.planning);
+  if (!start.valid()) {
+    why << "the start is infeasible: " << start.reason(robot);
+  } else {
+    status = PlanStatus::kInfeasibleTarget;
+    const Vec3& p = scenario.target;
+    if (!robot.workspace.contains(p)) {
+      why << "the target is outside the platform's workspace";
+    } else if (p.z() < robot.min_height_platform) {
+      why << "the target is below the platform's minimum height (" << robot.min_height_platform
+          << " m)";
+    } else {
+      for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
+        const double c = scenario.obstacles[o].distance(p) - robot.planning.platform;
+        if (c < 0.0) {
+          why << "the target is within the platform's planning radius of obstacle " << o
+              << " (clearance " << c << " m)";
+          break;
+        }
+      }
+    }
+  }
+  if (why.str().empty()) return std::nullopt;
+  PlanResult r;
+  r.planner = planner;
+  r.scenario_name = scenario.name;
+  r.status = status;
+  r.note = why.str();
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
+                                                        scenario.obstacles, robot.planning.platform)
+                                    .length;
+  return r;
 }
 
 PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std::string& planner,

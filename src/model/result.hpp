@@ -14,7 +14,8 @@
 namespace ctap {
 
 // kTimeout: the run did not reach the target within the judge's 60 s of simulated time;
-// kTimeLimit: the planner stopped at its wall-clock time limit (PlanOptions::time_limit_s).
+// kTimeLimit: the planner stopped at its wall-clock time limit (PlanOptions::time_limit_s);
+// kInfeasibleStart / kInfeasibleTarget: checked before any planning (infeasible_endpoints).
 enum class PlanStatus {
   kReached,
   kCollision,
@@ -22,7 +23,9 @@ enum class PlanStatus {
   kInfeasible,
   kSolverFailed,
   kOverload,
-  kTimeLimit
+  kTimeLimit,
+  kInfeasibleStart,
+  kInfeasibleTarget
 };
 const char* to_string(PlanStatus s);
 
@@ -149,6 +152,14 @@ PlanResult execute_plan(const Scenario& scenario, const Trajectory& plan, const 
 PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std::string& planner,
                  const SimOptions& sim);
 
+// Every planner's first check: the start configuration must pass the planning check (planning
+// radii, heights, separation, workspace, a feasible tension distribution) and the platform must
+// fit at the target (in the workspace, above its minimum height, its planning radius clear of
+// every obstacle). The failed run, with the reason as its note (which body, which obstacle, which
+// bound), or nullopt when both hold.
+std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
+                                               const std::string& planner);
+
 class Planner {
  public:
   virtual ~Planner() = default;
@@ -162,6 +173,7 @@ class OfflinePlanner : public Planner {
  public:
   virtual PlanOutcome plan(const Scenario& scenario) = 0;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
+    if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
     return judge(scenario, plan(scenario), name(), sim);
   }
 };

@@ -8,15 +8,28 @@
 
 namespace ctap::rl {
 
+namespace {
+
+std::string team_mismatch(const Policy& policy, const MultiAgentEnv& env) {
+  if (policy.observation_size() == env.observation_size() &&
+      static_cast<int>(policy.actors.size()) == env.num_agents())
+    return "";
+  return "policy: expects " + std::to_string(policy.actors.size()) + " agents with " +
+         std::to_string(policy.observation_size()) + " observations; this robot has " +
+         std::to_string(env.num_agents()) + " agents with " +
+         std::to_string(env.observation_size());
+}
+
+}  // namespace
+
+std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
+  return team_mismatch(policy, MultiAgentEnv(robot, EnvConfig{}));
+}
+
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
                 bool threaded, std::uint64_t seed, const Deadline& deadline) {
   MultiAgentEnv env(scenario.robot, env_config);
-  if (policy.observation_size() != env.observation_size() ||
-      static_cast<int>(policy.actors.size()) != env.num_agents())
-    throw InputError("policy: expects " + std::to_string(policy.actors.size()) + " agents with " +
-                     std::to_string(policy.observation_size()) + " observations; this robot has " +
-                     std::to_string(env.num_agents()) + " agents with " +
-                     std::to_string(env.observation_size()));
+  if (const std::string why = team_mismatch(policy, env); !why.empty()) throw InputError(why);
   DecentralizedTeam team(policy, threaded);
   Rollout r;
   r.trajectory = Trajectory::for_robot(scenario.robot);
@@ -62,6 +75,7 @@ Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::ui
 }
 
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
+  if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
   EnvConfig env;
   env.backend = EnvBackend::kMuJoCo;
   env.sim = sim;

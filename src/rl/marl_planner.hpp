@@ -29,6 +29,11 @@ struct Rollout {
   std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
   bool out_of_time = false;                    // ended by the deadline
 };
+// Why `policy` cannot drive this robot's team (its agents or observations differ: the policy was
+// trained for another team), naming both; empty when it can.
+std::string team_mismatch(const Policy& policy, const RobotParams& robot);
+
+// (throws InputError with team_mismatch's reason when the policy does not fit)
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
                 std::uint64_t seed, const Deadline& deadline = {});
 

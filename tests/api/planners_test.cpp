@@ -218,5 +218,44 @@ TEST(Planners, BadObstacleInflationIsBadInput) {
   }
 }
 
+// Every planner checks the start and the target before it plans, and ends at once with the reason.
+TEST(Planners, InfeasibleStartOrTargetEndsAtOnceWithTheReason) {
+  const Scenario bad_start = load_scenario(kData + "infeasible_start.json");
+  Scenario bad_target = realworld_scenario();
+  bad_target.target = bad_target.obstacles.front().bottom_center() + Vec3(0, 0, 0.1);
+  for (const std::string& planner : planner_names()) {
+    PlanOptions o;
+    o.planner = planner;
+    const PlanResult a = solve(bad_start, o);
+    EXPECT_EQ(a.status, PlanStatus::kInfeasibleStart) << planner << ": " << to_string(a.status);
+    EXPECT_NE(a.note.find("ground cable 0 within its radius of obstacle 0"), std::string::npos)
+        << planner << ": " << a.note;
+    EXPECT_FALSE(a.success);
+    EXPECT_TRUE(a.trajectory.empty()) << planner;
+    const PlanResult b = solve(bad_target, o);
+    EXPECT_EQ(b.status, PlanStatus::kInfeasibleTarget) << planner << ": " << to_string(b.status);
+    EXPECT_NE(b.note.find("obstacle 0"), std::string::npos) << planner << ": " << b.note;
+  }
+}
+
+// A team the shipped policy was not trained for (3 UAVs + 3 winches): the hybrid falls back to the
+// sampling seed and says why; the learned planner alone is bad input naming both teams.
+TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
+  const Scenario s = load_scenario(kData + "team_3_3.json");
+  PlanOptions o;
+  o.planner = "hybrid";
+  const PlanResult r = solve(s, o);
+  expect_judged_success(r, s);
+  EXPECT_NE(r.note.find("the policy is for another team"), std::string::npos) << r.note;
+  EXPECT_EQ(r.initial_guess.rfind("ompl", 0), 0u) << r.initial_guess;
+  o.planner = "marl";
+  try {
+    solve(s, o);
+    ADD_FAILURE() << "marl planned for a team its policy was not trained for";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("this robot has"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace ctap
