@@ -182,8 +182,8 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
   const RobotParams& robot = scenario.robot;
   std::ostringstream why;
   PlanStatus status = PlanStatus::kInfeasibleStart;
-  const ConfigurationCheck start =
-      check_configuration(robot, scenario.obstacles, scenario.start_configuration(), robot.planning);
+  const ConfigurationCheck start = check_configuration(
+      robot, scenario.obstacles, scenario.start_configuration(), robot.planning);
   if (!start.valid()) {
     why << "the start is infeasible: " << start.reason(robot);
   } else {

@@ -16,7 +16,8 @@ void require(bool ok, const std::string& key, const std::string& expected) {
 
 void RobotParams::validate() const {
   require(n_aerial() >= 1, "aerial_cable_lengths", "at least one aerial cable");
-  require(n_ground() >= 1, "ground_anchors", "at least one ground anchor");
+  // (no winches: a payload carried by the UAVs alone)
+  require(n_cables() >= 2, "ground_anchors", "at least two cables in all (aerial and ground)");
   require(n_cables() <= 12, "robot", "at most 12 cables in all");
   for (double L : aerial_cable_lengths)
     require(std::isfinite(L) && L > 0, "aerial_cable_lengths", "positive lengths");

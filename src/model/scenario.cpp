@@ -234,8 +234,7 @@ RobotParams read_robot(const Reader& r) {
                     "winch_stiffness", "winch_damping", "max_acceleration",
                     "planning_tension_fraction"});
   if (r.has("ground_anchors")) {
-    robot.ground_anchors = r["ground_anchors"].vec3_list(kMaxCables);
-    if (robot.ground_anchors.empty()) r["ground_anchors"].fail("at least one anchor");
+    robot.ground_anchors = r["ground_anchors"].vec3_list(kMaxCables);  // [] : UAVs alone
   }
   if (r.has("aerial_cable_lengths")) {
     const Reader l = r["aerial_cable_lengths"];

@@ -257,5 +257,19 @@ TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
   }
 }
 
+// Other teams end to end: 3 UAVs + 3 winches, and a payload carried by 3 UAVs alone.
+TEST(Planners, OtherTeamsArePlannedByEveryModelPlanner) {
+  for (const char* file : {"team_3_3.json", "team_3_0.json"}) {
+    const Scenario s = load_scenario(kData + file);
+    for (const char* planner : {"opt", "opt-ompl", "ompl", "hybrid"}) {
+      PlanOptions o;
+      o.planner = planner;
+      const PlanResult r = solve(s, o);
+      SCOPED_TRACE(std::string(file) + " " + planner);
+      expect_judged_success(r, s);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ctap

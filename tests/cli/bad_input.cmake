@@ -16,6 +16,7 @@ set(cases
   "start_pretension.json|robot.tension_max_ground: the start needs 10.3 N on cable ground0"
   "deep_nesting.json|malformed JSON at line 1: nested deeper than 64 levels"
   "too_many_obstacles.json|obstacles: expected a list of obstacles, at most 1000 of them, got 1001"
+  "one_cable.json|ground_anchors: expected at least two cables in all"
 )
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")

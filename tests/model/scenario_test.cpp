@@ -84,7 +84,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"aerial_count.json", "start_aerial"},
                       BadCase{"cable_type.json", "robot.aerial_cable_lengths[1]"},
                       BadCase{"deep_nesting.json", "nested deeper than 64 levels"},
-                      BadCase{"too_many_obstacles.json", "at most 1000 of them, got 1001"}),
+                      BadCase{"too_many_obstacles.json", "at most 1000 of them, got 1001"},
+                      BadCase{"one_cable.json", "ground_anchors: expected at least two cables"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) {
       const std::string f = param_info.param.file;
       return f.substr(0, f.find('.'));
