@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace ctap::optim::kkt {
@@ -127,6 +128,35 @@ TEST(KktSolver, SolvesQuasiDefiniteSystemsWithTheirInertia) {
     const Eigen::VectorXd x = s.solve(b);
     EXPECT_LT(relative_residual(dense, x, b), 1e-10) << "trial " << trial;
     EXPECT_LT((x - dense.partialPivLu().solve(b)).norm(), 1e-6 * x.norm()) << "trial " << trial;
+  }
+}
+
+TEST(KktSolver, RefusesToStartAfterTheThreadsDeadline) {
+  std::mt19937 rng(3);
+  const Triplets t = quasi_definite(30, 10, rng);
+  Ma27 s;
+  const Deadline passed = Deadline::after(1e-9), later = Deadline::after(3600.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  {
+    const ScopedDeadline scope(passed);
+    EXPECT_EQ(s.analyse(t), kDeadlinePassed);
+  }
+  ASSERT_EQ(s.analyse(t), 0);  // out of the scope: no deadline
+  {
+    const ScopedDeadline outer(later);
+    EXPECT_EQ(s.factor(t), 0);
+    {
+      const ScopedDeadline inner(passed);
+      EXPECT_EQ(s.factor(t), kDeadlinePassed);  // the innermost scope holds
+    }
+    EXPECT_EQ(s.factor(t), 0);
+  }
+  // another thread's deadline is not this one's
+  {
+    const ScopedDeadline scope(passed);
+    int other = -1;
+    std::thread([&] { other = s.factor(t); }).join();
+    EXPECT_EQ(other, 0);
   }
 }
 
