@@ -3,7 +3,7 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
-#                                        kkt jobs timelimit
+#                                        kkt jobs timelimit clutter
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -39,6 +39,10 @@ if [ "$only" = all ] || [ "$only" = kkt ]; then
     python3 benchmarks/table.py "out/kkt/$solver"
   done
 fi
+# cluttered scenes, 10 of each size (screened optimizer)
+for n in 8 16 32 48 64; do
+  run "clutter/$n" --suite "clutter$n" --count 10 --seed 1 --planners opt,hybrid,opt-ompl,ompl
+done
 # time limits: `ctap plan --time-limit 0.5`, the whole command timed, on three 64-box scenes and
 # an infeasible start, every planner
 if [ "$only" = all ] || [ "$only" = timelimit ]; then
