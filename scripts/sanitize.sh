@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (CTAP_SANITIZE=ON) in
 # build-asan/: any report fails the run. Left out: building the downstream example (it builds
-# ctap again) and the long training test (minutes under ASan); the other training tests run.
+# ctap again), the long training test (minutes under ASan; the other training tests run) and the
+# command-line suite checks (the generators and checks they call run in the unit tests), so that
+# the whole of scripts/test.sh stays within CI's half hour.
 # Needs scripts/setup.sh's packages. Extra arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,6 +17,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # They run with every check but leak detection.
 render='^(Pictures\.MujocoRendersOffscreen|cli\.compare_default)$'
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
-  -E "^(example\.library_from_another_project|Trainer\.LearnsObstacleFreeReaching)$|$render" "$@"
+  -E "^(example\.library_from_another_project|Trainer\.LearnsObstacleFreeReaching|cli\.paper_suite_checks)$|$render" "$@"
 ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -R "$render" "$@"
