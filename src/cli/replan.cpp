@@ -7,6 +7,7 @@
 #include "model/lower_bound.hpp"
 #include "model/stopwatch.hpp"
 #include "optim/planner.hpp"
+#include "optim/screening.hpp"
 #include "rl/marl_planner.hpp"
 
 namespace ctap {
@@ -52,6 +53,7 @@ Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double fr
 }  // namespace
 
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
+  const Deadline deadline = Deadline::after(options_.time_limit_s);  // the whole episode's
   if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
   const RobotParams& robot = scenario.robot;
   Executor ex(scenario, sim);
@@ -62,7 +64,6 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   double solve_total = 0.0, solve_max = 0.0, ipopt_total = 0.0;
   int solves = 0, failed = 0, iterations = 0;
   std::string last_status;
-  const Deadline deadline = Deadline::after(options_.time_limit_s);
   bool out_of_time = false;  // the deadline stopped a solve or the episode
   // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
   // from q (the straight line when there is no policy or the rollout fails)
@@ -87,7 +88,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
-    const optim::OptimizerResult r = optim::optimize(local, solver, g, name);
+    const optim::OptimizerResult r = optim::optimize_screened(local, solver, g, name);
     out_of_time = out_of_time || r.deadline_passed;
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
