@@ -228,9 +228,9 @@ json number_or_null(double v) {
 }
 
 // (new statuses go last: benchmark.log's enum values are their positions)
-const char* kStatuses[] = {"reached",       "collision",        "timeout",
-                           "infeasible",    "solver_failed",    "overload",
-                           "time_limit",    "infeasible_start", "infeasible_target"};
+const char* kStatuses[] = {"reached",    "collision",        "timeout",
+                           "infeasible", "solver_failed",    "overload",
+                           "time_limit", "infeasible_start", "infeasible_target"};
 constexpr int kStatusCount = sizeof(kStatuses) / sizeof(kStatuses[0]);
 
 }  // namespace
