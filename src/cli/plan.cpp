@@ -1,7 +1,14 @@
 // ctap plan: solve one scenario with one planner, executed and judged in the simulation.
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +18,29 @@
 #include "model/svg.hpp"
 
 namespace ctap::cli {
+
+namespace {
+
+// [s] since this process started (the kernel's start time in /proc/self/stat against the boot
+// clock; 10 ms resolution), 0 when it cannot be read
+double process_age_s() {
+  std::ifstream f("/proc/self/stat");
+  std::string stat((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const size_t close = stat.rfind(')');  // the command name may hold spaces
+  if (close == std::string::npos) return 0.0;
+  std::istringstream rest(stat.substr(close + 2));
+  std::string field;
+  for (int k = 3; k <= 22 && rest >> field; ++k)
+    if (k == 22) {
+      timespec now{};
+      clock_gettime(CLOCK_BOOTTIME, &now);
+      const double started = std::strtod(field.c_str(), nullptr) / sysconf(_SC_CLK_TCK);
+      return std::max(0.0, now.tv_sec + now.tv_nsec * 1e-9 - started);
+    }
+  return 0.0;
+}
+
+}  // namespace
 
 void print_result(const PlanResult& r, std::ostream& os) {
   os << std::fixed << std::setprecision(3);
@@ -85,9 +115,9 @@ void add_plan(CLI::App& app) {
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit,
-                  "Wall-clock seconds for planning (0: none, the default): the planner stops "
-                  "with status time_limit and the best it has (not executed); marl and replan "
-                  "end their episode")
+                  "Wall-clock seconds from the command's start (0: none, the default): the "
+                  "planner stops by then with status time_limit and the best it has (not "
+                  "executed); marl and replan end their episode")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
@@ -105,7 +135,8 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
-    opt.time_limit_s = a->time_limit;
+    // the limit counts from the command's start: loading the libraries and the scenario too
+    if (a->time_limit > 0) opt.time_limit_s = std::max(1e-6, a->time_limit - process_age_s());
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);
     if (!a->svg.empty())
