@@ -67,11 +67,10 @@ OptimizerResult optimize_screened(const Scenario& scenario, const OptimizerOptio
 
   OptimizerResult sum;
   std::optional<Trajectory> from = guess;
-  std::string from_name = guess_name;
   for (int round = 1;; ++round) {
     sub.obstacles.clear();
     for (int o : active) sub.obstacles.push_back(scenario.obstacles[o]);
-    OptimizerResult r = optimize(sub, opt, from, from_name);
+    OptimizerResult r = optimize(sub, opt, from, guess_name);
     r.iterations += sum.iterations;
     r.solve_time_s += sum.solve_time_s;
     r.ipopt_time_s += sum.ipopt_time_s;
@@ -86,7 +85,7 @@ OptimizerResult optimize_screened(const Scenario& scenario, const OptimizerOptio
     note << " (screened: " << active.size() << " of " << total << " obstacles, " << round
          << (round == 1 ? " solve)" : " solves)");
     if (added.empty() || !r.ok() || round >= screening.max_rounds || r.deadline_passed) {
-      r.initial_guess = guess_name + note.str();
+      r.initial_guess += note.str();
       r.solve_time_s = seconds_since(t0);  // the screening's own work included
       if (!added.empty() && r.ok()) {
         r.status = SolveStatus::kFailed;  // near an obstacle the NLP did not hold
@@ -97,8 +96,7 @@ OptimizerResult optimize_screened(const Scenario& scenario, const OptimizerOptio
     active.insert(active.end(), added.begin(), added.end());
     std::sort(active.begin(), active.end());
     sum = r;
-    from = r.plan;  // the next round starts from this solution
-    from_name = guess_name;
+    from = r.plan;  // the next round starts from this solution (named as the first guess)
   }
 }
 
