@@ -88,7 +88,7 @@ class HybridPlanner : public OfflinePlanner {
     if (r.deadline_passed) {
       // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
       if (ro.last.reached) o.plan = ro.trajectory;
-      note = "stopped at the time limit";
+      note = note.empty() ? "stopped at the time limit" : note + "; stopped at the time limit";
     } else if (!o.ok && ro.last.reached) {
       const std::string why = o.note.empty() ? o.solver_status : o.note;
       o = PlanOutcome{};
