@@ -25,8 +25,7 @@ nlohmann::json check_scenario(const Scenario& s) {
   const ConfigurationCheck start =
       check_configuration(robot, s.obstacles, s.start_configuration(), robot.planning);
   const auto target = find_placement(robot, s.obstacles, s.target, 1);
-  const PathBound bound =
-      path_length_lower_bound(s.start, s.target, s.obstacles, robot.planning.platform);
+  const PathBound bound = path_length_lower_bound(s);
   nlohmann::json j;
   j["scenario"] = s.name;
   j["start_feasible"] = start.valid();

@@ -160,9 +160,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
                 solves, options_.period, failed, solves ? solve_total / solves : 0.0, solve_max);
   r.note = note;
   if (out_of_time) r.note += "; the episode stopped at the time limit";
-  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
-                                                        scenario.obstacles, robot.planning.platform)
-                                    .length;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
   return r;
 }
 

@@ -1,5 +1,7 @@
 #include "model/lower_bound.hpp"
 
+#include "model/scenario.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -203,6 +205,11 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
     if (i > 0) out.length += (best[i].p - best[i - 1].p).norm();
   }
   return out;
+}
+
+PathBound path_length_lower_bound(const Scenario& scenario) {
+  return path_length_lower_bound(scenario.start, scenario.target, scenario.obstacles,
+                                 scenario.robot.planning.platform);
 }
 
 }  // namespace ctap

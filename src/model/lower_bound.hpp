@@ -24,5 +24,7 @@ struct PathBound {
 inline constexpr size_t kMaxBoundObstacles = 4;
 PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
                                   const std::vector<Obstacle>& obstacles, double clearance);
+// The bound of a scenario's platform: start to target, its planning radius as the clearance.
+PathBound path_length_lower_bound(const struct Scenario& scenario);
 
 }  // namespace ctap

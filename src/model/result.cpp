@@ -211,9 +211,7 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
   r.scenario_name = scenario.name;
   r.status = status;
   r.note = why.str();
-  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
-                                                        scenario.obstacles, robot.planning.platform)
-                                    .length;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
   return r;
 }
 
@@ -234,10 +232,7 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
   r.solver_status = outcome.solver_status;
   r.initial_guess = outcome.initial_guess;
   r.note = outcome.note;
-  r.path_length_lower_bound_m =
-      path_length_lower_bound(scenario.start, scenario.target, scenario.obstacles,
-                              scenario.robot.planning.platform)
-          .length;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
   return r;
 }
 

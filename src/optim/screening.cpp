@@ -5,7 +5,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/lower_bound.hpp"
 #include "model/stopwatch.hpp"
 #include "optim/transcription.hpp"
 
@@ -47,15 +46,7 @@ OptimizerResult optimize_screened(const Scenario& scenario, const OptimizerOptio
   const auto t0 = std::chrono::steady_clock::now();
   // the whole scene's intervals, whatever the subset
   OptimizerOptions opt = options;
-  if (opt.transcription.intervals <= 0) {
-    const double bound =
-        path_length_lower_bound(scenario.start, scenario.target, scenario.obstacles,
-                                scenario.robot.planning.platform)
-            .length;
-    opt.transcription.intervals =
-        std::clamp(static_cast<int>(std::ceil(bound / opt.transcription.knot_spacing)),
-                   opt.transcription.min_intervals, opt.transcription.max_intervals);
-  }
+  opt.transcription.intervals = interval_count(scenario, opt.transcription);
   Scenario sub = scenario;
   sub.obstacles.clear();
   const Trajectory start_path =

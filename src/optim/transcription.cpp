@@ -14,19 +14,19 @@ namespace {
 constexpr double kInf = 1e20;
 }
 
+int interval_count(const Scenario& scenario, const TranscriptionOptions& options) {
+  if (options.intervals > 0) return options.intervals;
+  const double bound = path_length_lower_bound(scenario).length;
+  return std::clamp(static_cast<int>(std::ceil(bound / options.knot_spacing)),
+                    options.min_intervals, options.max_intervals);
+}
+
 Transcription::Transcription(const Scenario& scenario, const TranscriptionOptions& options)
     : scenario_(scenario), options_(options) {
   const RobotParams& robot = scenario.robot;
   layout_.n_aerial = robot.n_aerial();
   layout_.n_ground = robot.n_ground();
-  layout_.intervals = options.intervals;
-  if (layout_.intervals <= 0) {
-    const double bound = path_length_lower_bound(scenario.start, scenario.target,
-                                                 scenario.obstacles, robot.planning.platform)
-                             .length;
-    layout_.intervals = std::clamp(static_cast<int>(std::ceil(bound / options.knot_spacing)),
-                                   options.min_intervals, options.max_intervals);
-  }
+  layout_.intervals = interval_count(scenario, options);
   const Layout& L = layout_;
   const int N = L.intervals;
 

@@ -25,6 +25,10 @@ struct TranscriptionOptions {
   CostWeights weights;
 };
 
+// N for a scenario: options.intervals, or when that is 0 from the path-length bound
+// (knot_spacing metres per interval, within min_intervals and max_intervals).
+int interval_count(const Scenario& scenario, const TranscriptionOptions& options);
+
 class Transcription {
  public:
   Transcription(const Scenario& scenario, const TranscriptionOptions& options);

@@ -107,9 +107,7 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   r.final_error_m = m.final_error;
   r.min_clearance_m = m.min_clearance.value;
   r.min_clearance_body = m.min_clearance.body;
-  r.path_length_lower_bound_m = path_length_lower_bound(scenario.start, scenario.target,
-                                                        scenario.obstacles, robot.planning.platform)
-                                    .length;
+  r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
   r.cables = ro.cables;
   r.overload = ro.overload;
   if (ro.last.collided) {
