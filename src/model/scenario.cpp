@@ -1,5 +1,6 @@
 #include "model/scenario.hpp"
 
+#include "model/json_reader.hpp"
 #include "model/statics.hpp"
 
 #include <algorithm>
@@ -19,113 +20,6 @@ namespace ctap {
 using nlohmann::json;
 
 namespace {
-
-// A strict reader over a JSON value that knows its key path, for messages such as
-// "case.json: obstacles[0].size: expected 3 non-negative numbers, got [-1,0.4,0.8]".
-class Reader {
- public:
-  Reader(const json& j, std::string source, std::string path)
-      : j_(j), source_(std::move(source)), path_(std::move(path)) {}
-
-  [[noreturn]] void fail(const std::string& expected) const {
-    throw InputError(source_ + ": " + (path_.empty() ? "top level" : path_) + ": expected " +
-                     expected + ", got " + shown(j_));
-  }
-  [[noreturn]] void fail_plain(const std::string& what) const {
-    throw InputError(source_ + ": " + (path_.empty() ? "top level" : path_) + ": " + what);
-  }
-
-  void require_object(const std::set<std::string>& allowed) const {
-    if (!j_.is_object()) fail("an object");
-    for (const auto& [key, value] : j_.items())
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        throw InputError(source_ + ": " + child_path(key) + ": unknown key (allowed: " + list +
-                         ")");
-      }
-  }
-  bool has(const std::string& key) const { return j_.contains(key); }
-  Reader operator[](const std::string& key) const {
-    if (!j_.contains(key)) throw InputError(source_ + ": " + child_path(key) + ": missing key");
-    return {j_.at(key), source_, child_path(key)};
-  }
-  Reader at(size_t i) const { return {j_.at(i), source_, path_ + "[" + std::to_string(i) + "]"}; }
-  // the size of an array, at most `max` (ctap's input limits: scenario.hpp)
-  size_t array_size(const std::string& expected, size_t max = SIZE_MAX) const {
-    if (!j_.is_array()) fail(expected);
-    if (j_.size() > max)
-      fail_plain("expected " + expected + ", at most " + std::to_string(max) + " of them, got " +
-                 std::to_string(j_.size()));
-    return j_.size();
-  }
-
-  double number(const std::string& expected = "a finite number") const {
-    if (!j_.is_number()) fail(expected);
-    const double v = j_.get<double>();
-    if (!std::isfinite(v)) fail(expected);
-    return v;
-  }
-  double positive() const {
-    const double v = number("a positive number");
-    if (!(v > 0)) fail("a positive number");
-    return v;
-  }
-  double non_negative() const {
-    const double v = number("a non-negative number");
-    if (v < 0) fail("a non-negative number");
-    return v;
-  }
-  std::string string() const {
-    if (!j_.is_string()) fail("a string");
-    return j_.get<std::string>();
-  }
-  Vec3 vec3(bool non_negative = false) const {
-    const std::string expected =
-        non_negative ? "3 non-negative numbers [x, y, z]" : "3 finite numbers [x, y, z]";
-    if (!j_.is_array() || j_.size() != 3) fail(expected);
-    Vec3 v;
-    for (int k = 0; k < 3; ++k) {
-      const json& e = j_[k];
-      if (!e.is_number() || !std::isfinite(e.get<double>())) fail(expected);
-      v[k] = e.get<double>();
-      if (non_negative && v[k] < 0) fail(expected);
-    }
-    return v;
-  }
-  std::vector<Vec3> vec3_list(size_t max) const {
-    const size_t n = array_size("a list of [x, y, z] positions", max);
-    std::vector<Vec3> out;
-    for (size_t i = 0; i < n; ++i) out.push_back(at(i).vec3());
-    return out;
-  }
-  const std::string& path() const { return path_; }
-  const std::string& source() const { return source_; }
-
- private:
-  std::string child_path(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-  }
-  static std::string shown(const json& j) {
-    std::string s = j.dump();
-    // show marked non-finite tokens as they were written: "<marker>NaN" -> NaN
-    const std::string marker = std::string("\"") + kNonFinite;
-    for (size_t p = s.find(marker); p != std::string::npos; p = s.find(marker, p)) {
-      s.erase(p, marker.size());
-      const size_t close = s.find('"', p);
-      if (close != std::string::npos) s.erase(close, 1);
-    }
-    if (s.size() > 80) s = s.substr(0, 77) + "...";
-    return s;
-  }
-
- public:
-  static constexpr const char* kNonFinite = "__ctap_non_finite__:";
-
- private:
-  const json& j_;
-  std::string source_, path_;
-};
 
 // JSON has no NaN or Infinity; files written by other tools still contain them. Quote such bare
 // tokens so the strict reader can name the key that holds one. Also refuses nesting deeper than
@@ -168,7 +62,7 @@ std::string quote_non_finite_tokens(const std::string& text, const std::string& 
       const std::string token = text.substr(i, end - i);
       if (!std::isfinite(std::strtod(token.c_str(), nullptr))) {
         out += '"';
-        out += Reader::kNonFinite;
+        out += JsonReader::kNonFinite;
         out += token;
         out += '"';
       } else {
@@ -185,7 +79,7 @@ std::string quote_non_finite_tokens(const std::string& text, const std::string& 
           i + n >= text.size() || !std::isalnum(static_cast<unsigned char>(text[i + n]));
       if (boundary_before && boundary_after && text.compare(i, n, tok) == 0) {
         out += '"';
-        out += Reader::kNonFinite;
+        out += JsonReader::kNonFinite;
         out += tok;
         out += '"';
         i += n - 1;
@@ -227,7 +121,7 @@ json parse_json_text(const std::string& text, const std::string& source) {
 
 namespace {
 
-RobotParams read_robot(const Reader& r) {
+RobotParams read_robot(const JsonReader& r) {
   RobotParams robot;
   r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
                     "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground",
@@ -237,7 +131,7 @@ RobotParams read_robot(const Reader& r) {
     robot.ground_anchors = r["ground_anchors"].vec3_list(kMaxCables);  // [] : UAVs alone
   }
   if (r.has("aerial_cable_lengths")) {
-    const Reader l = r["aerial_cable_lengths"];
+    const JsonReader l = r["aerial_cable_lengths"];
     const size_t n = l.array_size("a list of positive cable lengths", kMaxCables);
     if (n == 0) l.fail("at least one cable length");
     robot.aerial_cable_lengths.clear();
@@ -262,17 +156,17 @@ RobotParams read_robot(const Reader& r) {
   return robot;
 }
 
-Obstacle read_obstacle(const Reader& r) {
+Obstacle read_obstacle(const JsonReader& r) {
   r.require_object({"center", "size", "vertices", "faces"});
   if (r.has("vertices") || r.has("faces")) {
     if (r.has("center") || r.has("size"))
       r.fail_plain("give either center and size (a cuboid) or vertices and faces (a mesh)");
     const std::vector<Vec3> vertices = r["vertices"].vec3_list(kMaxMeshVertices);
-    const Reader f = r["faces"];
+    const JsonReader f = r["faces"];
     std::vector<std::array<int, 3>> faces;
     for (size_t i = 0; i < f.array_size("a list of [i, j, k] vertex indices", 2 * kMaxMeshVertices);
          ++i) {
-      const Reader fi = f.at(i);
+      const JsonReader fi = f.at(i);
       if (fi.array_size("3 vertex indices") != 3) fi.fail("3 vertex indices");
       std::array<int, 3> tri{};
       for (size_t k = 0; k < 3; ++k) {
@@ -317,14 +211,14 @@ Scenario realworld_scenario() {
 }
 
 Scenario scenario_from_json(const json& j, const std::string& source) {
-  const Reader r(j, source, "");
+  const JsonReader r(j, source, "");
   r.require_object(
       {"name", "robot", "obstacles", "start", "start_aerial", "target", "obstacle_velocity"});
   Scenario s;
   if (r.has("name")) s.name = r["name"].string();
   if (r.has("robot")) s.robot = read_robot(r["robot"]);
   if (r.has("obstacles")) {
-    const Reader o = r["obstacles"];
+    const JsonReader o = r["obstacles"];
     for (size_t i = 0; i < o.array_size("a list of obstacles", kMaxObstacles); ++i)
       s.obstacles.push_back(read_obstacle(o.at(i)));
   }
@@ -474,11 +368,11 @@ Scenario load_scenario(const std::string& path) {
 
 Suite parse_suite(const std::string& text, const std::string& source) {
   const json j = parse_json_text(text, source);
-  const Reader r(j, source, "");
+  const JsonReader r(j, source, "");
   r.require_object({"name", "seed", "scenarios"});
   Suite suite;
   suite.name = r.has("name") ? r["name"].string() : "suite";
-  const Reader list = r["scenarios"];
+  const JsonReader list = r["scenarios"];
   for (size_t i = 0; i < list.array_size("a list of scenarios", kMaxScenarios); ++i)
     suite.scenarios.push_back(scenario_from_json(
         j.at("scenarios").at(i), source + ": scenarios[" + std::to_string(i) + "]"));
