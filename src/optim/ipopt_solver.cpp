@@ -409,6 +409,9 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     st = app->OptimizeTNLP(adapter);
   }
   result.ipopt_clock_reads = t_clock_reads - clock_reads;
+  // The application owns its MUMPS instance, whose destructor calls MUMPS (job -2, and MPI's
+  // instance count): it goes while this solve still has MUMPS's turn.
+  app = nullptr;
   if (mumps_turn.owns_lock()) mumps_turn.unlock();
   const auto t_end = std::chrono::steady_clock::now();
   result.solve_time_s = std::chrono::duration<double>(t_end - t_start).count();
