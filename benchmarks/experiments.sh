@@ -3,7 +3,7 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
-#                                        kkt jobs timelimit clutter
+#                                        kkt jobs timelimit clutter coltrans
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -14,7 +14,7 @@ run() {  # name, then the bench arguments
   if [ "$only" = all ] || [ "$only" = "${name%%/*}" ]; then
     echo "== $name: ctap bench $*" >&2
     "$ctap" bench "$@" --out "out/$name" >/dev/null
-    python3 benchmarks/table.py "out/$name"
+    python3 benchmarks/table.py ${CASES:+--cases} "out/$name"
   fi
 }
 run paper --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid
@@ -43,6 +43,14 @@ fi
 for n in 8 16 32 48 64; do
   run "clutter/$n" --suite "clutter$n" --count 10 --seed 1 --planners opt,hybrid,opt-ompl,ompl
 done
+# the coltrans-planning benchmark: their four shared instances and the same environments with 3-6
+# robots (benchmarks/coltrans/), imported
+if [ "$only" = all ] || [ "$only" = coltrans ]; then
+  mkdir -p out
+  "$ctap" import coltrans ../shared/peers/coltrans/*.yaml benchmarks/coltrans/*.yaml \
+    --out out/coltrans.json 2>/dev/null
+fi
+CASES=1 run coltrans --suite out/coltrans.json --planners opt,opt-ompl,ompl,hybrid
 # time limits: `ctap plan --time-limit 0.5`, the whole command timed, on three 64-box scenes and
 # an infeasible start, every planner
 if [ "$only" = all ] || [ "$only" = timelimit ]; then

@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Prints a suite run's summary (DIR/summary.json of `ctap bench`) as a Markdown table."""
+"""Prints a suite run's summary (DIR/summary.json of `ctap bench`) as a Markdown table; with
+--cases, one row per case from DIR/runs.csv (success or status, planning time, executed path)."""
+import csv
 import json
 import sys
 
@@ -35,5 +37,33 @@ def table(path):
     print()
 
 
+def cases(path):
+    rows = list(csv.DictReader(open(path.rstrip("/") + "/runs.csv")))
+    planners = list(dict.fromkeys(r["planner"] for r in rows))
+    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
+    cell = {(r["scenario"], r["planner"]): r for r in rows}
+    print(f"{path}: per case (success: planning time, executed path length / lower bound)")
+    print()
+    print("| case | " + " | ".join(f"`{p}`" for p in planners) + " |")
+    print("|---|" + "---|" * len(planners))
+    for sc in scenarios:
+        out = []
+        for p in planners:
+            r = cell.get((sc, p))
+            if r is None:
+                out.append("–")
+            elif r["success"] == "true":
+                out.append(f"{float(r['planning_time_s']):.3g} s, {float(r['path_length_m']):.2f} m"
+                           f" / {float(r['path_length_lower_bound_m']):.2f}")
+            else:
+                out.append(f"**{r['status']}** ({float(r['planning_time_s']):.3g} s)")
+        print(f"| {sc} | " + " | ".join(out) + " |")
+    print()
+
+
+per_case = "--cases" in sys.argv[1:]
 for d in sys.argv[1:]:
-    table(d)
+    if d != "--cases":
+        table(d)
+        if per_case:
+            cases(d)

@@ -4,6 +4,7 @@ add_executable(ctap_tests
   model/statics_test.cpp
   model/lower_bound_test.cpp
   model/scenario_test.cpp
+  model/coltrans_test.cpp
   model/trajectory_test.cpp
   model/simulator_test.cpp
   optim/derivatives_test.cpp

@@ -50,7 +50,7 @@ Suite bench_suite(const BenchSpec& spec) {
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
   if (const std::optional<int> boxes = clutter_boxes(spec.suite))
     return generate_clutter_suite(spec.count, *boxes, spec.seed);
-  return load_suite(spec.suite);
+  return load_scenarios(spec.suite);
 }
 
 SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot) {
@@ -180,6 +180,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
       opt.time_limit_s = spec.time_limit_s;
+      opt.sampler.time_limit = spec.ompl_time_s;
       try {
         const PlanResult r = solve(s, opt);
         records[t] = run_record(i, s, r);
@@ -253,6 +254,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["hybrid_start"] = spec.hybrid_start;
   s["linear_solver"] = spec.linear_solver;
   s["time_limit_s"] = spec.time_limit_s;
+  s["ompl_time_s"] = spec.ompl_time_s;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -486,6 +488,8 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.linear_solver = shards.front().value("linear_solver", std::string("mumps"));
   // shards written before the key existed had no time limit
   spec.time_limit_s = shards.front().value("time_limit_s", 0.0);
+  // shards written before the key existed gave OMPL the default
+  spec.ompl_time_s = shards.front().value("ompl_time_s", sampling::SamplerOptions().time_limit);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
@@ -493,7 +497,7 @@ json merge_summaries(const std::vector<json>& shards) {
         s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
     for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start",
-                            "linear_solver", "time_limit_s"})
+                            "linear_solver", "time_limit_s", "ompl_time_s"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

@@ -34,6 +34,8 @@ struct BenchSpec {
   std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
   int jobs = 1;  // runs at once, in threads; the results do not depend on it
   double time_limit_s = kBenchTimeLimit;  // per run (0: none)
+  // [s] OMPL's budget in the sampling planners (SamplerOptions::time_limit)
+  double ompl_time_s = sampling::SamplerOptions().time_limit;
 };
 
 // N of a "clutterN" suite name (at most 4 digits), else nullopt.

@@ -114,6 +114,9 @@ void add_bench(CLI::App& app) {
                   "time_limit")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--ompl-time", a->spec.ompl_time_s, kOmplTimeHelp)
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
   cmd->add_flag("--resume", a->resume,

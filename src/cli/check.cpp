@@ -1,5 +1,5 @@
-// ctap check: validate a scenario (or suite) and report its feasibility; ctap suite: write the
-// generated paper suite.
+// ctap check: validate a scenario (or suite) and report its feasibility; ctap suite: write a
+// generated suite; ctap import: turn other projects' problem files into a suite.
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "model/coltrans.hpp"
 #include "model/lower_bound.hpp"
 #include "model/scenario.hpp"
 
@@ -138,6 +139,28 @@ void add_suite(CLI::App& app) {
     nlohmann::json j = to_json(suite);
     j["seed"] = *seed;
     f << j.dump(1) << "\n";
+    std::cerr << "wrote " << suite.scenarios.size() << " scenarios to " << *out << "\n";
+  });
+}
+
+void add_import(CLI::App& app) {
+  auto* cmd = app.add_subcommand("import", "Turn other projects' problem files into a ctap suite");
+  cmd->require_subcommand(1);
+  auto* coltrans = cmd->add_subcommand(
+      "coltrans",
+      "coltrans-planning problems (YAML; payload carried by UAVs alone) as a suite file; the "
+      "values their files lack are stated in benchmarks/README.md");
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  auto name = std::make_shared<std::string>("coltrans");
+  coltrans->add_option("files", *files, "Problem files (*.yaml)")->required();
+  coltrans->add_option("--out", *out, "Suite file to write")->required();
+  coltrans->add_option("--name", *name, "The suite's name (default coltrans)");
+  coltrans->callback([files, out, name] {
+    Suite suite;
+    suite.name = *name;
+    for (const std::string& f : *files) suite.scenarios.push_back(load_coltrans(f));
+    write_text_file_atomic(*out, to_json(suite).dump(1) + "\n");
     std::cerr << "wrote " << suite.scenarios.size() << " scenarios to " << *out << "\n";
   });
 }

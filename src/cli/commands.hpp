@@ -35,11 +35,14 @@ inline const char* kHybridStartHelp =
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 
+inline const char* kOmplTimeHelp =
+    "Sampling planners (ompl, opt-ompl, the hybrid's fallback): OMPL's budget in seconds";
 inline const char* kLinearSolverHelp =
     "The KKT solver inside Ipopt: ldl (SuiteSparse AMD + LDL, thread-safe) or mumps";
 
 void add_check(CLI::App& app);
 void add_suite(CLI::App& app);
+void add_import(CLI::App& app);
 void add_plan(CLI::App& app);
 void add_bench(CLI::App& app);
 void add_train(CLI::App& app);

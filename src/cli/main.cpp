@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ctap::cli::add_check(app);
   ctap::cli::add_suite(app);
+  ctap::cli::add_import(app);
   ctap::cli::add_plan(app);
   ctap::cli::add_bench(app);
   ctap::cli::add_train(app);

@@ -93,6 +93,7 @@ void add_plan(CLI::App& app) {
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
     double time_limit = 0.0;
+    double ompl_time = sampling::SamplerOptions().time_limit;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
@@ -119,6 +120,9 @@ void add_plan(CLI::App& app) {
                   "planner stops by then with status time_limit and the best it has (not "
                   "executed); marl and replan end their episode")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--ompl-time", a->ompl_time, kOmplTimeHelp)
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->add_option("--tensions-svg", a->tensions_svg,
@@ -136,6 +140,7 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
     // the limit counts from the command's start: loading the libraries and the scenario too
+    opt.sampler.time_limit = a->ompl_time;
     if (a->time_limit > 0) opt.time_limit_s = std::max(1e-6, a->time_limit - process_age_s());
     const PlanResult r = solve(s, opt);
     print_result(r, std::cout);

@@ -11,6 +11,8 @@ add_library(ctap_model
   trajectory.cpp
   scenario.cpp
   suite.cpp
+  yaml.cpp
+  coltrans.cpp
   simulator.cpp
   result.cpp
   env.cpp

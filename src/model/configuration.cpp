@@ -66,7 +66,7 @@ ConfigurationCheck check_configuration(const RobotParams& robot,
     r.closure_error = std::max(r.closure_error, std::abs((q.aerial[i] - q.platform).norm() -
                                                          robot.aerial_cable_lengths[i]));
     r.heights_ok = r.heights_ok && q.aerial[i].z() >= robot.min_height_uav;
-    r.in_workspace = r.in_workspace && ws.contains(q.aerial[i]);
+    r.in_workspace = r.in_workspace && robot.uav_workspace.contains(q.aerial[i]);
     for (int k = i + 1; k < robot.n_aerial(); ++k)
       r.min_uav_distance = std::min(r.min_uav_distance, (q.aerial[i] - q.aerial[k]).norm());
   }

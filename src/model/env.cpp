@@ -162,7 +162,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
     // the commanded actuator states, then where the platform rests under the winch law; a winch
     // at a tension bound gives way (its command follows the cable)
     for (int i = 0; i < na; ++i) {
-      aerial_[i] = (aerial_[i] + dt * v[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
+      aerial_[i] =
+          (aerial_[i] + dt * v[i]).cwiseMax(r.uav_workspace.lo).cwiseMin(r.uav_workspace.hi);
       aerial_velocity_[i] = v[i];
     }
     for (int j = 0; j < ng; ++j) winch_cmd_[j] = std::max(0.05, winch_cmd_[j] + dt * rate[j]);
@@ -191,7 +192,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   info.clearance = clearance(r, obstacles, q, r.physical);
   info.collided = info.clearance.value < config_.reward.collision_margin;
   info.tensions = tensions_;
-  info.out_of_bounds = !r.workspace.contains(platform_) || platform_.z() < 0.0;
+  info.out_of_bounds = !r.workspace.contains(platform_);
   const double d = (platform_ - scenario_.target).norm();
   info.distance = d;
   info.reached = d <= r.reach_tolerance;

@@ -79,7 +79,8 @@ struct Node {
 }  // namespace
 
 PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
-                                  const std::vector<Obstacle>& obstacles, double clearance) {
+                                  const std::vector<Obstacle>& obstacles, double clearance,
+                                  double floor) {
   constexpr double kEps = 1e-9;
   // a path around fewer obstacles is no longer: the nearest ones to the straight line suffice
   // for a bound, and keep the visibility graph small in clutter
@@ -129,7 +130,7 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
       for (int k = 0; k < kPerEdge; ++k) {
         const double s = static_cast<double>(k) / (kPerEdge - 1);
         const Vec3 p = e.first + s * (e.second - e.first);
-        if (p.z() < 0.0) continue;
+        if (p.z() < floor) continue;
         bool free = true;
         for (const Blocker& o : blockers) free = free && !inside_open(o, p, kEps);
         if (free) nodes.push_back({p, ei, s});
@@ -209,7 +210,7 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
 
 PathBound path_length_lower_bound(const Scenario& scenario) {
   return path_length_lower_bound(scenario.start, scenario.target, scenario.obstacles,
-                                 scenario.robot.planning.platform);
+                                 scenario.robot.planning.platform, scenario.robot.workspace.lo.z());
 }
 
 }  // namespace ctap

@@ -22,9 +22,12 @@ struct PathBound {
 // kMaxBoundObstacles obstacles, only that many nearest to the straight line are used: a looser
 // bound, found in bounded time.
 inline constexpr size_t kMaxBoundObstacles = 4;
+// Paths stay above `floor` (the bottom of the platform's workspace).
 PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
-                                  const std::vector<Obstacle>& obstacles, double clearance);
-// The bound of a scenario's platform: start to target, its planning radius as the clearance.
+                                  const std::vector<Obstacle>& obstacles, double clearance,
+                                  double floor = 0.0);
+// The bound of a scenario's platform: start to target, its planning radius as the clearance,
+// above the workspace's floor.
 PathBound path_length_lower_bound(const struct Scenario& scenario);
 
 }  // namespace ctap

@@ -36,6 +36,23 @@ void RobotParams::validate() const {
           "a positive acceleration [m/s^2]");
   require(planning_tension_fraction > 0 && planning_tension_fraction <= 1,
           "planning_tension_fraction", "a fraction in (0, 1]");
+  for (const auto& [key, box] : {std::pair<const char*, const Aabb*>{"workspace", &workspace},
+                                 {"uav_workspace", &uav_workspace}})
+    require(box->lo.allFinite() && box->hi.allFinite() && (box->lo.array() < box->hi.array()).all(),
+            key, "min below max on every axis");
+  require(std::isfinite(min_height_platform), "min_height_platform", "a finite height");
+  require(std::isfinite(min_height_uav), "min_height_uav", "a finite height");
+  require(std::isfinite(min_uav_distance) && min_uav_distance >= 0, "min_uav_distance",
+          "a non-negative distance");
+  require(std::isfinite(reach_tolerance) && reach_tolerance > 0, "reach_tolerance",
+          "a positive distance");
+  const double phys[3] = {physical.platform, physical.uav, physical.cable};
+  const double plan[3] = {planning.platform, planning.uav, planning.cable};
+  for (int k = 0; k < 3; ++k) {
+    require(std::isfinite(phys[k]) && phys[k] > 0, "physical_radii", "positive radii");
+    require(std::isfinite(plan[k]) && plan[k] >= phys[k], "planning_radii",
+            "radii at least the physical ones");
+  }
 }
 
 }  // namespace ctap

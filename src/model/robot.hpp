@@ -41,13 +41,14 @@ struct RobotParams {
   // that rides at a rating overloads. 0.9 chosen on the validation suites (seeds 2 and 3) among
   // 1.0, 0.95, 0.9: equal successes, the largest margin to the overload limit
   double planning_tension_fraction = 0.9;
-  double min_uav_distance = 0.5;                       // between any two UAVs [m]
-  double min_height_platform = 0.1;                    // [m]
-  double min_height_uav = 0.3;                         // [m]
-  Aabb workspace{{-2.5, -2.5, 0.0}, {2.5, 2.5, 3.0}};  // [m]
-  double control_period = 0.1;                         // agents decide every dt [s]
-  double reach_tolerance = 0.05;                       // success radius around the target [m]
-  double gravity = 9.81;                               // [m/s^2]
+  double min_uav_distance = 0.5;                           // between any two UAVs [m]
+  double min_height_platform = 0.1;                        // [m]
+  double min_height_uav = 0.3;                             // [m]
+  Aabb workspace{{-2.5, -2.5, 0.0}, {2.5, 2.5, 3.0}};      // the platform's box [m]
+  Aabb uav_workspace{{-2.5, -2.5, 0.0}, {2.5, 2.5, 3.0}};  // the UAVs' box [m]
+  double control_period = 0.1;                             // agents decide every dt [s]
+  double reach_tolerance = 0.05;                           // success radius around the target [m]
+  double gravity = 9.81;                                   // [m/s^2]
 
   int n_aerial() const { return static_cast<int>(aerial_cable_lengths.size()); }
   int n_ground() const { return static_cast<int>(ground_anchors.size()); }

@@ -1,5 +1,6 @@
 #include "model/scenario.hpp"
 
+#include "model/coltrans.hpp"
 #include "model/json_reader.hpp"
 #include "model/statics.hpp"
 
@@ -123,10 +124,23 @@ namespace {
 
 RobotParams read_robot(const JsonReader& r) {
   RobotParams robot;
-  r.require_object({"ground_anchors", "aerial_cable_lengths", "platform_mass", "max_speed_aerial",
-                    "max_rate_winch", "tension_min", "tension_max_aerial", "tension_max_ground",
-                    "winch_stiffness", "winch_damping", "max_acceleration",
-                    "planning_tension_fraction"});
+  r.require_object({"ground_anchors",     "aerial_cable_lengths", "platform_mass",
+                    "max_speed_aerial",   "max_rate_winch",       "tension_min",
+                    "tension_max_aerial", "tension_max_ground",   "winch_stiffness",
+                    "winch_damping",      "max_acceleration",     "planning_tension_fraction",
+                    "workspace",          "uav_workspace",        "min_height_platform",
+                    "min_height_uav",     "min_uav_distance",     "physical_radii",
+                    "planning_radii",     "reach_tolerance"});
+  auto box = [](const JsonReader& b) {
+    b.require_object({"min", "max"});
+    const Aabb a{b["min"].vec3(), b["max"].vec3()};
+    if (!(a.lo.array() < a.hi.array()).all()) b.fail_plain("expected min below max on every axis");
+    return a;
+  };
+  auto radii = [](const JsonReader& b) {
+    b.require_object({"platform", "uav", "cable"});
+    return BodyRadii{b["platform"].positive(), b["uav"].positive(), b["cable"].positive()};
+  };
   if (r.has("ground_anchors")) {
     robot.ground_anchors = r["ground_anchors"].vec3_list(kMaxCables);  // [] : UAVs alone
   }
@@ -148,6 +162,16 @@ RobotParams read_robot(const JsonReader& r) {
   if (r.has("max_acceleration")) robot.max_acceleration = r["max_acceleration"].positive();
   if (r.has("planning_tension_fraction"))
     robot.planning_tension_fraction = r["planning_tension_fraction"].positive();
+  // a team's geometry: boxes, heights (a value at or below the box's floor: no ground), spacing,
+  // radii
+  if (r.has("workspace")) robot.workspace = box(r["workspace"]);
+  robot.uav_workspace = r.has("uav_workspace") ? box(r["uav_workspace"]) : robot.workspace;
+  if (r.has("min_height_platform")) robot.min_height_platform = r["min_height_platform"].number();
+  if (r.has("min_height_uav")) robot.min_height_uav = r["min_height_uav"].number();
+  if (r.has("min_uav_distance")) robot.min_uav_distance = r["min_uav_distance"].non_negative();
+  if (r.has("physical_radii")) robot.physical = radii(r["physical_radii"]);
+  if (r.has("planning_radii")) robot.planning = radii(r["planning_radii"]);
+  if (r.has("reach_tolerance")) robot.reach_tolerance = r["reach_tolerance"].positive();
   try {
     robot.validate();
   } catch (const std::invalid_argument& e) {
@@ -248,9 +272,13 @@ void validate_scenario(const Scenario& s, const std::string& source) {
   const RobotParams& robot = s.robot;
   for (const auto& [key, p] :
        {std::pair<std::string, Vec3>{"start", s.start}, {"target", s.target}}) {
-    if (!robot.workspace.contains(p))
-      fail(key, "expected a point inside the workspace [-2.5, 2.5] x [-2.5, 2.5] x [0, 3], got " +
-                    where(p));
+    if (!robot.workspace.contains(p)) {
+      const Aabb& w = robot.workspace;
+      std::ostringstream box;
+      box << "[" << w.lo.x() << ", " << w.hi.x() << "] x [" << w.lo.y() << ", " << w.hi.y()
+          << "] x [" << w.lo.z() << ", " << w.hi.z() << "]";
+      fail(key, "expected a point inside the workspace " + box.str() + ", got " + where(p));
+    }
     for (size_t o = 0; o < s.obstacles.size(); ++o)
       if (s.obstacles[o].distance(p) < robot.physical.platform)
         fail(key, "expected a point outside every obstacle, but " + where(p) + " is inside (or " +
@@ -363,6 +391,7 @@ void write_text_file_atomic(const std::string& path, const std::string& text) {
 }
 
 Scenario load_scenario(const std::string& path) {
+  if (is_coltrans_file(path)) return load_coltrans(path);
   return parse_scenario(read_text_file(path), path);
 }
 
@@ -384,6 +413,13 @@ Suite load_suite(const std::string& path) {
 }
 
 Suite load_scenarios(const std::string& path, bool* is_suite_file) {
+  if (is_coltrans_file(path)) {
+    if (is_suite_file) *is_suite_file = false;
+    Suite suite;
+    suite.scenarios.push_back(load_coltrans(path));
+    suite.name = suite.scenarios.front().name;
+    return suite;
+  }
   const std::string text = read_text_file(path);
   const json j = parse_json_text(text, path);
   const bool suite_file = j.is_object() && j.contains("scenarios");
@@ -409,6 +445,17 @@ json to_json(const RobotParams& r) {
   j["winch_damping"] = r.winch_damping;
   j["max_acceleration"] = r.max_acceleration;
   j["planning_tension_fraction"] = r.planning_tension_fraction;
+  j["workspace"] = {{"min", vec(r.workspace.lo)}, {"max", vec(r.workspace.hi)}};
+  j["uav_workspace"] = {{"min", vec(r.uav_workspace.lo)}, {"max", vec(r.uav_workspace.hi)}};
+  j["min_height_platform"] = r.min_height_platform;
+  j["min_height_uav"] = r.min_height_uav;
+  j["min_uav_distance"] = r.min_uav_distance;
+  auto radii = [](const BodyRadii& b) {
+    return json{{"platform", b.platform}, {"uav", b.uav}, {"cable", b.cable}};
+  };
+  j["physical_radii"] = radii(r.physical);
+  j["planning_radii"] = radii(r.planning);
+  j["reach_tolerance"] = r.reach_tolerance;
   return j;
 }
 

@@ -49,7 +49,8 @@ Scenario load_scenario(const std::string& path);
 Suite parse_suite(const std::string& text, const std::string& source);
 Suite load_suite(const std::string& path);
 // A scenario file or a suite file, told apart by its "scenarios" key; a scenario gives a suite of
-// one.
+// one. Files named *.yaml or *.yml are coltrans-planning problems (model/coltrans.hpp), here and
+// in load_scenario.
 Suite load_scenarios(const std::string& path, bool* is_suite_file = nullptr);
 
 // Geometric validation beyond the file's types: start, target and ground anchors outside every

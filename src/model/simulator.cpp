@@ -320,8 +320,9 @@ void Simulator::step(const std::vector<Vec3>& uav_velocity, const std::vector<do
     for (int i = 0; i < na; ++i) {
       im.uav_vel[i] += lag * (im.aerial_vel[i] - im.uav_vel[i]);
       // UAVs stay inside the workspace and above their minimum height
-      const Vec3 next =
-          (im.aerial[i] + h * im.uav_vel[i]).cwiseMax(r.workspace.lo).cwiseMin(r.workspace.hi);
+      const Vec3 next = (im.aerial[i] + h * im.uav_vel[i])
+                            .cwiseMax(r.uav_workspace.lo)
+                            .cwiseMin(r.uav_workspace.hi);
       im.uav_vel[i] = (next - im.aerial[i]) / h;
       im.drive_uav(i, im.aerial[i], im.uav_vel[i], scenario_.start_aerial[i]);
       im.aerial[i] = next;

@@ -61,13 +61,13 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
       nlp_.x_lo[L.p(k) + c] = ws.lo[c];
       nlp_.x_hi[L.p(k) + c] = ws.hi[c];
       for (int i = 0; i < L.n_aerial; ++i) {
-        nlp_.x_lo[L.a(i, k) + c] = ws.lo[c];
-        nlp_.x_hi[L.a(i, k) + c] = ws.hi[c];
+        nlp_.x_lo[L.a(i, k) + c] = robot.uav_workspace.lo[c];
+        nlp_.x_hi[L.a(i, k) + c] = robot.uav_workspace.hi[c];
       }
     }
     nlp_.x_lo[L.p(k) + 2] = std::max(ws.lo.z(), robot.min_height_platform);
     for (int i = 0; i < L.n_aerial; ++i)
-      nlp_.x_lo[L.a(i, k) + 2] = std::max(ws.lo.z(), robot.min_height_uav);
+      nlp_.x_lo[L.a(i, k) + 2] = std::max(robot.uav_workspace.lo.z(), robot.min_height_uav);
     for (int c = 0; c < robot.n_cables(); ++c) {
       nlp_.x_lo[L.t(c, k)] = robot.tension_min;
       // within the planning margin of each rating: executed tensions wander around the planned

@@ -33,6 +33,11 @@ struct Space {
   std::shared_ptr<ob::CompoundStateSpace> space;
   double max_polar;
 
+  // Two UAVs alone hold the platform at rest only in a vertical plane through it: the second
+  // UAV's azimuth is the first's plus pi (its own coordinate is unused), so that samples can be
+  // valid at all.
+  bool opposed() const { return robot->n_aerial() == 2 && robot->n_ground() == 0; }
+
   Configuration to_configuration(const ob::State* s) const {
     const auto* cs = s->as<ob::CompoundState>();
     Configuration q;
@@ -40,7 +45,9 @@ struct Space {
     q.platform = Vec3(pos->values[0], pos->values[1], pos->values[2]);
     for (int i = 0; i < robot->n_aerial(); ++i) {
       const double th = cs->as<ob::RealVectorStateSpace::StateType>(1 + 2 * i)->values[0];
-      const double ph = cs->as<ob::SO2StateSpace::StateType>(2 + 2 * i)->value;
+      const double ph = i == 1 && opposed()
+                            ? cs->as<ob::SO2StateSpace::StateType>(2)->value + M_PI
+                            : cs->as<ob::SO2StateSpace::StateType>(2 + 2 * i)->value;
       q.aerial.push_back(q.platform + robot->aerial_cable_lengths[i] *
                                           Vec3(std::sin(th) * std::cos(ph),
                                                std::sin(th) * std::sin(ph), std::cos(th)));
@@ -142,7 +149,9 @@ struct Problem {
       polar->setBounds(0.0, geo.max_polar);
       const double L = robot.aerial_cable_lengths[i];
       geo.space->addSubspace(polar, L);  // weights make angles roughly metres of UAV motion
-      geo.space->addSubspace(std::make_shared<ob::SO2StateSpace>(), 0.5 * L);
+      // (an unused coordinate weighs next to nothing in distances)
+      geo.space->addSubspace(std::make_shared<ob::SO2StateSpace>(),
+                             i == 1 && geo.opposed() ? 1e-3 * L : 0.5 * L);
     }
     const std::uint64_t seed = options.seed;
     geo.space->setStateSamplerAllocator([this, seed](const ob::StateSpace* s) {

@@ -257,18 +257,29 @@ TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
   }
 }
 
+void expect_planned_and_judged(const std::string& file, const char* planner) {
+  const Scenario s = load_scenario(file);
+  PlanOptions o;
+  o.planner = planner;
+  SCOPED_TRACE(file + " " + planner);
+  expect_judged_success(solve(s, o), s);
+}
+
 // Other teams end to end: 3 UAVs + 3 winches, and a payload carried by 3 UAVs alone.
 TEST(Planners, OtherTeamsArePlannedByEveryModelPlanner) {
-  for (const char* file : {"team_3_3.json", "team_3_0.json"}) {
-    const Scenario s = load_scenario(kData + file);
-    for (const char* planner : {"opt", "opt-ompl", "ompl", "hybrid"}) {
-      PlanOptions o;
-      o.planner = planner;
-      const PlanResult r = solve(s, o);
-      SCOPED_TRACE(std::string(file) + " " + planner);
-      expect_judged_success(r, s);
-    }
-  }
+  for (const char* file : {"team_3_3.json", "team_3_0.json"})
+    for (const char* planner : {"opt", "opt-ompl", "ompl", "hybrid"})
+      expect_planned_and_judged(kData + file, planner);
+}
+
+// The peer's problems, imported (../shared/peers/coltrans): a payload carried by two UAVs alone
+// through a window (the formation must turn to pass) and through a forest, and by three.
+TEST(Planners, ColtransProblemsArePlannedAndJudged) {
+  const std::string dir = std::string(CTAP_SOURCE_DIR) + "/../shared/peers/coltrans/";
+  expect_planned_and_judged(dir + "window_2robots.yaml", "opt");
+  expect_planned_and_judged(dir + "window_2robots.yaml", "ompl");
+  expect_planned_and_judged(dir + "forest_2robots.yaml", "opt-ompl");
+  expect_planned_and_judged(dir + "empty_3robots.yaml", "hybrid");
 }
 
 }  // namespace

@@ -17,6 +17,14 @@ set(cases
   "deep_nesting.json|malformed JSON at line 1: nested deeper than 64 levels"
   "too_many_obstacles.json|obstacles: expected a list of obstacles, at most 1000 of them, got 1001"
   "one_cable.json|ground_anchors: expected at least two cables in all"
+  "coltrans_numofcables.yaml|cables.lengths: expected 3 numbers (one length per cable, numofcables = 3)"
+  "coltrans_missing_key.yaml|payload.goal: missing key"
+  "coltrans_cylinder.yaml|environment.obstacles[0].type: expected box"
+  "coltrans_angles.yaml|payload.start: expected 11 numbers"
+  "coltrans_deep.yaml|line 2: nested deeper than 64 levels"
+  "coltrans_unclosed.yaml|line 16: a"
+  "coltrans_unclosed.yaml|that is never closed"
+  "coltrans_anchor.yaml|line 5: unsupported YAML feature '&'"
 )
 foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")

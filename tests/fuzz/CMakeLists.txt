@@ -3,7 +3,7 @@ add_library(ctap_fuzz_targets STATIC targets.cpp)
 target_include_directories(ctap_fuzz_targets PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(ctap_fuzz_targets PUBLIC ctap::model ctap::rl nlohmann_json::nlohmann_json
                                         PRIVATE ctap_warnings)
-foreach(target scenario suite train_config policy checkpoint)
+foreach(target scenario suite train_config policy checkpoint coltrans)
   add_executable(fuzz_${target} fuzz_main.cpp)
   target_compile_definitions(fuzz_${target} PRIVATE CTAP_FUZZ_TARGET=${target})
   target_link_libraries(fuzz_${target} PRIVATE ctap_fuzz_targets ctap_warnings)

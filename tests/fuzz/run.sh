@@ -14,7 +14,7 @@ command -v clang++ >/dev/null || {
   echo "tests/fuzz/run.sh: needs clang (libFuzzer): sudo apt-get install clang" >&2
   exit 2
 }
-[ ${#targets[@]} -eq 0 ] && targets=(scenario suite train_config policy checkpoint)
+[ ${#targets[@]} -eq 0 ] && targets=(scenario suite train_config policy checkpoint coltrans)
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DCTAP_FUZZ=ON -DCTAP_BUILD_TESTS=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"

@@ -5,7 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "model/coltrans.hpp"
 #include "model/scenario.hpp"
+#include "model/yaml.hpp"
 #include "rl/policy.hpp"
 #include "rl/train_config.hpp"
 
@@ -31,6 +33,17 @@ void scenario(const std::uint8_t* data, std::size_t size) {
     const nlohmann::json j = to_json(s);
     if (to_json(scenario_from_json(j, "round trip")) != j)
       broken("a scenario does not read back as written");
+  } catch (const InputError&) {
+  }
+}
+
+void coltrans(const std::uint8_t* data, std::size_t size) {
+  try {
+    const Scenario s =
+        coltrans_scenario(parse_yaml_subset(text_of(data, size), "fuzz.yaml"), "fuzz.yaml");
+    const nlohmann::json j = to_json(s);
+    if (to_json(scenario_from_json(j, "round trip")) != j)
+      broken("an imported problem does not read back as written");
   } catch (const InputError&) {
   }
 }
@@ -86,11 +99,9 @@ void checkpoint(const std::uint8_t* data, std::size_t size) {
 }
 
 const std::vector<NamedTarget>& targets() {
-  static const std::vector<NamedTarget> all{{"scenario", scenario},
-                                            {"suite", suite},
-                                            {"train_config", train_config},
-                                            {"policy", policy},
-                                            {"checkpoint", checkpoint}};
+  static const std::vector<NamedTarget> all{{"scenario", scenario},         {"suite", suite},
+                                            {"train_config", train_config}, {"policy", policy},
+                                            {"checkpoint", checkpoint},     {"coltrans", coltrans}};
   return all;
 }
 

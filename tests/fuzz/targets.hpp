@@ -20,6 +20,7 @@ void suite(const std::uint8_t* data, std::size_t size);         // a suite file
 void train_config(const std::uint8_t* data, std::size_t size);  // ctap train --config
 void policy(const std::uint8_t* data, std::size_t size);        // a .ctp policy file
 void checkpoint(const std::uint8_t* data, std::size_t size);    // checkpoint/state.json
+void coltrans(const std::uint8_t* data, std::size_t size);  // a coltrans-planning problem (YAML)
 
 struct NamedTarget {
   const char* name;

@@ -118,6 +118,55 @@ TEST(Scenario, BadFaceIndexIsNamed) {
   }
 }
 
+// A team's geometry from the robot keys: boxes, heights, spacing, radii; read back as written.
+TEST(Scenario, TeamGeometryKeys) {
+  const Scenario s = parse_scenario(R"({"robot": {
+      "workspace": {"min": [-1, -1, -0.5], "max": [1, 1, 1]},
+      "uav_workspace": {"min": [-2, -2, -0.5], "max": [2, 2, 2.5]},
+      "min_height_platform": -0.5, "min_height_uav": -0.5, "min_uav_distance": 0.3,
+      "physical_radii": {"platform": 0.02, "uav": 0.1, "cable": 0.004},
+      "planning_radii": {"platform": 0.05, "uav": 0.15, "cable": 0.02},
+      "reach_tolerance": 0.03},
+    "start": [0, 0, -0.2], "target": [0.5, 0.5, 0.3]})",
+                                    "team.json");
+  EXPECT_TRUE(s.robot.workspace.lo.isApprox(Vec3(-1, -1, -0.5)));
+  EXPECT_TRUE(s.robot.uav_workspace.hi.isApprox(Vec3(2, 2, 2.5)));
+  EXPECT_DOUBLE_EQ(s.robot.min_height_platform, -0.5);
+  EXPECT_DOUBLE_EQ(s.robot.min_uav_distance, 0.3);
+  EXPECT_DOUBLE_EQ(s.robot.physical.uav, 0.1);
+  EXPECT_DOUBLE_EQ(s.robot.planning.cable, 0.02);
+  EXPECT_DOUBLE_EQ(s.robot.reach_tolerance, 0.03);
+  EXPECT_EQ(to_json(scenario_from_json(to_json(s), "back")).dump(), to_json(s).dump());
+  // without uav_workspace the UAVs share the platform's box
+  const Scenario same = parse_scenario(
+      R"({"robot": {"workspace": {"min": [-1, -1, 0], "max": [1, 1, 2]}},
+          "start": [0, 0, 0.5], "target": [0.5, 0.5, 0.8]})",
+      "same.json");
+  EXPECT_TRUE(same.robot.uav_workspace.hi.isApprox(Vec3(1, 1, 2)));
+  auto error = [](const std::string& robot) {
+    try {
+      parse_scenario(
+          R"({"robot": )" + robot + R"(, "start": [0, 0, 0.5], "target": [0.5, 0.5, 0.8]})",
+          "bad.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error(R"({"workspace": {"min": [1, -1, 0], "max": [-1, 1, 2]}})")
+                .find("bad.json: robot.workspace: expected min below max"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"planning_radii": {"platform": 0.01, "uav": 0.2, "cable": 0.03}})")
+                .find("planning_radii: expected radii at least the physical ones"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"physical_radii": {"platform": 0.05, "uav": 0.15}})")
+                .find("robot.physical_radii.cable: missing key"),
+            std::string::npos);
+  EXPECT_NE(error(R"({"workspace": {"min": [-1, -1, 0], "max": [0.4, 1, 2]}})")
+                .find("target: expected a point inside the workspace [-1, 0.4] x [-1, 1] x [0, 2]"),
+            std::string::npos);
+}
+
 // Inputs over ctap's limits are refused before they are read or built (scenario.hpp): a file
 // over kMaxInputBytes, a mesh or a robot beyond its counts.
 TEST(Scenario, InputsOverTheLimitsAreBadInput) {
