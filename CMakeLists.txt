@@ -46,9 +46,12 @@ find_package(fcl REQUIRED)
 find_package(mujoco REQUIRED)
 
 add_subdirectory(src/model)
+add_subdirectory(src/sim)
+add_subdirectory(src/render)
 add_subdirectory(src/optim)
 add_subdirectory(src/sampling)
 add_subdirectory(src/rl)
+add_subdirectory(src/api)
 add_subdirectory(src/cli)
 add_subdirectory(benchmarks)
 

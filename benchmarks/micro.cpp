@@ -7,17 +7,17 @@
 #include <memory>
 #include <vector>
 
-#include "model/env.hpp"
 #include "model/lower_bound.hpp"
 #include "model/random.hpp"
 #include "model/scenario.hpp"
-#include "model/simulator.hpp"
 #include "model/statics.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "optim/redundancy.hpp"
+#include "rl/env.hpp"
 #include "rl/policy.hpp"
 #include "rl/team.hpp"
+#include "sim/simulator.hpp"
 
 namespace ctap {
 namespace {

@@ -18,8 +18,8 @@
 #include <mutex>
 #include <thread>
 
-#include "cli/api.hpp"
-#include "cli/bench.hpp"
+#include "api/api.hpp"
+#include "api/bench.hpp"
 #include "cli/progress.hpp"
 #include "model/random.hpp"
 

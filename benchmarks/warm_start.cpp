@@ -17,7 +17,7 @@
 #include <map>
 #include <sstream>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "model/trajectory.hpp"

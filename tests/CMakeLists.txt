@@ -6,7 +6,7 @@ add_executable(ctap_tests
   model/scenario_test.cpp
   model/coltrans_test.cpp
   model/trajectory_test.cpp
-  model/simulator_test.cpp
+  sim/simulator_test.cpp
   optim/derivatives_test.cpp
   optim/optimizer_test.cpp
   optim/kkt_solver_test.cpp
@@ -16,13 +16,13 @@ add_executable(ctap_tests
   api/planners_test.cpp
   api/bench_test.cpp
   api/time_limit_test.cpp
-  model/env_test.cpp
+  rl/env_test.cpp
   rl/policy_test.cpp
   rl/trainer_test.cpp
   fuzz/corpus_test.cpp
   fuzz/targets.cpp
 )
-target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
+target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::render ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ctap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)

@@ -1,7 +1,7 @@
 // Plan the paper's real-world case with the optimizer, judged in the simulation.
 #include <iostream>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 
 int main() {
   ctap::PlanOptions options;

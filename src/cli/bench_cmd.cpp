@@ -5,7 +5,7 @@
 #include <memory>
 #include <sstream>
 
-#include "cli/bench.hpp"
+#include "api/bench.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 

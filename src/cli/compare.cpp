@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 #include "cli/commands.hpp"
-#include "model/render.hpp"
-#include "model/svg.hpp"
+#include "render/render.hpp"
+#include "render/svg.hpp"
 
 namespace ctap::cli {
 

@@ -4,8 +4,8 @@
 #include <functional>
 #include <optional>
 
-#include "model/result.hpp"
 #include "optim/optimizer.hpp"
+#include "sim/result.hpp"
 
 namespace ctap::optim {
 

@@ -1,15 +1,15 @@
 # ctap_rl: the deployed policy (Eigen only), decentralized execution, the learned planner, the
 # training configuration.
-add_library(ctap_rl policy.cpp team.cpp marl_planner.cpp train_config.cpp)
+add_library(ctap_rl env.cpp policy.cpp team.cpp marl_planner.cpp train_config.cpp)
 add_library(ctap::rl ALIAS ctap_rl)
 find_package(Threads REQUIRED)
-target_link_libraries(ctap_rl PUBLIC ctap::model Threads::Threads PRIVATE ctap_warnings)
+target_link_libraries(ctap_rl PUBLIC ctap::sim Threads::Threads PRIVATE ctap_warnings)
 
 # ctap_rl_trainer: MATD3 training (libtorch, private to this target)
 find_package(Torch REQUIRED)
 add_library(ctap_rl_trainer matd3.cpp)
 add_library(ctap::rl_trainer ALIAS ctap_rl_trainer)
-target_link_libraries(ctap_rl_trainer PUBLIC ctap::rl PRIVATE ${TORCH_LIBRARIES} ctap_warnings)
+target_link_libraries(ctap_rl_trainer PUBLIC ctap::rl PRIVATE ctap::render ${TORCH_LIBRARIES} ctap_warnings)
 
 # libctap_train.so: the trainer behind `ctap train`, loaded at run time so that nothing else
 # maps libtorch (train_module.hpp)

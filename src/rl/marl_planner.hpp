@@ -4,10 +4,10 @@
 #include <optional>
 #include <string>
 
-#include "model/env.hpp"
-#include "model/result.hpp"
 #include "model/stopwatch.hpp"
+#include "rl/env.hpp"
 #include "rl/policy.hpp"
+#include "sim/result.hpp"
 
 namespace ctap::rl {
 

@@ -13,7 +13,7 @@
 
 #include "model/random.hpp"
 #include "model/scenario.hpp"
-#include "model/svg.hpp"
+#include "render/svg.hpp"
 #include "rl/policy.hpp"
 
 namespace ctap::rl {

@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/env.hpp"
+#include "rl/env.hpp"
 #include "rl/train_config.hpp"
 
 namespace ctap::rl {

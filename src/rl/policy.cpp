@@ -7,9 +7,9 @@
 #include <fstream>
 #include <limits>
 
-#include "model/env.hpp"
 #include "model/random.hpp"
 #include "model/scenario.hpp"
+#include "rl/env.hpp"
 
 namespace ctap::rl {
 

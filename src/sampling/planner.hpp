@@ -1,8 +1,8 @@
 // The sampling stage as a planner of its own (`--planner ompl`).
 #pragma once
 
-#include "model/result.hpp"
 #include "sampling/sampler.hpp"
+#include "sim/result.hpp"
 
 namespace ctap::sampling {
 

@@ -1,4 +1,4 @@
-#include "cli/bench.hpp"
+#include "api/bench.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 #include "model/lower_bound.hpp"
 #include "rl/policy.hpp"
 

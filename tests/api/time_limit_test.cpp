@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 #include "model/stopwatch.hpp"
 
 namespace ctap {

@@ -66,8 +66,8 @@ TEST(Trajectory, InterpolatesAndRejectsInconsistentLists) {
 
 #include <fstream>
 
-#include "model/render.hpp"
-#include "model/svg.hpp"
+#include "render/render.hpp"
+#include "render/svg.hpp"
 
 namespace ctap {
 namespace {

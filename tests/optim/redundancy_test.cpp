@@ -4,12 +4,12 @@
 
 #include <random>
 
-#include "cli/api.hpp"
-#include "model/env.hpp"
+#include "api/api.hpp"
 #include "model/scenario.hpp"
 #include "model/statics.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
+#include "rl/env.hpp"
 #include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
 #include "sampling/sampler.hpp"

@@ -4,7 +4,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 
 namespace ctap::optim {
 namespace {

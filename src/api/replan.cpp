@@ -1,4 +1,4 @@
-#include "cli/replan.hpp"
+#include "api/replan.hpp"
 
 #include <algorithm>
 #include <chrono>

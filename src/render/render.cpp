@@ -1,4 +1,4 @@
-#include "model/render.hpp"
+#include "render/render.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -11,7 +11,7 @@
 #include <mujoco/mujoco.h>
 #include <zlib.h>
 
-#include "model/simulator.hpp"
+#include "sim/simulator.hpp"
 
 namespace ctap {
 

@@ -1,4 +1,4 @@
-#include "model/result.hpp"
+#include "sim/result.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -15,7 +15,7 @@
 #include <Eigen/Core>
 
 #include "model/scenario.hpp"
-#include "model/simulator.hpp"
+#include "sim/simulator.hpp"
 
 namespace ctap {
 

@@ -1,6 +1,6 @@
 // The library entry point: a scenario and options in, a result judged in simulation out.
 //
-//   #include "cli/api.hpp"
+//   #include "api/api.hpp"
 //   ctap::PlanResult r = ctap::solve(ctap::realworld_scenario(), {.planner = "opt"});
 #pragma once
 
@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "model/env.hpp"
-#include "model/result.hpp"
 #include "optim/optimizer.hpp"
+#include "rl/env.hpp"
 #include "sampling/sampler.hpp"
+#include "sim/result.hpp"
 
 namespace ctap {
 

@@ -1,4 +1,4 @@
-#include "model/svg.hpp"
+#include "render/svg.hpp"
 
 #include <algorithm>
 #include <cmath>

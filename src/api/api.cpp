@@ -1,6 +1,6 @@
-#include "cli/api.hpp"
+#include "api/api.hpp"
 
-#include "cli/replan.hpp"
+#include "api/replan.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-#include "model/env.hpp"
+#include "rl/env.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,10 +4,10 @@
 
 #include <optional>
 
-#include "model/env.hpp"
-#include "model/result.hpp"
 #include "optim/optimizer.hpp"
+#include "rl/env.hpp"
 #include "rl/policy.hpp"
+#include "sim/result.hpp"
 
 namespace ctap {
 

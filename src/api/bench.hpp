@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/api.hpp"
+#include "api/api.hpp"
 
 namespace ctap {
 

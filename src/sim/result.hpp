@@ -8,8 +8,8 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "model/scenario.hpp"
-#include "model/simulator.hpp"
 #include "model/trajectory.hpp"
+#include "sim/simulator.hpp"
 
 namespace ctap {
 

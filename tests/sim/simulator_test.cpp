@@ -1,10 +1,10 @@
-#include "model/simulator.hpp"
+#include "sim/simulator.hpp"
 
 #include <gtest/gtest.h>
 
 #include "model/random.hpp"
-#include "model/result.hpp"
 #include "model/statics.hpp"
+#include "sim/result.hpp"
 
 #include <algorithm>
 
