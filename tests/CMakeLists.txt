@@ -57,6 +57,12 @@ add_test(NAME example.library_from_another_project
 set_tests_properties(example.library_from_another_project PROPERTIES
                      ENVIRONMENT CMAKE_BUILD_PARALLEL_LEVEL=2 TIMEOUT 1200
                      PASS_REGULAR_EXPRESSION "success 1, status reached")
+# the install tree as another project uses it (find_package and pkg-config)
+if(BUILD_SHARED_LIBS)
+  add_test(NAME example.install_find_package_and_pkg_config
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(example.install_find_package_and_pkg_config PROPERTIES TIMEOUT 600)
+endif()
 # a scenario with no solution: a status, exit 0, no crash
 add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

@@ -2,9 +2,12 @@
 
 #include "api/replan.hpp"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "model/stopwatch.hpp"
@@ -118,7 +121,16 @@ class HybridPlanner : public OfflinePlanner {
 
 std::string default_policy_path() {
   if (const char* env = std::getenv("CTAP_POLICY")) return env;
-  return std::string(CTAP_DATA_DIR) + "/policy/policy.ctp";
+  // an install: this library in PREFIX/lib, the policy in PREFIX/share/ctap/data
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&default_policy_path), &info) && info.dli_fname) {
+    const std::filesystem::path installed = std::filesystem::path(info.dli_fname).parent_path() /
+                                            ".." / "share" / "ctap" / "data" / "policy" /
+                                            "policy.ctp";
+    std::error_code ec;
+    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+  }
+  return std::string(CTAP_DATA_DIR) + "/policy/policy.ctp";  // the source tree
 }
 
 std::vector<std::string> hybrid_start_names() {

@@ -1,0 +1,42 @@
+# cmake --install: the libraries, public headers under include/ctap/, the ctap command and its
+# trainer module, the shipped policy and scenarios, a CMake package (ctap::ctap and the modules'
+# targets) and ctap.pc.
+include(CMakePackageConfigHelpers)
+set(ctap_libraries ctap_model ctap_sim ctap_render ctap_optim ctap_sampling ctap_rl ctap_api)
+set_target_properties(ctap_model PROPERTIES EXPORT_NAME model)
+set_target_properties(ctap_sim PROPERTIES EXPORT_NAME sim)
+set_target_properties(ctap_render PROPERTIES EXPORT_NAME render)
+set_target_properties(ctap_optim PROPERTIES EXPORT_NAME optim)
+set_target_properties(ctap_sampling PROPERTIES EXPORT_NAME sampling)
+set_target_properties(ctap_rl PROPERTIES EXPORT_NAME rl)
+set_target_properties(ctap_api PROPERTIES EXPORT_NAME ctap)
+foreach(t IN LISTS ctap_libraries)
+  set_target_properties(${t} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+endforeach()
+install(TARGETS ${ctap_libraries} EXPORT ctapTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# (the trainer library, with libtorch, is installed for the module only; it is not exported)
+install(TARGETS ctap_rl_trainer LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+                                ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS ctap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ctap_train_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ctap)
+foreach(dir model sim render optim sampling rl api)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctap/${dir}
+          FILES_MATCHING PATTERN "*.hpp")
+endforeach()
+install(FILES ${PROJECT_SOURCE_DIR}/data/policy/policy.ctp
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data)
+
+set(ctap_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ctap)
+install(EXPORT ctapTargets NAMESPACE ctap:: DESTINATION ${ctap_cmake_dir})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ctapConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/ctapConfig.cmake INSTALL_DESTINATION ${ctap_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/ctapConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/ctapConfig.cmake ${PROJECT_BINARY_DIR}/ctapConfigVersion.cmake
+        DESTINATION ${ctap_cmake_dir})
+configure_file(${PROJECT_SOURCE_DIR}/cmake/ctap.pc.in ${PROJECT_BINARY_DIR}/ctap.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/ctap.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
