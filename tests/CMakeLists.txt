@@ -63,6 +63,19 @@ if(BUILD_SHARED_LIBS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(example.install_find_package_and_pkg_config PROPERTIES TIMEOUT 600)
 endif()
+# the Python module (pytest) and its example, from the build tree
+if(CTAP_PYTHON)
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python.example_plan_realworld
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/plan_realworld.py
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/python-realworld.png)
+  set_tests_properties(python.pytest python.example_plan_realworld PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;CTAP_EXE=$<TARGET_FILE:ctap>"
+                       TIMEOUT 600)
+  set_tests_properties(python.example_plan_realworld PROPERTIES PASS_REGULAR_EXPRESSION "reached")
+endif()
 # a scenario with no solution: a status, exit 0, no crash
 add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

@@ -31,6 +31,7 @@ std::optional<int> clutter_boxes(const std::string& suite) {
 }
 
 Suite bench_suite(const BenchSpec& spec) {
+  if (spec.scenarios) return *spec.scenarios;
   if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise") {
     Suite s = generate_paper_suite(spec.count, spec.seed);
     s.name = spec.suite;

@@ -36,6 +36,8 @@ struct BenchSpec {
   double time_limit_s = kBenchTimeLimit;  // per run (0: none)
   // [s] OMPL's budget in the sampling planners (SamplerOptions::time_limit)
   double ompl_time_s = sampling::SamplerOptions().time_limit;
+  // scenarios given directly (the library's callers), run instead of `suite`, which names them
+  std::optional<Suite> scenarios;
 };
 
 // N of a "clutterN" suite name (at most 4 digits), else nullopt.
