@@ -60,7 +60,8 @@ set_tests_properties(example.library_from_another_project PROPERTIES
 # the install tree as another project uses it (find_package and pkg-config)
 if(BUILD_SHARED_LIBS)
   add_test(NAME example.install_find_package_and_pkg_config
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                   "${Python3_EXECUTABLE}")
   set_tests_properties(example.install_find_package_and_pkg_config PROPERTIES TIMEOUT 600)
 endif()
 # the Python module (pytest) and its example, from the build tree

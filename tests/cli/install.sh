@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # cmake --install into a temporary prefix, then another project against the install: the
-# examples/library project with find_package(ctap CONFIG REQUIRED), and the same program built
-# with pkg-config alone. Both plan the real-world case with the installed policy.
-#   tests/cli/install.sh BUILD_DIR SOURCE_DIR
+# examples/library project with find_package(ctap CONFIG REQUIRED), the same program built with
+# pkg-config alone, and the installed Python module (when built). Each plans the real-world case
+# with the installed policy.
+#   tests/cli/install.sh BUILD_DIR SOURCE_DIR [PYTHON]
 set -euo pipefail
 build=$1
 src=$2
+python=${3:-/usr/bin/python3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
@@ -22,4 +24,14 @@ export PKG_CONFIG_PATH="$tmp/prefix/lib/pkgconfig"
 # shellcheck disable=SC2046
 g++ -std=c++17 -O1 "$src/examples/library/main.cpp" -o "$tmp/plan_pc" $(pkg-config --cflags --libs ctap)
 "$tmp/plan_pc" | grep -q "^success 1"
-echo "install: find_package and pkg-config builds plan from $tmp/prefix"
+site="$tmp/prefix/lib/python3/dist-packages"
+if [ -d "$site/ctap" ]; then
+  PYTHONPATH="$site" "$python" -c "
+import ctap, sys
+assert ctap.__file__.startswith('$site'), ctap.__file__
+assert ctap.default_policy_path() == '$tmp/prefix/share/ctap/data/policy/policy.ctp'
+r = ctap.solve(ctap.realworld())
+print('python', r.success, r.trajectory.platform.shape)
+sys.exit(0 if r.success else 1)"
+fi
+echo "install: find_package, pkg-config and Python plan from $tmp/prefix"
