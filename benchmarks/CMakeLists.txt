@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 find_package(CLI11 REQUIRED)
 add_executable(ctap_micro micro.cpp)
-target_link_libraries(ctap_micro PRIVATE ctap_blas_first ctap::ctap ctap::rl benchmark::benchmark ctap_warnings)
+target_link_libraries(ctap_micro PRIVATE ctap_blas_first ctap::ctap ctap::render ctap::rl benchmark::benchmark ctap_warnings)
 
 
 add_executable(ctap_warmstart warm_start.cpp)

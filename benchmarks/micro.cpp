@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "api/api.hpp"
 #include "model/lower_bound.hpp"
 #include "model/random.hpp"
 #include "model/scenario.hpp"
@@ -14,6 +15,7 @@
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "optim/redundancy.hpp"
+#include "render/html.hpp"
 #include "rl/env.hpp"
 #include "rl/policy.hpp"
 #include "rl/team.hpp"
@@ -279,6 +281,19 @@ void BM_AgentDecision(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(p.actors[0].forward(obs));
 }
 BENCHMARK(BM_AgentDecision)->Args({64, 2})->Args({128, 2})->Args({256, 3});
+
+// the HTML viewer page of one real-world run (opt), written to memory; its size as a counter
+void BM_ViewerPage(benchmark::State& state) {
+  const Scenario s = realworld_scenario();
+  PlanOptions o;
+  o.planner = "opt";
+  const PlanResult r = solve(s, o);
+  size_t bytes = 0;
+  for (auto _ : state) bytes = viewer_html(s, {{"opt", &r}}, "opt").size();
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["samples"] = static_cast<double>(r.trajectory.size());
+}
+BENCHMARK(BM_ViewerPage)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ctap

@@ -6,6 +6,7 @@ add_executable(ctap_tests
   model/scenario_test.cpp
   model/coltrans_test.cpp
   model/trajectory_test.cpp
+  render/html_test.cpp
   sim/simulator_test.cpp
   optim/derivatives_test.cpp
   optim/optimizer_test.cpp
@@ -65,8 +66,8 @@ if(BUILD_SHARED_LIBS)
   set_tests_properties(example.install_find_package_and_pkg_config PROPERTIES TIMEOUT 600)
 endif()
 # the Python module (pytest) and its example, from the build tree
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 if(CTAP_PYTHON)
-  find_package(Python3 COMPONENTS Interpreter REQUIRED)
   add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
                                       ${CMAKE_CURRENT_SOURCE_DIR}/python)
   add_test(NAME python.example_plan_realworld
@@ -77,6 +78,12 @@ if(CTAP_PYTHON)
                        TIMEOUT 600)
   set_tests_properties(python.example_plan_realworld PROPERTIES PASS_REGULAR_EXPRESSION "reached")
 endif()
+# the HTML viewer in headless Chromium: animated, no console error, a canvas that is not blank
+find_program(CTAP_CHROMIUM chromium)
+add_test(NAME cli.viewer_in_a_browser
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_check.py $<TARGET_FILE:ctap>
+                 ${CMAKE_CURRENT_BINARY_DIR}/viewer-check "${CTAP_CHROMIUM}")
+set_tests_properties(cli.viewer_in_a_browser PROPERTIES TIMEOUT 300)
 # a scenario with no solution: a status, exit 0, no crash
 add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

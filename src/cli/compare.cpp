@@ -3,11 +3,14 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "api/api.hpp"
 #include "cli/commands.hpp"
+#include "render/html.hpp"
 #include "render/render.hpp"
 #include "render/svg.hpp"
 
@@ -32,6 +35,10 @@ void add_compare(CLI::App& app) {
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
     std::filesystem::create_directories(a->out);
     std::vector<NamedTrajectory> paths;
+    std::vector<std::pair<std::string, PlanResult>> results;  // for the viewer
+    std::ostringstream table;  // the table again, as HTML beside the viewer
+    table << "<table><tr><th>planner</th><th>status</th><th>time [s]</th><th>path [m]</th>"
+             "<th>path / bound</th><th>T / rating</th></tr>";
     std::stringstream list(a->planners);
     std::string name;
     std::cout << std::left << std::setw(10) << "planner" << std::setw(10) << "success"
@@ -69,10 +76,20 @@ void add_compare(CLI::App& app) {
                 << std::setprecision(3) << std::setw(12) << r.planning_time_s << std::setw(11)
                 << r.path_length_m << std::setw(9) << ratio << std::setw(12) << r.min_clearance_m
                 << std::setw(11) << loaded << "  " << r.note << "\n";
+      table << std::fixed << std::setprecision(3) << "<tr><td>" << html_escape(name) << "</td><td"
+            << (r.success ? "" : " class=\"bad\"") << ">" << to_string(r.status) << "</td><td>"
+            << r.planning_time_s << "</td><td>" << r.path_length_m << "</td><td>" << ratio
+            << "</td><td>" << loaded << "</td></tr>";
+      results.emplace_back(name, std::move(r));
     }
+    table << "</table>";
+    std::vector<ViewedRun> runs;
+    for (const auto& [label, r] : results) runs.push_back({label, &r});
+    write_text_file(a->out + "/index.html",
+                    viewer_html(s, runs, "planners on " + s.name, table.str()));
     write_text_file(a->out + "/paths.svg", svg_views(s, paths));
-    std::cout << "results, paths.svg" << (a->no_png ? "" : " and frames (PNG)") << " in " << a->out
-              << "\n";
+    std::cout << "results, index.html (3D viewer), paths.svg"
+              << (a->no_png ? "" : " and frames (PNG)") << " in " << a->out << "\n";
   });
 }
 

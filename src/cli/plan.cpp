@@ -14,6 +14,7 @@
 
 #include "api/api.hpp"
 #include "cli/commands.hpp"
+#include "render/html.hpp"
 #include "render/render.hpp"
 #include "render/svg.hpp"
 
@@ -86,7 +87,7 @@ void add_plan(CLI::App& app) {
   struct Args {
     std::string scenario, out, planner = "hybrid";
     std::uint64_t seed = 1;
-    std::string svg, png, policy, tensions_svg;
+    std::string svg, png, policy, tensions_svg, html;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
     std::string linear_solver = optim::OptimizerOptions().linear_solver;
@@ -125,6 +126,9 @@ void add_plan(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
+  cmd->add_option("--html", a->html,
+                  "Write a 3D viewer of the run (one self-contained HTML file: animated, cables "
+                  "coloured by tension, per-cable tension plots)");
   cmd->add_option("--tensions-svg", a->tensions_svg,
                   "Chart each cable's executed and planned tension against its limit (SVG)");
   cmd->callback([a] {
@@ -148,6 +152,8 @@ void add_plan(CLI::App& app) {
       write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));
     if (!a->tensions_svg.empty())
       write_text_file(a->tensions_svg, svg_tensions(s.robot, r.trajectory, r.plan));
+    if (!a->html.empty())
+      write_text_file(a->html, viewer_html(s, {{r.planner, &r}}, r.planner + " on " + s.name));
     if (!a->png.empty() && !r.trajectory.empty()) {
       const double T = r.trajectory.t.back();
       render_frames(s, r.trajectory, {0.0, T / 3, 2 * T / 3, T}, a->png);
