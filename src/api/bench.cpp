@@ -185,6 +185,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       try {
         const PlanResult r = solve(s, opt);
         records[t] = run_record(i, s, r);
+        if (spec.on_result) spec.on_result(i, s, r);
         if (!journal.dir.empty())
           write_text_file_atomic(journal_file(journal, i, p), records[t].dump() + "\n");
         const std::lock_guard<std::mutex> lock(report);

@@ -38,6 +38,9 @@ struct BenchSpec {
   double ompl_time_s = sampling::SamplerOptions().time_limit;
   // scenarios given directly (the library's callers), run instead of `suite`, which names them
   std::optional<Suite> scenarios;
+  // called with every finished run (case index, its scenario, the result with trajectories),
+  // on the thread that ran it (e.g. to write its viewer page)
+  std::function<void(int, const Scenario&, const PlanResult&)> on_result;
 };
 
 // N of a "clutterN" suite name (at most 4 digits), else nullopt.

@@ -1,5 +1,6 @@
 // ctap bench: run a suite with several planners; ctap bench merge: join shard outputs.
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -8,6 +9,8 @@
 #include "api/bench.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
+#include "render/html.hpp"
+#include "render/report.hpp"
 
 namespace ctap::cli {
 
@@ -84,7 +87,7 @@ void add_bench(CLI::App& app) {
     std::string planners = "opt,ompl", out = "bench-out", shard;
     std::vector<std::string> merge_in, ipopt;
     std::string merge_out = "bench-out";
-    bool resume = false;
+    bool resume = false, html = false;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("--suite", a->spec.suite,
@@ -95,6 +98,8 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
+  cmd->add_flag("--html", a->html,
+                "Also write each run's 3D viewer page to OUT/viewer/ (report.html links them)");
   cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
   cmd->add_option("--linear-solver", a->spec.linear_solver, kLinearSolverHelp)
       ->check(CLI::IsMember(optim::linear_solver_names()))
@@ -139,6 +144,7 @@ void add_bench(CLI::App& app) {
                        std::string(e.what()));
     }
     write_bench_outputs(a->merge_out, s);
+    write_text_file_atomic(a->merge_out + "/report.html", bench_report_html(s));
     print_table(s, std::cout);
     std::cout << "merged " << shards.size() << " shards into " << a->merge_out << "\n";
   });
@@ -151,6 +157,16 @@ void add_bench(CLI::App& app) {
     // shards write beside each other, for `ctap bench merge OUT/shard-*`
     const std::string out =
         spec.shards > 1 ? a->out + "/shard-" + std::to_string(spec.shard) : a->out;
+    auto viewer_file = [](int index, const std::string& planner) {
+      return "viewer/case-" + std::to_string(index) + "-" + planner + ".html";
+    };
+    if (a->html) {
+      std::filesystem::create_directories(out + "/viewer");
+      spec.on_result = [out, viewer_file](int index, const Scenario& s, const PlanResult& r) {
+        write_text_file_atomic(out + "/" + viewer_file(index, r.planner),
+                               viewer_html(s, {{r.planner, &r}}, r.planner + " on " + s.name));
+      };
+    }
     std::unique_ptr<Progress> bar;
     const nlohmann::json summary = run_bench(
         spec,
@@ -160,8 +176,14 @@ void add_bench(CLI::App& app) {
         },
         BenchJournal{out + "/cases", a->resume});
     write_bench_outputs(out, summary);
+    // the report links the viewer pages that exist (a resumed run's earlier runs may have none)
+    write_text_file_atomic(out + "/report.html",
+                           bench_report_html(summary, [&](int index, const std::string& planner) {
+                             const std::string f = viewer_file(index, planner);
+                             return std::filesystem::exists(out + "/" + f) ? f : std::string();
+                           }));
     print_table(summary, std::cout);
-    std::cout << "wrote " << out << "/summary.json, runs.csv, benchmark.log\n";
+    std::cout << "wrote " << out << "/summary.json, runs.csv, benchmark.log, report.html\n";
   });
 }
 

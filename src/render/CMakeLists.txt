@@ -12,7 +12,7 @@ configure_file(viewer_js.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/render/viewer_js.hpp
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS viewer.js)
 # ctap_render: pictures, SVG charts and plan views, the HTML viewer, and MuJoCo frames to PNG
 # (EGL, headless).
-add_library(ctap_render svg.cpp html.cpp render.cpp)
+add_library(ctap_render svg.cpp html.cpp report.cpp render.cpp)
 add_library(ctap::render ALIAS ctap_render)
 target_include_directories(ctap_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 target_compile_definitions(ctap_render PRIVATE CTAP_THREE_DIR="${CTAP_THREE_DIR}")

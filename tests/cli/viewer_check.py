@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""The HTML viewer in a real browser: `ctap compare` writes the real-world page, headless Chromium
-(SwiftShader WebGL) runs it for a few seconds of virtual time; the page must have animated
-(frames drawn, the clock moved), logged no error, drawn a canvas that is not blank (pixel variance
-of the screenshot's 3D view), and reference no network resource.
+"""The HTML pages in a real browser. The viewer: `ctap compare` writes the real-world page,
+headless Chromium (SwiftShader WebGL) runs it for a few seconds of virtual time; the page must
+have animated (frames drawn, the clock moved), logged no error, drawn a canvas that is not blank
+(pixel variance of the screenshot's 3D view), and reference no network resource. The bench
+report: `ctap bench --html` on two cases; the report loads without error, shows every run, and
+links each run's viewer page, which exists and loads without error too.
 
     viewer_check.py CTAP_EXE OUT_DIR [CHROMIUM]
 """
+import os
 import re
 import shutil
 import struct
@@ -52,6 +55,34 @@ def png_pixels(path):
     return width, height, channels, rows
 
 
+def browse(flags, page):
+    """The page's DOM after it ran, with no console error."""
+    dom = subprocess.run(flags + ["--dump-dom", page], capture_output=True, text=True, timeout=120)
+    console = [l for l in dom.stderr.splitlines() if "CONSOLE" in l]
+    errors = [l for l in console if re.search(r"error|uncaught", l, re.I)]
+    assert not errors, page + ": console errors:\n" + "\n".join(errors)
+    title = re.search(r"<title>(.*?)</title>", dom.stdout, re.S).group(1)
+    assert "error" not in title, title
+    return dom.stdout
+
+
+def check_report(ctap, out, flags):
+    bench = out + "/bench"
+    subprocess.run([ctap, "bench", "--count", "2", "--planners", "opt,ompl", "--html", "--out", bench],
+                   check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    report = bench + "/report.html"
+    assert not re.search(r'(src|href)="https?://', open(report, encoding="utf-8").read())
+    dom = browse(flags, report)
+    assert 'data-ready="1"' in dom, "the report's script did not run"
+    links = re.findall(r'href="(viewer/[^"]+)"', dom)
+    assert len(links) == 4, links
+    for link in links:
+        assert os.path.exists(bench + "/" + link), link
+    frames = int(re.search(r'data-frames="(\d+)"', browse(flags, bench + "/" + links[0])).group(1))
+    assert frames >= 2, frames
+    print(f"report: 4 runs, each linked to its viewer page")
+
+
 def main():
     ctap, out = sys.argv[1], sys.argv[2]
     chromium = sys.argv[3] if len(sys.argv) > 3 and sys.argv[3] else shutil.which("chromium")
@@ -66,14 +97,9 @@ def main():
     flags = [chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader",
              "--enable-unsafe-swiftshader", "--window-size=1400,800", "--virtual-time-budget=4000",
              "--enable-logging=stderr", "--v=0"]
-    dom = subprocess.run(flags + ["--dump-dom", page], capture_output=True, text=True, timeout=120)
-    console = [l for l in dom.stderr.splitlines() if "CONSOLE" in l]
-    errors = [l for l in console if re.search(r"error|uncaught", l, re.I)]
-    assert not errors, "console errors:\n" + "\n".join(errors)
-    title = re.search(r"<title>(.*?)</title>", dom.stdout, re.S).group(1)
-    assert "error" not in title, title
-    frames = int(re.search(r'data-frames="(\d+)"', dom.stdout).group(1))
-    clock = re.search(r'id="clock">([0-9.]+) /', dom.stdout)
+    dom = browse(flags, page)
+    frames = int(re.search(r'data-frames="(\d+)"', dom).group(1))
+    clock = re.search(r'id="clock">([0-9.]+) /', dom)
     assert frames >= 2 and clock and float(clock.group(1)) > 0, (frames, clock)
     shot = out + "/viewer.png"
     subprocess.run(flags + [f"--screenshot={shot}", page], capture_output=True, timeout=120, check=True)
@@ -85,6 +111,7 @@ def main():
     assert variance > 50, f"the 3D view looks blank (pixel variance {variance:.1f})"
     print(f"viewer: {len(html)} bytes, {frames} frames, clock {clock.group(1)} s, "
           f"view pixel variance {variance:.0f}, no console errors")
+    check_report(ctap, out, flags)
 
 
 main()

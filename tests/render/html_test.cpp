@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "api/api.hpp"
+#include "api/bench.hpp"
+#include "render/report.hpp"
 
 namespace ctap {
 namespace {
@@ -45,6 +47,31 @@ TEST(Viewer, PageHoldsTheSceneAndEveryRunAndNoNetworkResource) {
   EXPECT_EQ(ex["tensions"].size(), 6u);
   EXPECT_NEAR(ex["platform"].back()[0].get<double>(), r.trajectory.platform.back().x(), 1e-4);
   EXPECT_FALSE(d["runs"][0]["planned"].is_null());
+}
+
+TEST(Report, EveryPlannerAndRunWithBoxPlotsAndViewerLinks) {
+  BenchSpec spec;
+  spec.count = 3;
+  spec.planners = {"ompl", "opt"};
+  int seen = 0;
+  spec.on_result = [&](int, const Scenario&, const PlanResult& r) {
+    seen += !r.trajectory.empty();  // (called on the one worker thread here)
+  };
+  const nlohmann::json summary = run_bench(spec);
+  EXPECT_EQ(seen, 6);
+  const std::string page = bench_report_html(summary, [](int i, const std::string& p) {
+    return i == 1 ? "viewer/case-" + std::to_string(i) + "-" + p + ".html" : std::string();
+  });
+  size_t rows = 0;
+  for (size_t at = page.find("<tr><td>paper-"); at != std::string::npos;
+       at = page.find("<tr><td>paper-", at + 1))
+    ++rows;
+  EXPECT_EQ(rows, 6u);
+  EXPECT_NE(page.find("href=\"viewer/case-1-opt.html\""), std::string::npos);
+  EXPECT_EQ(page.find("case-0-opt"), std::string::npos);
+  EXPECT_NE(page.find("planning time [s], log scale"), std::string::npos);
+  EXPECT_EQ(page.find("src=\"http"), std::string::npos);
+  EXPECT_NE(page.find("<svg"), std::string::npos);
 }
 
 TEST(Viewer, MissingThreeJsIsBadInputSayingWhatToInstall) {
