@@ -16,7 +16,7 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The tests that render through MuJoCo's EGL context: the GL driver (Mesa, loaded with dlopen and
 # unloaded at exit, so its frames cannot be named or suppressed) keeps allocations to the end.
 # They run with every check but leak detection.
-render='^(Pictures\.MujocoRendersOffscreen|cli\.compare_default)$'
+render='^(Pictures\.MujocoRendersOffscreen|cli\.compare_default|cli\.plan_video)$'
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
   -E "^(example\.library_from_another_project|example\.install_find_package_and_pkg_config|Trainer\.LearnsObstacleFreeReaching|cli\.paper_suite_checks)$|$render" "$@"
 ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \

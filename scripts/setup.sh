@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config git clang-format
   libeigen3-dev nlohmann-json3-dev libcli11-dev zlib1g-dev python3
   python3-dev pybind11-dev python3-numpy python3-pytest
-  libjs-three chromium
+  libjs-three chromium ffmpeg
   libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libsuitesparse-dev
   libompl-dev ompl-demos

@@ -84,6 +84,9 @@ add_test(NAME cli.viewer_in_a_browser
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_check.py $<TARGET_FILE:ctap>
                  ${CMAKE_CURRENT_BINARY_DIR}/viewer-check "${CTAP_CHROMIUM}")
 set_tests_properties(cli.viewer_in_a_browser PROPERTIES TIMEOUT 300)
+# ctap plan --video (MuJoCo frames through ffmpeg), and the message without ffmpeg
+add_test(NAME cli.plan_video COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)
 # a scenario with no solution: a status, exit 0, no crash
 add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

@@ -87,7 +87,8 @@ void add_plan(CLI::App& app) {
   struct Args {
     std::string scenario, out, planner = "hybrid";
     std::uint64_t seed = 1;
-    std::string svg, png, policy, tensions_svg, html;
+    std::string svg, png, policy, tensions_svg, html, video;
+    double video_fps = 25.0;
     bool lbfgs = false;
     std::vector<std::string> ipopt;
     std::string linear_solver = optim::OptimizerOptions().linear_solver;
@@ -129,6 +130,11 @@ void add_plan(CLI::App& app) {
   cmd->add_option("--html", a->html,
                   "Write a 3D viewer of the run (one self-contained HTML file: animated, cables "
                   "coloured by tension, per-cable tension plots)");
+  cmd->add_option("--video", a->video,
+                  "Film the execution in MuJoCo as an MP4 video, time-stamped (needs ffmpeg)");
+  cmd->add_option("--video-fps", a->video_fps, "Frames per simulated second of the video")
+      ->check(CLI::Range(1.0, 240.0))
+      ->capture_default_str();
   cmd->add_option("--tensions-svg", a->tensions_svg,
                   "Chart each cable's executed and planned tension against its limit (SVG)");
   cmd->callback([a] {
@@ -152,6 +158,7 @@ void add_plan(CLI::App& app) {
       write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));
     if (!a->tensions_svg.empty())
       write_text_file(a->tensions_svg, svg_tensions(s.robot, r.trajectory, r.plan));
+    if (!a->video.empty()) render_video(s, r.trajectory, a->video, a->video_fps);
     if (!a->html.empty())
       write_text_file(a->html, viewer_html(s, {{r.planner, &r}}, r.planner + " on " + s.name));
     if (!a->png.empty() && !r.trajectory.empty()) {

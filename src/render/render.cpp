@@ -3,9 +3,16 @@
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <mujoco/mujoco.h>
@@ -114,52 +121,154 @@ void write_png(const std::string& path, int width, int height,
   f.write(png.data(), static_cast<std::streamsize>(png.size()));
 }
 
+namespace {
+
+// MuJoCo's offscreen renderer on an EGL context, one trajectory: frames at given times, RGB rows
+// top row first, each with its time stamp.
+class FrameRenderer {
+ public:
+  FrameRenderer(const Scenario& scenario, const Trajectory& trajectory, const RenderOptions& o)
+      : sim_(scenario), trajectory_(trajectory) {
+    mjv_defaultScene(&scn_);
+    mjv_defaultCamera(&cam_);
+    mjv_defaultOption(&opt_);
+    mjr_defaultContext(&con_);
+    mjv_makeScene(sim_.model(), &scn_, 2000);
+    mjr_makeContext(sim_.model(), &con_, mjFONTSCALE_100);
+    mjr_setBuffer(mjFB_OFFSCREEN, &con_);
+    cam_.azimuth = o.azimuth;
+    cam_.elevation = o.elevation;
+    cam_.distance = o.distance;
+    for (int c = 0; c < 3; ++c) cam_.lookat[c] = o.lookat[c];
+    opt_.flags[mjVIS_TENDON] = 1;
+    // even sizes: what video encoders (4:2:0) take
+    width_ = std::min(o.width, con_.offWidth) & ~1;
+    height_ = std::min(o.height, con_.offHeight) & ~1;
+    bottom_up_.resize(3 * width_ * height_);
+  }
+  ~FrameRenderer() {
+    mjr_freeContext(&con_);
+    mjv_freeScene(&scn_);
+  }
+  FrameRenderer(const FrameRenderer&) = delete;
+  FrameRenderer& operator=(const FrameRenderer&) = delete;
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // the frame at `time` into rgb (3 x width x height, top row first)
+  void render(double time, unsigned char* rgb) {
+    const Configuration q = trajectory_.configuration_at(time);
+    sim_.set_actuators(q.aerial, trajectory_.winch_lengths_at(time));
+    sim_.place_platform(q.platform);
+    sim_.place_obstacles(time);
+    mj_forward(sim_.model(), sim_.data());
+    mjv_updateScene(sim_.model(), sim_.data(), &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+    const mjrRect viewport{0, 0, width_, height_};
+    mjr_render(viewport, &scn_, &con_);
+    char label[64];
+    std::snprintf(label, sizeof(label), "t = %.1f s", time);
+    mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, viewport, label, nullptr, &con_);
+    mjr_readPixels(bottom_up_.data(), nullptr, viewport, &con_);
+    for (int y = 0; y < height_; ++y)  // rows come bottom-up
+      std::memcpy(rgb + 3 * width_ * y, &bottom_up_[3 * width_ * (height_ - 1 - y)], 3 * width_);
+  }
+
+ private:
+  EglContext egl_;  // first made, last destroyed
+  Simulator sim_;
+  const Trajectory& trajectory_;
+  mjvScene scn_;
+  mjvCamera cam_;
+  mjvOption opt_;
+  mjrContext con_;
+  int width_ = 0, height_ = 0;
+  std::vector<unsigned char> bottom_up_;
+};
+
+// the path of `program` on PATH, or ""
+std::string find_program(const std::string& program) {
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    const std::string candidate = (dir.empty() ? "." : dir) + "/" + program;
+    if (access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return "";
+}
+
+}  // namespace
+
 void render_frames(const Scenario& scenario, const Trajectory& trajectory,
                    const std::vector<double>& times, const std::string& png_path,
                    const RenderOptions& o) {
-  Simulator sim(scenario);
-  const mjModel* m = sim.model();
-  mjData* d = sim.data();
-  EglContext egl;
-  mjvScene scn;
-  mjvCamera cam;
-  mjvOption opt;
-  mjrContext con;
-  mjv_defaultScene(&scn);
-  mjv_defaultCamera(&cam);
-  mjv_defaultOption(&opt);
-  mjr_defaultContext(&con);
-  mjv_makeScene(m, &scn, 2000);
-  mjr_makeContext(m, &con, mjFONTSCALE_100);
-  mjr_setBuffer(mjFB_OFFSCREEN, &con);
-  cam.azimuth = o.azimuth;
-  cam.elevation = o.elevation;
-  cam.distance = o.distance;
-  for (int c = 0; c < 3; ++c) cam.lookat[c] = o.lookat[c];
-  opt.flags[mjVIS_TENDON] = 1;
-  const int W = std::min(o.width, con.offWidth), H = std::min(o.height, con.offHeight);
-  const int n = static_cast<int>(times.size());
+  FrameRenderer r(scenario, trajectory, o);
+  const int W = r.width(), H = r.height(), n = static_cast<int>(times.size());
   std::vector<unsigned char> sheet(3 * W * n * H), frame(3 * W * H);
   for (int f = 0; f < n; ++f) {
-    const Configuration q = trajectory.configuration_at(times[f]);
-    sim.set_actuators(q.aerial, trajectory.winch_lengths_at(times[f]));
-    sim.place_platform(q.platform);
-    sim.place_obstacles(times[f]);
-    mj_forward(m, d);
-    mjv_updateScene(m, d, &opt, nullptr, &cam, mjCAT_ALL, &scn);
-    const mjrRect viewport{0, 0, W, H};
-    mjr_render(viewport, &scn, &con);
-    char label[64];
-    std::snprintf(label, sizeof(label), "t = %.1f s", times[f]);
-    mjr_overlay(mjFONT_BIG, mjGRID_TOPLEFT, viewport, label, nullptr, &con);
-    mjr_readPixels(frame.data(), nullptr, viewport, &con);
-    // rows come bottom-up
+    r.render(times[f], frame.data());
     for (int y = 0; y < H; ++y)
-      std::memcpy(&sheet[3 * (W * n * y + W * f)], &frame[3 * W * (H - 1 - y)], 3 * W);
+      std::memcpy(&sheet[3 * (W * n * y + W * f)], &frame[3 * W * y], 3 * W);
   }
-  mjr_freeContext(&con);
-  mjv_freeScene(&scn);
   write_png(png_path, W * n, H, sheet);
+}
+
+void render_video(const Scenario& scenario, const Trajectory& trajectory,
+                  const std::string& mp4_path, double fps, const RenderOptions& o) {
+  if (trajectory.empty()) throw InputError(mp4_path + ": nothing was executed to film");
+  if (!(fps > 0 && fps <= 240)) throw InputError("--video-fps: expected 0 < fps <= 240");
+  const std::string ffmpeg = find_program("ffmpeg");
+  if (ffmpeg.empty())
+    throw InputError(mp4_path +
+                     ": writing a video needs ffmpeg, which is not on PATH "
+                     "(Debian: sudo apt-get install ffmpeg)");
+  FrameRenderer r(scenario, trajectory, o);
+  const std::string size = std::to_string(r.width()) + "x" + std::to_string(r.height());
+  const std::string rate = std::to_string(fps);
+  // ffmpeg reads raw RGB frames on its standard input (no shell: the path is an argument)
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error("video: cannot make a pipe");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("video: cannot start ffmpeg");
+  if (pid == 0) {
+    dup2(fd[0], STDIN_FILENO);
+    close(fd[0]);
+    close(fd[1]);
+    const char* argv[] = {ffmpeg.c_str(), "-y",         "-loglevel",
+                          "error",        "-f",         "rawvideo",
+                          "-pix_fmt",     "rgb24",      "-s",
+                          size.c_str(),   "-r",         rate.c_str(),
+                          "-i",           "-",          "-c:v",
+                          "libx264",      "-pix_fmt",   "yuv420p",
+                          "-movflags",    "+faststart", mp4_path.c_str(),
+                          nullptr};
+    execv(ffmpeg.c_str(), const_cast<char* const*>(argv));
+    _exit(127);
+  }
+  close(fd[0]);
+  // an ffmpeg that stops reading is an error reported below, not a SIGPIPE that ends ctap
+  struct sigaction ignore {
+  }, before{};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &before);
+  std::vector<unsigned char> frame(3 * r.width() * r.height());
+  bool written = true;
+  const double end = trajectory.t.back();
+  const int frames = static_cast<int>(std::floor((end - trajectory.t.front()) * fps)) + 1;
+  for (int k = 0; k < frames && written; ++k) {
+    r.render(trajectory.t.front() + k / fps, frame.data());
+    for (size_t off = 0; off < frame.size() && written;) {
+      const ssize_t w = write(fd[1], frame.data() + off, frame.size() - off);
+      written = w > 0;
+      off += w > 0 ? static_cast<size_t>(w) : 0;
+    }
+  }
+  close(fd[1]);
+  sigaction(SIGPIPE, &before, nullptr);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (!written || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw InputError(mp4_path + ": ffmpeg failed (exit status " +
+                     std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")");
 }
 
 }  // namespace ctap

@@ -1,4 +1,4 @@
-// Offscreen pictures of the MuJoCo simulation (EGL, headless) written as PNG.
+// Offscreen pictures of the MuJoCo simulation (EGL, headless) written as PNG, and videos.
 #pragma once
 
 #include <string>
@@ -21,6 +21,13 @@ struct RenderOptions {
 void render_frames(const Scenario& scenario, const Trajectory& trajectory,
                    const std::vector<double>& times, const std::string& png_path,
                    const RenderOptions& options = {});
+
+// A video of a trajectory (fps frames per simulated second, each with its time stamp) as MP4
+// (H.264) through ffmpeg, which must be on PATH: InputError naming it when it is not, or when it
+// fails.
+void render_video(const Scenario& scenario, const Trajectory& trajectory,
+                  const std::string& mp4_path, double fps = 25.0,
+                  const RenderOptions& options = {});
 
 // Encode RGB rows (top row first) as a PNG file.
 void write_png(const std::string& path, int width, int height,
