@@ -162,7 +162,8 @@ td, th { border-bottom: 1px solid #eee; padding: 2px 6px; text-align: right; } t
 <h1>)"
     << html_escape(title) << R"(</h1>
 <div id="runs"></div>
-<div><label><input type="checkbox" id="plan"> planned paths (dashed)</label></div>
+<div><label><input type="checkbox" id="plan"> planned paths (dashed)</label>
+<label style="margin-left:10px"><input type="checkbox" id="animate-plan"> move as planned</label></div>
 <div class="key">cables:<span style="background:#2ca02c"></span>low<span style="background:#e6b800"></span>near 0.9 x rating<span style="background:#ff7f0e"></span>over it<span style="background:#d62728"></span>over 1.1 x<span style="background:#b0b0b0"></span>slack</div>
 <div id="plots"></div>
 )" << side_html

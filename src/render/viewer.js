@@ -115,7 +115,8 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
   });
 
   // --- time: linear interpolation in a run's samples
-  const duration = Math.max(0.1, ...data.runs.map((r) => r.executed.t.length ? r.executed.t[r.executed.t.length - 1] : 0));
+  const end = (tr) => (tr && tr.t.length ? tr.t[tr.t.length - 1] : 0);
+  const duration = Math.max(0.1, ...data.runs.map((r) => Math.max(end(r.executed), end(r.planned))));
   const sampleAt = (tr, time) => {
     const t = tr.t, n = t.length;
     if (n === 0) return null;
@@ -138,7 +139,9 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
   };
 
   function place(run, time) {
-    const tr = run.data.executed, s = sampleAt(tr, time);
+    // the motion shown: as executed in the simulation, or as planned (offline planners)
+    const tr = animatePlan.checked && run.data.planned ? run.data.planned : run.data.executed;
+    const s = sampleAt(tr, time);
     if (!s) return;
     const p = lerp3(tr.platform[s.i], tr.platform[s.j], s.w);
     run.platform.position.set(p[0], p[1], p[2]);
@@ -175,6 +178,9 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
     legend.appendChild(row);
   });
   const showPlan = document.getElementById("plan");
+  const animatePlan = document.getElementById("animate-plan");
+  // page.html#plan opens moving as planned, with the planned paths shown
+  if (location.hash === "#plan") animatePlan.checked = showPlan.checked = true;
   showPlan.addEventListener("change", () => runs.forEach((r) => { if (r.planned) r.planned.visible = showPlan.checked && r.group.visible; }));
   runs.forEach((r) => { if (r.planned) r.planned.visible = showPlan.checked; });
 

@@ -101,6 +101,9 @@ def main():
     frames = int(re.search(r'data-frames="(\d+)"', dom).group(1))
     clock = re.search(r'id="clock">([0-9.]+) /', dom)
     assert frames >= 2 and clock and float(clock.group(1)) > 0, (frames, clock)
+    # the planned motion (page.html#plan starts with "move as planned" on)
+    planned = browse(flags, "file://" + os.path.abspath(page) + "#plan")
+    assert int(re.search(r'data-frames="(\d+)"', planned).group(1)) >= 2
     shot = out + "/viewer.png"
     subprocess.run(flags + [f"--screenshot={shot}", page], capture_output=True, timeout=120, check=True)
     width, height, channels, rows = png_pixels(shot)
