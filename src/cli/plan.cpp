@@ -158,7 +158,12 @@ void add_plan(CLI::App& app) {
       write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));
     if (!a->tensions_svg.empty())
       write_text_file(a->tensions_svg, svg_tensions(s.robot, r.trajectory, r.plan));
-    if (!a->video.empty()) render_video(s, r.trajectory, a->video, a->video_fps);
+    if (!a->video.empty()) {
+      if (r.trajectory.empty())  // (a run that ended before executing anything, as --png)
+        std::cerr << "ctap: no video: the run executed nothing\n";
+      else
+        render_video(s, r.trajectory, a->video, a->video_fps);
+    }
     if (!a->html.empty())
       write_text_file(a->html, viewer_html(s, {{r.planner, &r}}, r.planner + " on " + s.name));
     if (!a->png.empty() && !r.trajectory.empty()) {
