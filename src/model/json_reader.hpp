@@ -106,7 +106,8 @@ class JsonReader {
     return path_.empty() ? key : path_ + "." + key;
   }
   static std::string shown(const json& j) {
-    std::string s = j.dump();
+    // (strings from other readers, YAML's, may hold bytes that are not UTF-8: shown replaced)
+    std::string s = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     // show marked non-finite tokens as they were written: "<marker>NaN" -> NaN
     const std::string marker = std::string("\"") + kNonFinite;
     for (size_t p = s.find(marker); p != std::string::npos; p = s.find(marker, p)) {

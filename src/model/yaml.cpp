@@ -52,8 +52,34 @@ class YamlReader {
     throw InputError(source_ + ": line " + std::to_string(line) + ": " + what);
   }
 
+  // The line of the first byte sequence that is not UTF-8, or 0 (YAML text is Unicode, and the
+  // values become JSON strings).
+  static int first_bad_utf8_line(const std::string& text) {
+    int line = 1;
+    for (size_t k = 0; k < text.size();) {
+      const unsigned char c = static_cast<unsigned char>(text[k]);
+      if (c == '\n') ++line;
+      // continuation bytes after a lead byte: 0 for ASCII, 1-3 for 110xxxxx, 1110xxxx, 11110xxx
+      int extra = -1;
+      if (c < 0x80)
+        extra = 0;
+      else if ((c >> 5) == 0x6)
+        extra = 1;
+      else if ((c >> 4) == 0xE)
+        extra = 2;
+      else if ((c >> 3) == 0x1E)
+        extra = 3;
+      if (extra < 0 || k + extra >= text.size() + (extra == 0)) return line;  // or cut by the end
+      for (int e = 1; e <= extra; ++e)
+        if ((static_cast<unsigned char>(text[k + e]) >> 6) != 0x2) return line;
+      k += 1 + extra;
+    }
+    return 0;
+  }
+
   // Lines without comments; a flow collection open at a line's end continues on the next lines.
   void split(const std::string& text) {
+    if (const int bad = first_bad_utf8_line(text)) fail(bad, "a byte sequence that is not UTF-8");
     size_t pos = 0;
     int number = 0;
     bool content_seen = false;

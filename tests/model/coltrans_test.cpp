@@ -72,6 +72,9 @@ TEST(Yaml, BadInputIsOneLineWithItsLineNumber) {
   EXPECT_NE(yaml_error("just text\n").find("line 1: expected 'key: value'"), std::string::npos);
   EXPECT_NE(yaml_error("a: 'open\n").find("line 1: an unterminated quoted string"),
             std::string::npos);
+  EXPECT_NE(yaml_error("a: 1\nb: 'x\xff'\n").find("line 2: a byte sequence that is not UTF-8"),
+            std::string::npos);
+  EXPECT_EQ(yaml_error("a: 'caf\xc3\xa9'\n"), "");  // UTF-8 is read
   // deep nesting is refused before it recurses, in flow and in block collections
   EXPECT_NE(yaml_error("a: " + std::string(100000, '[') + std::string(100000, ']'))
                 .find("nested deeper than 64 levels"),
