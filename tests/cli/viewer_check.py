@@ -66,6 +66,13 @@ def browse(flags, page):
     return dom.stdout
 
 
+def variance_of(rows, channels, x0, x1, y0, y1):
+    """Pixel variance of a screenshot's region (every 4th pixel and row)."""
+    values = [row[x * channels + k] for row in rows[y0:y1:4] for x in range(x0, x1, 4) for k in range(3)]
+    mean = sum(values) / len(values)
+    return sum((v - mean) ** 2 for v in values) / len(values)
+
+
 def check_report(ctap, out, flags):
     bench = out + "/bench"
     subprocess.run([ctap, "bench", "--count", "2", "--planners", "opt,ompl", "--html", "--out", bench],
@@ -80,7 +87,12 @@ def check_report(ctap, out, flags):
         assert os.path.exists(bench + "/" + link), link
     frames = int(re.search(r'data-frames="(\d+)"', browse(flags, bench + "/" + links[0])).group(1))
     assert frames >= 2, frames
-    print(f"report: 4 runs, each linked to its viewer page")
+    shot = bench + "/report.png"
+    subprocess.run(flags + [f"--screenshot={shot}", report], capture_output=True, timeout=120, check=True)
+    width, height, channels, rows = png_pixels(shot)
+    variance = variance_of(rows, channels, 0, width, 0, height)
+    assert variance > 50, f"the report looks blank (pixel variance {variance:.1f})"
+    print(f"report: 4 runs, each linked to its viewer page; pixel variance {variance:.0f}")
 
 
 def main():
@@ -107,10 +119,7 @@ def main():
     shot = out + "/viewer.png"
     subprocess.run(flags + [f"--screenshot={shot}", page], capture_output=True, timeout=120, check=True)
     width, height, channels, rows = png_pixels(shot)
-    view = [row[x * channels + k] for row in rows[50:height - 100:4] for x in range(50, width - 450, 4)
-            for k in range(3)]
-    mean = sum(view) / len(view)
-    variance = sum((v - mean) ** 2 for v in view) / len(view)
+    variance = variance_of(rows, channels, 50, width - 450, 50, height - 100)
     assert variance > 50, f"the 3D view looks blank (pixel variance {variance:.1f})"
     print(f"viewer: {len(html)} bytes, {frames} frames, clock {clock.group(1)} s, "
           f"view pixel variance {variance:.0f}, no console errors")
