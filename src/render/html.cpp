@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -43,34 +45,23 @@ json trajectory_json(const Trajectory& t) {
 
 json scene_json(const Scenario& s, const std::vector<ViewedRun>& runs, const std::string& title) {
   const RobotParams& r = s.robot;
+  // the scenario file's own form of what it shares with the page (obstacles, boxes, radii)
+  const json file = to_json(s);
   json sc;
   sc["name"] = s.name;
   sc["n_aerial"] = r.n_aerial();
   sc["n_ground"] = r.n_ground();
-  sc["anchors"] = points(r.ground_anchors);
-  sc["start"] = {s.start.x(), s.start.y(), s.start.z()};
-  sc["target"] = {s.target.x(), s.target.y(), s.target.z()};
-  sc["velocity"] = {s.obstacle_velocity.x(), s.obstacle_velocity.y(), s.obstacle_velocity.z()};
+  sc["anchors"] = file["robot"]["ground_anchors"];
+  sc["start"] = file["start"];
+  sc["target"] = file["target"];
+  sc["velocity"] = file["obstacle_velocity"];
   sc["reach_tolerance"] = r.reach_tolerance;
-  sc["radii"] = {
-      {"platform", r.physical.platform}, {"uav", r.physical.uav}, {"cable", r.physical.cable}};
-  sc["workspace"] = {{"min", {r.workspace.lo.x(), r.workspace.lo.y(), r.workspace.lo.z()}},
-                     {"max", {r.workspace.hi.x(), r.workspace.hi.y(), r.workspace.hi.z()}}};
+  sc["radii"] = file["robot"]["physical_radii"];
+  sc["workspace"] = file["robot"]["workspace"];
   sc["tension_min"] = r.tension_min;
   sc["ratings"] = json::array();
   for (int k = 0; k < r.n_cables(); ++k) sc["ratings"].push_back(r.tension_max(k));
-  sc["obstacles"] = json::array();
-  for (const Obstacle& o : s.obstacles) {
-    if (o.is_cuboid()) {
-      const Vec3 c = o.bottom_center(), z = o.size();
-      sc["obstacles"].push_back(
-          {{"center", {c.x(), c.y(), c.z()}}, {"size", {z.x(), z.y(), z.z()}}});
-    } else {
-      json faces = json::array();
-      for (const auto& f : o.mesh_faces()) faces.push_back({f[0], f[1], f[2]});
-      sc["obstacles"].push_back({{"vertices", points(o.mesh_vertices())}, {"faces", faces}});
-    }
-  }
+  sc["obstacles"] = file["obstacles"];
   json j;
   j["title"] = title;
   j["scenario"] = sc;
@@ -102,6 +93,29 @@ std::string script_safe(std::string text) {
   return text;
 }
 
+struct ThreeJs {
+  std::string three, controls;  // three.min.js, OrbitControls.js
+};
+
+// three.js from `dir`, read once per folder (bench --html writes a page per run, in threads)
+const ThreeJs& three_js(const std::string& dir) {
+  static std::mutex guard;
+  static std::map<std::string, ThreeJs> read;
+  const std::lock_guard<std::mutex> lock(guard);
+  auto it = read.find(dir);
+  if (it != read.end()) return it->second;
+  ThreeJs js;
+  try {
+    js.three = read_text_file(dir + "/three.min.js");
+    js.controls = read_text_file(dir + "/examples/js/controls/OrbitControls.js");
+  } catch (const InputError& e) {
+    throw InputError(std::string("the viewer needs three.js (Debian: sudo apt-get install "
+                                 "libjs-three; or CTAP_THREE_DIR=DIR): ") +
+                     e.what());
+  }
+  return read.emplace(dir, std::move(js)).first->second;
+}
+
 }  // namespace
 
 std::string html_escape(const std::string& text) {
@@ -129,16 +143,8 @@ std::string html_escape(const std::string& text) {
 
 std::string viewer_html(const Scenario& scenario, const std::vector<ViewedRun>& runs,
                         const std::string& title, const std::string& side_html) {
-  const std::string dir = three_dir();
-  std::string three, controls;
-  try {
-    three = read_text_file(dir + "/three.min.js");
-    controls = read_text_file(dir + "/examples/js/controls/OrbitControls.js");
-  } catch (const InputError& e) {
-    throw InputError(std::string("the viewer needs three.js (Debian: sudo apt-get install "
-                                 "libjs-three; or CTAP_THREE_DIR=DIR): ") +
-                     e.what());
-  }
+  const ThreeJs& js = three_js(three_dir());
+  const std::string &three = js.three, &controls = js.controls;
   std::ostringstream h;
   h << R"(<!doctype html>
 <html lang="en"><head><meta charset="utf-8"><title>)"
