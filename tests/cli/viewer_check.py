@@ -13,6 +13,7 @@ import json
 import os
 import re
 import select
+import signal
 import shutil
 import struct
 import subprocess
@@ -78,14 +79,22 @@ class Browser:
         self.proc = subprocess.Popen(
             [chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
              "--remote-debugging-pipe", f"--user-data-dir={profile}", "--no-first-run", "about:blank"],
-            preexec_fn=child, close_fds=False, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+            preexec_fn=child, close_fds=False, start_new_session=True, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL)
         os.close(to_read)
         os.close(from_write)
         self.pending, self.events, self.last_id = b"", [], 0
 
     def close(self):
-        self.proc.kill()
+        try:
+            self.call("Browser.close", timeout=10)
+            self.proc.wait(timeout=10)
+        except Exception:
+            pass
+        try:
+            os.killpg(self.proc.pid, signal.SIGKILL)  # the renderer and GPU processes too
+        except ProcessLookupError:
+            pass
         self.proc.wait()
         os.close(self.to_write)
         os.close(self.from_read)
@@ -218,7 +227,7 @@ def main():
     html = open(page, encoding="utf-8").read()
     assert not re.search(r'(src|href)="https?://', html), "the page references a network resource"
     assert len(html) < 4_000_000, f"{len(html)} bytes"
-    with tempfile.TemporaryDirectory() as profile:
+    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as profile:
         browser = Browser(chromium, profile)
         try:
             session, dom = browse(browser, page, ANIMATED)
