@@ -49,6 +49,7 @@ Suite bench_suite(const BenchSpec& spec) {
     return s;
   }
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
+  if (spec.suite == "validation") return generate_validation_suite(spec.count, spec.seed);
   if (const std::optional<int> boxes = clutter_boxes(spec.suite))
     return generate_clutter_suite(spec.count, *boxes, spec.seed);
   return load_scenarios(spec.suite);

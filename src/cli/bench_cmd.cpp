@@ -92,7 +92,7 @@ void add_bench(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option("--suite", a->spec.suite,
                   "paper | realworld | dynamic | failure | noise | clutterN (N small boxes) | "
-                  "FILE.json (default paper)");
+                  "validation (1-4 boxes, one in the way) | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of a generated suite (default 100)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");

@@ -120,9 +120,12 @@ void add_check(CLI::App& app) {
 
 void add_suite(CLI::App& app) {
   auto* cmd = app.add_subcommand(
-      "suite", "Write a generated suite (the paper's, or cluttered scenes) as a suite file");
+      "suite",
+      "Write a generated suite (the paper's, cluttered scenes, or the validation scenes) as a "
+      "suite file");
   auto count = std::make_shared<int>(100);
   auto clutter = std::make_shared<int>(-1);
+  auto validation = std::make_shared<bool>(false);
   auto seed = std::make_shared<std::uint64_t>(1);
   auto out = std::make_shared<std::string>();
   cmd->add_option("--count", *count, "Number of cases (default 100)")->check(CLI::Range(1, 100000));
@@ -130,10 +133,15 @@ void add_suite(CLI::App& app) {
   cmd->add_option("--clutter", *clutter,
                   "Cluttered scenes of this many small boxes instead of the paper suite")
       ->check(CLI::Range(0, static_cast<int>(kMaxObstacles)));
+  cmd->add_flag("--validation", *validation,
+                "The learned planner's validation scenes (1-4 boxes, one in the way, wider ranges "
+                "than its training)")
+      ->excludes("--clutter");
   cmd->add_option("--out", *out, "Suite file to write")->required();
-  cmd->callback([count, seed, out, clutter] {
-    const Suite suite = *clutter >= 0 ? generate_clutter_suite(*count, *clutter, *seed)
-                                      : generate_paper_suite(*count, *seed);
+  cmd->callback([count, seed, out, clutter, validation] {
+    const Suite suite = *validation     ? generate_validation_suite(*count, *seed)
+                        : *clutter >= 0 ? generate_clutter_suite(*count, *clutter, *seed)
+                                        : generate_paper_suite(*count, *seed);
     std::ofstream f(*out);
     if (!f) throw InputError(*out + ": cannot open for writing");
     nlohmann::json j = to_json(suite);

@@ -108,4 +108,32 @@ std::optional<Scenario> clutter_case(class Rng& rng, int index, int boxes);
 // `count` cluttered cases ("clutterN-000", ...), deterministic per (count, boxes, seed).
 Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed);
 
+// Ranges of the wider generator: 0-4 boxes from thin poles to wide low blocks, starts off the
+// origin, targets around any box or anywhere reachable. The learned planner trains on one set of
+// ranges (its curriculum narrows them) and is validated on another (`validation_ranges`).
+struct SceneRanges {
+  std::string name = "scene";
+  int boxes_lo = 1, boxes_hi = 4;
+  Vec3 size_lo{0.05, 0.05, 0.1}, size_hi{0.8, 0.8, 1.5};  // length, width, height [m]
+  double box_radius = 1.4;                                // box centres within this of the origin
+  double start_radius = 0.5;                              // start within this of the origin
+  double start_z_lo = 0.4, start_z_hi = 0.7;
+  double target_lo = 0.3, target_hi = 2.0;  // distance from the start [m]
+  double target_z_lo = 0.2, target_z_hi = 1.4;
+  double near_box = 0.6;  // probability that the target is placed beside a box (else anywhere)
+  // every cable at the start below this fraction of its rating (a start off the origin can put
+  // a cable at its rating, where any motion overloads it)
+  double start_load = 0.7;
+  // the first box stands across the straight line from start to target (in the way)
+  bool block_line = false;
+};
+// One case drawn from `rng`, or nullopt when no feasible start and target were found (draw again).
+std::optional<Scenario> scene_case(class Rng& rng, int index, const SceneRanges& ranges);
+// The validation generator's ranges: wider than training's (boxes farther out, starts farther
+// from the origin, targets up to 2.4 m away) and a box always in the way.
+SceneRanges validation_ranges();
+// `count` cases of the validation generator ("validation-000", ...), deterministic per (count,
+// seed); its seeds are drawn from their own stream, apart from the paper suite's and training's.
+Suite generate_validation_suite(int count, std::uint64_t seed);
+
 }  // namespace ctap

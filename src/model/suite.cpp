@@ -1,9 +1,11 @@
 // The seeded paper suite (model.md section 7).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "model/random.hpp"
 #include "model/scenario.hpp"
+#include "model/statics.hpp"
 
 namespace ctap {
 
@@ -118,6 +120,129 @@ Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed) {
                        std::to_string(attempt) + " draws of " + std::to_string(boxes) + " boxes");
     Rng rng(Rng::derive(seed, 0x10000 + attempt));
     if (auto s = clutter_case(rng, static_cast<int>(suite.scenarios.size()), boxes))
+      suite.scenarios.push_back(std::move(*s));
+  }
+  return suite;
+}
+
+namespace {
+
+// a box's distance to the segment a-b, measured horizontally (its footprint as a disc)
+double footprint_distance(const Vec3& centre, const Vec3& a, const Vec3& b) {
+  const Eigen::Vector2d c = centre.head<2>(), p = a.head<2>(), d = b.head<2>() - a.head<2>();
+  const double t = std::clamp((c - p).dot(d) / std::max(1e-12, d.squaredNorm()), 0.0, 1.0);
+  return (c - (p + t * d)).norm();
+}
+
+}  // namespace
+
+std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
+  Scenario s;
+  const RobotParams& robot = s.robot;
+  const double rs = r.start_radius * std::sqrt(rng.uniform()), as = rng.uniform(0, 2 * M_PI);
+  s.start = {rs * std::cos(as), rs * std::sin(as), rng.uniform(r.start_z_lo, r.start_z_hi)};
+  s.start_aerial = default_aerial_placement(robot, s.start);
+  auto valid_start = [&] {
+    return check_configuration(robot, s.obstacles, s.start_configuration(), robot.planning).valid();
+  };
+  if (!valid_start()) return std::nullopt;
+  const TensionSolution load = solve_tensions(robot, s.start, s.start_aerial);
+  for (int k = 0; k < robot.n_cables(); ++k)
+    if (!load.feasible || load.tensions[k] > r.start_load * robot.tension_max(k))
+      return std::nullopt;
+  const int boxes = static_cast<int>(std::floor(rng.uniform(r.boxes_lo, r.boxes_hi + 1 - 1e-9)));
+  // the target first when a box must stand in its way; else after the boxes, beside one of them
+  auto draw_target_anywhere = [&] {
+    const double d = rng.uniform(r.target_lo, r.target_hi), a = rng.uniform(0, 2 * M_PI);
+    return Vec3(s.start.x() + d * std::cos(a), s.start.y() + d * std::sin(a),
+                rng.uniform(r.target_z_lo, r.target_z_hi));
+  };
+  if (r.block_line) s.target = draw_target_anywhere();
+  auto draw_box = [&](bool in_the_way) {
+    const Vec3 size(rng.uniform(r.size_lo.x(), r.size_hi.x()),
+                    rng.uniform(r.size_lo.y(), r.size_hi.y()),
+                    rng.uniform(r.size_lo.z(), r.size_hi.z()));
+    Vec3 c;
+    if (in_the_way) {
+      const double f = rng.uniform(0.3, 0.7), side = rng.uniform(-0.15, 0.15);
+      const Eigen::Vector2d d = (s.target - s.start).head<2>();
+      const Eigen::Vector2d n = Eigen::Vector2d(-d.y(), d.x()).normalized();
+      const Eigen::Vector2d xy = s.start.head<2>() + f * d + side * n;
+      c = {xy.x(), xy.y(), 0.0};
+    } else {
+      const double rc = r.box_radius * std::sqrt(rng.uniform()), ac = rng.uniform(0, 2 * M_PI);
+      c = {rc * std::cos(ac), rc * std::sin(ac), 0.0};
+    }
+    return Obstacle::cuboid(c, size);
+  };
+  for (int b = 0; b < boxes; ++b) {
+    // a box that touches the start (or, in the way, the target) is drawn again, a few times
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      s.obstacles.push_back(draw_box(r.block_line && b == 0));
+      const bool clear_of_target =
+          !r.block_line || s.obstacles.back().distance(s.target) > robot.planning.platform + 0.1;
+      if (valid_start() && clear_of_target) break;
+      s.obstacles.pop_back();
+    }
+    if (r.block_line && s.obstacles.empty()) return std::nullopt;  // no box in the way fitted
+  }
+  if (!r.block_line) {
+    if (!s.obstacles.empty() && rng.uniform() < r.near_box) {
+      // beside a box, on any side, 0.1-0.7 m from its boundary, at any height in range
+      const Obstacle& o =
+          s.obstacles[static_cast<size_t>(rng.uniform() * s.obstacles.size()) % s.obstacles.size()];
+      const Vec3 c = o.bottom_center(), size = o.size();
+      const double psi = rng.uniform(0, 2 * M_PI);
+      const Vec3 dir(std::cos(psi), std::sin(psi), 0.0);
+      const double reach = std::min(0.5 * size.x() / (std::abs(dir.x()) + 1e-12),
+                                    0.5 * size.y() / (std::abs(dir.y()) + 1e-12));
+      s.target = c + (reach + rng.uniform(0.1, 0.7)) * dir;
+      s.target.z() = rng.uniform(r.target_z_lo, r.target_z_hi);
+    } else {
+      s.target = draw_target_anywhere();
+    }
+  }
+  char name[48];
+  std::snprintf(name, sizeof(name), "%s-%03d", r.name.c_str(), index);
+  s.name = name;
+  const double distance = (s.target - s.start).norm();
+  if (!robot.workspace.contains(s.target) || distance < std::max(0.3, r.target_lo) ||
+      distance > r.target_hi)
+    return std::nullopt;
+  if (r.block_line && footprint_distance(s.obstacles.front().bottom_center(), s.start, s.target) >
+                          0.5 * s.obstacles.front().size().head<2>().norm())
+    return std::nullopt;  // the box in the way was not kept (it touched the start)
+  if (!find_placement(robot, s.obstacles, s.target, Rng::derive(index, 7))) return std::nullopt;
+  try {
+    validate_scenario(s, "scene generator");
+  } catch (const InputError&) {
+    return std::nullopt;
+  }
+  return s;
+}
+
+SceneRanges validation_ranges() {
+  SceneRanges r;
+  r.name = "validation";
+  r.box_radius = 1.7;
+  r.start_radius = 0.8;
+  r.start_z_lo = 0.35;
+  r.start_z_hi = 0.8;
+  r.target_lo = 0.6;
+  r.target_hi = 2.4;
+  r.target_z_lo = 0.25;
+  r.target_z_hi = 1.3;
+  r.block_line = true;
+  return r;
+}
+
+Suite generate_validation_suite(int count, std::uint64_t seed) {
+  Suite suite;
+  suite.name = "validation";
+  const SceneRanges ranges = validation_ranges();
+  for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    Rng rng(Rng::derive(seed, 0x20000000 + attempt));
+    if (auto s = scene_case(rng, static_cast<int>(suite.scenarios.size()), ranges))
       suite.scenarios.push_back(std::move(*s));
   }
   return suite;

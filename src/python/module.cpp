@@ -14,6 +14,7 @@
 #include "api/bench.hpp"
 #include "model/coltrans.hpp"
 #include "rl/env.hpp"
+#include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
 
 namespace py = pybind11;
@@ -115,9 +116,11 @@ PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double 
 // truncations and infos as dicts keyed by agent name.
 class PyEnv {
  public:
-  PyEnv(const Scenario& s, const std::string& backend, double time_limit, bool end_on_overload)
+  PyEnv(const Scenario& s, const std::string& backend, double time_limit, bool end_on_overload,
+        const rl::Policy* policy)
       : scenario_(s) {
     EnvConfig c;
+    if (policy) c.observation = rl::observation_layout(*policy);
     if (backend == "mujoco")
       c.backend = EnvBackend::kMuJoCo;
     else if (backend != "quasi_static")
@@ -408,12 +411,13 @@ PYBIND11_MODULE(_ctap, m) {
                     "The multi-agent environment, PettingZoo's parallel API over numpy: one agent "
                     "per UAV (aerial_i, its velocity), one for the winches (ground, their rates)")
       .def(py::init([](const py::object& scenario, const std::string& backend, double time_limit,
-                       bool end_on_overload) {
+                       bool end_on_overload, const rl::Policy* policy) {
              return std::make_unique<PyEnv>(scenario_from(scenario), backend, time_limit,
-                                            end_on_overload);
+                                            end_on_overload, policy);
            }),
            py::arg("scenario"), py::arg("backend") = "quasi_static", py::arg("time_limit") = 40.0,
-           py::arg("end_on_overload") = true)
+           py::arg("end_on_overload") = true, py::arg("policy") = nullptr,
+           "policy: observe in that policy's layout (default: the current layout)")
       .def_property_readonly("possible_agents", &PyEnv::agents)
       .def_property_readonly("agents", &PyEnv::agents)
       .def_property_readonly("observation_size", &PyEnv::observation_size)

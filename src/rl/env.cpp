@@ -1,5 +1,6 @@
 #include "rl/env.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -9,8 +10,32 @@
 
 namespace ctap {
 
-int observation_size_for(const RobotParams& r) {
-  return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 9 + 6 + 3 * r.n_aerial() + r.n_ground();
+nlohmann::json ObservationLayout::to_json() const {
+  return {{"version", version}, {"obstacles", obstacles}};
+}
+
+ObservationLayout ObservationLayout::from_json(const nlohmann::json* j, const std::string& source) {
+  ObservationLayout l;
+  if (!j) return {1, 1};
+  auto integer = [&](const char* key, int lo, int hi) {
+    const nlohmann::json* v = j->is_object() && j->contains(key) ? &j->at(key) : nullptr;
+    if (!v || !v->is_number_integer() || v->get<std::int64_t>() < lo || v->get<std::int64_t>() > hi)
+      throw InputError(source + ": observation." + key + ": expected an integer in [" +
+                       std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v->get<int>();
+  };
+  l.version = integer("version", 1, 2);
+  l.obstacles = integer("obstacles", 1, 64);
+  if (l.version == 1 && l.obstacles != 1)
+    throw InputError(source + ": observation.obstacles: version 1 observes 1 obstacle");
+  return l;
+}
+
+int observation_size_for(const RobotParams& r, const ObservationLayout& layout) {
+  const int obstacles = layout.version == 1 ? 9 : 10 * layout.obstacles;
+  const int tensions = layout.version == 1 ? 0 : r.n_cables();
+  return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + obstacles + 6 + 3 * r.n_aerial() + r.n_ground() +
+         tensions;
 }
 
 MultiAgentEnv::MultiAgentEnv(const RobotParams& robot, EnvConfig config)
@@ -24,7 +49,7 @@ MultiAgentEnv::MultiAgentEnv(MultiAgentEnv&&) noexcept = default;
 MultiAgentEnv& MultiAgentEnv::operator=(MultiAgentEnv&&) noexcept = default;
 
 int MultiAgentEnv::observation_size() const {
-  return observation_size_for(robot_);
+  return observation_size_for(robot_, config_.observation);
 }
 
 int MultiAgentEnv::action_size(int agent) const {
@@ -92,14 +117,36 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
     o[k++] = static_cast<float>(winch_[j] / 3.0);
     o[k++] = static_cast<float>(winch_rate_[j] / vl);
   }
-  if (!scenario_.obstacles.empty()) {
-    const Obstacle o0 = scenario_.obstacles[0].translated(scenario_.obstacle_velocity * time_);
-    put_pos(o0.bottom_center(), 2.5);
-    const double m = config_.obstacle_inflation;
-    put(o0.size() + Vec3(2 * m, 2 * m, config_.obstacle_inflation_top), 1.0);
-    put(scenario_.obstacle_velocity, va);
+  const double m = config_.obstacle_inflation;
+  const Vec3 grow(2 * m, 2 * m, config_.obstacle_inflation_top);
+  if (config_.observation.version == 1) {
+    if (!scenario_.obstacles.empty()) {
+      const Obstacle o0 = scenario_.obstacles[0].translated(scenario_.obstacle_velocity * time_);
+      put_pos(o0.bottom_center(), 2.5);
+      put(o0.size() + grow, 1.0);
+      put(scenario_.obstacle_velocity, va);
+    } else {
+      for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
+    }
   } else {
-    for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
+    // the nearest boxes to the platform, nearest first (ties by index: deterministic)
+    const Vec3 shift = scenario_.obstacle_velocity * time_;
+    std::vector<std::pair<double, int>> near;
+    for (size_t b = 0; b < scenario_.obstacles.size(); ++b)
+      near.emplace_back(scenario_.obstacles[b].distance(platform_ - shift), static_cast<int>(b));
+    const size_t slots = static_cast<size_t>(config_.observation.obstacles);
+    std::partial_sort(near.begin(), near.begin() + std::min(slots, near.size()), near.end());
+    for (size_t slot = 0; slot < slots; ++slot) {
+      if (slot >= near.size()) {
+        for (int c = 0; c < 10; ++c) o[k++] = 0.0f;
+        continue;
+      }
+      const Obstacle& box = scenario_.obstacles[near[slot].second];
+      o[k++] = 1.0f;
+      put_pos(box.bottom_center() + shift - platform_, 2.5);
+      put(box.size() + grow, 1.0);
+      put(scenario_.obstacle_velocity, va);
+    }
   }
   put(scenario_.target, 2.5);
   put(scenario_.target - platform_, 2.5);
@@ -108,6 +155,9 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
   for (int j = 0; j < r.n_ground(); ++j)
     o[k++] = static_cast<float>(
         std::clamp((winch_[j] - (r.ground_anchors[j] - platform_).norm()) / 0.1, -1.0, 1.0));
+  if (config_.observation.version >= 2)
+    for (int c = 0; c < r.n_cables(); ++c)
+      o[k++] = static_cast<float>(std::min(2.0, tensions_[c] / r.tension_max(c)));
   return o;
 }
 
@@ -229,6 +279,11 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
     const double excess = std::max(0.0, r.tension_min - t) + std::max(0.0, t - r.tension_max(k));
     return std::min(1.0, excess / r.tension_max(k));
   };
+  // rising from near_rating x the rating to 1 at the judge's overload limit
+  auto tension_near = [&](int k) {
+    const double from = w.near_rating * r.tension_max(k), to = r.overload_limit(k);
+    return std::clamp((tensions_[k] - from) / std::max(1e-9, to - from), 0.0, 1.0);
+  };
   for (int a = 0; a < n; ++a) {
     std::array<float, 3>& g = out.reward_groups[a];
     if (w.goal) {
@@ -250,7 +305,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
       const double eps = 0.005;
       if (a < na) {
         const double slack = r.aerial_cable_lengths[a] - (aerial_[a] - platform_).norm() - eps;
-        coord -= w.slack * std::max(0.0, slack) + w.tension * tension_excess(a);
+        coord -= w.slack * std::max(0.0, slack) + w.tension * tension_excess(a) +
+                 w.tension_near * tension_near(a);
         for (int l = 0; l < na; ++l)
           if (l != a)
             coord -=
@@ -260,7 +316,8 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
         // a winch cable cannot go slack (the winch reels in at its pretension): what the
         // ground agent's command missed by is how far the winch had to give way
         for (int j = 0; j < ng; ++j)
-          coord -= w.slack * info.winch_give_way[j] + w.tension * tension_excess(na + j);
+          coord -= w.slack * info.winch_give_way[j] + w.tension * tension_excess(na + j) +
+                   w.tension_near * tension_near(na + j);
       }
       if (info.broken) coord -= w.blocked_penalty;
       if (info.out_of_bounds) coord -= w.broken_penalty;

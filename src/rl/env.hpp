@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 
 #include "model/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -33,11 +34,14 @@ struct RewardConfig {
   // [m] a collision (penalty, end) already below this clearance over the physical radii: a
   // training margin (0: the judge's rule)
   double collision_margin = 0.0;
-  double shaping = 0.2;            // per unit of (margin - clearance) / margin, summed
-  double shaping_margin = 0.15;    // [m] beyond the planning radius
-  double slack = 2.0;              // per metre of slack in the agent's own cables
-  double tension = 0.5;            // per cable outside its bounds, by the excess over its
-                                   // rating (capped at 1)
+  double shaping = 0.2;          // per unit of (margin - clearance) / margin, summed
+  double shaping_margin = 0.15;  // [m] beyond the planning radius
+  double slack = 2.0;            // per metre of slack in the agent's own cables
+  double tension = 0.5;          // per cable outside its bounds, by the excess over its
+                                 // rating (capped at 1)
+  // per cable above this fraction of its rating, rising to 1 at the judge's overload (1.1 x)
+  double tension_near = 0.5;
+  double near_rating = 0.8;
   double separation = 1.0;         // per metre below the UAV spacing (aerial agents)
   double blocked_penalty = 0.1;    // per step a winch gives way at its rating (pays out)
   double broken_penalty = 10.0;    // the platform leaves the workspace (episode ends)
@@ -49,8 +53,25 @@ struct RewardConfig {
 // data/policy/README.md)
 constexpr double kDefaultObstacleInflation = 0.04, kDefaultObstacleInflationTop = 0.12;
 
+// What the agents observe of the obstacles and cables (a policy file records its layout).
+// Version 2: the `obstacles` nearest boxes to the platform, nearest first, each as (present,
+// bottom centre relative to the platform / 2.5, size, velocity / v_a), empty slots zero; and every
+// cable's tension / its rating. Version 1 (policies trained before it): the scenario's first
+// obstacle only, world frame, no flag, no tensions.
+struct ObservationLayout {
+  int version = 2;
+  int obstacles = 4;
+  nlohmann::json to_json() const;
+  // a policy header's "observation" (absent: version 1); InputError naming `source` when bad
+  static ObservationLayout from_json(const nlohmann::json* j, const std::string& source);
+  bool operator==(const ObservationLayout& o) const {
+    return version == o.version && obstacles == o.obstacles;
+  }
+};
+
 struct EnvConfig {
   EnvBackend backend = EnvBackend::kQuasiStatic;
+  ObservationLayout observation;
   RewardConfig reward;
   double time_limit = 40.0;        // [s] simulated; then truncated
   double observation_noise = 0.0;  // std of noise on observed positions [m], per agent
@@ -107,6 +128,8 @@ class MultiAgentEnv {
 
   double time() const { return time_; }
   const Scenario& scenario() const { return scenario_; }
+  // whether an overload ends the episode from now on (a training schedule's switch)
+  void set_end_on_overload(bool on) { config_.end_on_overload = on; }
   Configuration configuration() const { return {platform_, aerial_}; }
   const std::vector<double>& winch_lengths() const { return winch_; }  // the cables' lengths
   const std::vector<double>& winch_commands() const { return winch_cmd_; }
@@ -156,8 +179,9 @@ class VectorEnv {
 
 // Observation layout (every agent the same content, normalised): platform position / 2.5 and
 // velocity / v_a; per UAV position / 2.5 and velocity / v_a; per winch length / 3 and rate / v_l;
-// the first obstacle's bottom centre / 2.5, size, velocity / v_a (zeros without obstacle); the
-// target / 2.5 and (target - platform) / 2.5.
-int observation_size_for(const RobotParams& robot);
+// the obstacles (ObservationLayout); the target / 2.5 and (target - platform) / 2.5; per UAV
+// (UAV - platform) / cable length; per winch its slack / 0.1 m (clamped to [-1, 1]); in version
+// 2, per cable tension / rating.
+int observation_size_for(const RobotParams& robot, const ObservationLayout& layout = {});
 
 }  // namespace ctap

@@ -22,13 +22,23 @@ std::string team_mismatch(const Policy& policy, const MultiAgentEnv& env) {
 
 }  // namespace
 
+ObservationLayout observation_layout(const Policy& policy) {
+  const nlohmann::json* j =
+      policy.header.contains("observation") ? &policy.header.at("observation") : nullptr;
+  return ObservationLayout::from_json(j, "policy");
+}
+
 std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
-  return team_mismatch(policy, MultiAgentEnv(robot, EnvConfig{}));
+  EnvConfig config;
+  config.observation = observation_layout(policy);
+  return team_mismatch(policy, MultiAgentEnv(robot, config));
 }
 
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
                 bool threaded, std::uint64_t seed, const Deadline& deadline) {
-  MultiAgentEnv env(scenario.robot, env_config);
+  EnvConfig config = env_config;
+  config.observation = observation_layout(policy);
+  MultiAgentEnv env(scenario.robot, config);
   if (const std::string why = team_mismatch(policy, env); !why.empty()) throw InputError(why);
   DecentralizedTeam team(policy, threaded);
   Rollout r;

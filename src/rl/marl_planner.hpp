@@ -29,11 +29,14 @@ struct Rollout {
   std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
   bool out_of_time = false;                    // ended by the deadline
 };
+// What the policy observes (its file's "observation" header; version 1 when absent).
+ObservationLayout observation_layout(const Policy& policy);
 // Why `policy` cannot drive this robot's team (its agents or observations differ: the policy was
 // trained for another team), naming both; empty when it can.
 std::string team_mismatch(const Policy& policy, const RobotParams& robot);
 
-// (throws InputError with team_mismatch's reason when the policy does not fit)
+// (the environment observes in the policy's layout; throws InputError with team_mismatch's
+// reason when the policy does not fit)
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
                 std::uint64_t seed, const Deadline& deadline = {});
 

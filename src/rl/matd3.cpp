@@ -144,46 +144,45 @@ struct Replay {
   }
 };
 
-// the curriculum: which scenario ranges at a given fraction of training
+// the curriculum: which scene ranges at a given fraction of training (SceneRanges: starts off the
+// origin, targets beside any box or anywhere)
 struct Stage {
   int phase;
   double scale;  // phase 3 progress in [0, 1]
-  CaseRanges ranges;
+  SceneRanges ranges;
 };
 
 Stage stage_at(const TrainConfig& c, double frac) {
   Stage s;
   s.ranges.name = "train";
-  s.ranges.center_radius = 0.8;
-  s.ranges.target_max_distance = c.target_max_distance;
+  s.ranges.target_hi = std::min(s.ranges.target_hi, c.target_max_distance);
   const Vec3 start(c.curriculum_start[0], c.curriculum_start[1], c.curriculum_start[2]);
   const Vec3 end(c.curriculum_end[0], c.curriculum_end[1], c.curriculum_end[2]);
-  const Vec3 lo(0.1, 0.1, 0.05);
+  s.ranges.size_lo = s.ranges.size_lo.cwiseMin(start);
   if (c.obstacle_free || frac < c.phase1) {
     s.phase = 1;
     s.scale = 0;
-    s.ranges.with_obstacle = false;
-    s.ranges.size_lo = lo;
-    s.ranges.size_hi = start;
+    s.ranges.boxes_lo = s.ranges.boxes_hi = 0;
   } else if (frac < c.phase1 + c.phase2) {
     s.phase = 2;
     s.scale = 0;
-    s.ranges.size_lo = lo;
+    s.ranges.boxes_lo = s.ranges.boxes_hi = 1;
     s.ranges.size_hi = start;
   } else {
     s.phase = 3;
     const double rest = std::max(1e-9, 1.0 - c.phase1 - c.phase2);
-    // the largest size reaches the end at 80% of phase 3, then stays
+    // the largest size and the most boxes reach the end at 80% of phase 3, then stay
     s.scale = std::min(1.0, (frac - c.phase1 - c.phase2) / (0.8 * rest));
     s.ranges.size_hi = start + s.scale * (end - start);
-    s.ranges.size_lo = lo.cwiseMin(s.ranges.size_hi);
+    s.ranges.boxes_lo = 1;
+    s.ranges.boxes_hi = 1 + static_cast<int>(std::lround(s.scale * (c.max_boxes - 1)));
   }
   return s;
 }
 
-Scenario draw_scenario(Rng& rng, const CaseRanges& ranges) {
+Scenario draw_scenario(Rng& rng, const SceneRanges& ranges) {
   for (int attempt = 0;; ++attempt) {
-    if (auto s = random_case(rng, attempt, ranges)) return *s;
+    if (auto s = scene_case(rng, attempt, ranges)) return *s;
   }
 }
 
@@ -200,7 +199,7 @@ class Trainer {
     torch::manual_seed(static_cast<std::uint64_t>(c.seed));
     const RobotParams robot;
     n_aerial_ = robot.n_aerial();
-    obs_ = observation_size_for(robot);
+    obs_ = observation_size_for(robot, layout());
     for (int i = 0; i < robot.n_aerial(); ++i) {
       act_sizes_.push_back(3);
       names_.push_back("aerial_" + std::to_string(i));
@@ -239,8 +238,10 @@ class Trainer {
   std::vector<float> act(const Eigen::VectorXf& obs, double noise, bool random);
   void update();
   void evaluate();
+  ObservationLayout layout() const { return {2, c_.observation_obstacles}; }
   EnvConfig env_config() const {
     EnvConfig ec;
+    ec.observation = layout();
     ec.reward = c_.reward;
     ec.end_on_overload = c_.end_on_overload;
     ec.backend = c_.backend == "mujoco" ? EnvBackend::kMuJoCo : EnvBackend::kQuasiStatic;
@@ -272,6 +273,7 @@ class Trainer {
   double wall_before_ = 0.0;  // wall time of earlier sessions (resume)
   std::chrono::steady_clock::time_point t0_;
   std::ofstream log_, eval_log_;
+  Suite eval_cases_;
 };
 
 std::vector<float> Trainer::act(const Eigen::VectorXf& obs, double noise, bool random) {
@@ -374,18 +376,24 @@ void Trainer::export_policy(const std::string& path) {
       {"wall_time_s",
        wall_before_ +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()}};
+  p.header["observation"] = layout().to_json();
   p.header["n_aerial"] = n_aerial_;
   p.header["n_ground"] = act_sizes_.back();
   save_policy(p, path);
 }
 
 void Trainer::evaluate() {
-  // seeded validation cases of the current stage's hardest ranges (phase 3: the full ranges)
+  // the validation generator's cases (seed eval_seed: apart from training's scenes and from the
+  // reported validation suite, seed 1), judged as in training: reached, no collision, no overload;
+  // obstacle-free runs: seeded cases of their own stage
   const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
+  if (eval_cases_.scenarios.empty())
+    eval_cases_ =
+        c_.obstacle_free ? Suite{} : generate_validation_suite(c_.eval_episodes, c_.eval_seed);
   Rng vrng(Rng::derive(c_.seed, 424242));
   int ok = 0;
   for (int e = 0; e < c_.eval_episodes; ++e) {
-    const Scenario s = draw_scenario(vrng, st.ranges);
+    const Scenario s = c_.obstacle_free ? draw_scenario(vrng, st.ranges) : eval_cases_.scenarios[e];
     EnvConfig ec = env_config();
     ec.time_limit = 45.0;
     MultiAgentEnv env(s.robot, ec);
@@ -576,6 +584,7 @@ void Trainer::run(bool resume, const std::function<void(const TrainProgress&)>& 
   auto start_episode = [&](int k) {
     const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
     const Scenario s = draw_scenario(rng_, st.ranges);
+    envs_[k].set_end_on_overload(c_.end_on_overload && st.phase >= c_.overload_ends_from_phase);
     obs_now_[k] = envs_[k].reset(s, rng_.next())[0];
     std::fill(returns_now_[k].begin(), returns_now_[k].end(), 0.0);
   };

@@ -72,6 +72,7 @@ Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, s
     p.actors.push_back(std::move(m));
     p.agents.push_back(aerial ? "aerial_" + std::to_string(a) : "ground");
   }
+  p.header["observation"] = ObservationLayout{}.to_json();
   p.header["n_aerial"] = robot.n_aerial();
   p.header["n_ground"] = robot.n_ground();
   return p;

@@ -38,6 +38,9 @@ json TrainConfig::to_json() const {
   j["phase2"] = phase2;
   j["curriculum_start"] = curriculum_start;
   j["curriculum_end"] = curriculum_end;
+  j["max_boxes"] = max_boxes;
+  j["observation_obstacles"] = observation_obstacles;
+  j["eval_seed"] = eval_seed;
   j["episode_time"] = episode_time;
   j["backend"] = backend;
   j["eval_every"] = eval_every;
@@ -46,6 +49,7 @@ json TrainConfig::to_json() const {
   j["checkpoint_every"] = checkpoint_every;
   j["obstacle_free"] = obstacle_free;
   j["end_on_overload"] = end_on_overload;
+  j["overload_ends_from_phase"] = overload_ends_from_phase;
   j["target_max_distance"] = target_max_distance;
   j["init_from"] = init_from;
   j["reward"] = {{"goal", reward.goal},
@@ -60,6 +64,8 @@ json TrainConfig::to_json() const {
                  {"shaping_margin", reward.shaping_margin},
                  {"slack", reward.slack},
                  {"tension", reward.tension},
+                 {"tension_near", reward.tension_near},
+                 {"near_rating", reward.near_rating},
                  {"separation", reward.separation},
                  {"blocked_penalty", reward.blocked_penalty},
                  {"broken_penalty", reward.broken_penalty},
@@ -139,6 +145,9 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "phase2", c.phase2, source);
   read_key(j, "curriculum_start", c.curriculum_start, source);
   read_key(j, "curriculum_end", c.curriculum_end, source);
+  read_key(j, "max_boxes", c.max_boxes, source);
+  read_key(j, "observation_obstacles", c.observation_obstacles, source);
+  read_key(j, "eval_seed", c.eval_seed, source);
   read_key(j, "episode_time", c.episode_time, source);
   read_key(j, "backend", c.backend, source);
   read_key(j, "init_from", c.init_from, source);
@@ -148,6 +157,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "checkpoint_every", c.checkpoint_every, source);
   read_key(j, "obstacle_free", c.obstacle_free, source);
   read_key(j, "end_on_overload", c.end_on_overload, source);
+  read_key(j, "overload_ends_from_phase", c.overload_ends_from_phase, source);
   read_key(j, "target_max_distance", c.target_max_distance, source);
   if (j.contains("reward")) {
     const json& r = j.at("reward");
@@ -167,6 +177,8 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
     read_key(r, "shaping_margin", c.reward.shaping_margin, w);
     read_key(r, "slack", c.reward.slack, w);
     read_key(r, "tension", c.reward.tension, w);
+    read_key(r, "tension_near", c.reward.tension_near, w);
+    read_key(r, "near_rating", c.reward.near_rating, w);
     read_key(r, "separation", c.reward.separation, w);
     read_key(r, "blocked_penalty", c.reward.blocked_penalty, w);
     read_key(r, "broken_penalty", c.reward.broken_penalty, w);
@@ -189,6 +201,11 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   check(c.policy_delay >= 1, "policy_delay", "at least 1");
   check(c.curriculum_start.size() == 3 && c.curriculum_end.size() == 3, "curriculum_start",
         "3 sizes [length, width, height] (and curriculum_end too)");
+  check(c.overload_ends_from_phase >= 1 && c.overload_ends_from_phase <= 3,
+        "overload_ends_from_phase", "a phase 1, 2 or 3");
+  check(c.max_boxes >= 1 && c.max_boxes <= 16, "max_boxes", "1 to 16 boxes");
+  check(c.observation_obstacles >= 1 && c.observation_obstacles <= 64, "observation_obstacles",
+        "1 to 64 observed boxes");
   check(c.phase1 >= 0 && c.phase2 >= 0 && c.phase1 + c.phase2 <= 1, "phase1",
         "fractions phase1 + phase2 <= 1");
   // sizes that allocate: bounded, so that a typo is an error and not an out-of-memory

@@ -32,15 +32,19 @@ struct TrainConfig {
   double updates_per_step = 0.25;       // gradient updates per environment transition
   long total_steps = 1000000;           // environment transitions
   double phase1 = 0.15, phase2 = 0.15;  // fractions: no obstacle, then small obstacles
-  // curriculum of phase 3: the largest obstacle grows from the first to the second
-  std::vector<double> curriculum_start{0.2, 0.2, 0.1}, curriculum_end{0.6, 0.6, 1.2};
-  double episode_time = 30.0;  // [s] per training episode (then truncated)
+  // curriculum of phase 3: the largest box grows from the first size to the second and the number
+  // of boxes from 1 to max_boxes (SceneRanges)
+  std::vector<double> curriculum_start{0.2, 0.2, 0.3}, curriculum_end{0.8, 0.8, 1.5};
+  int max_boxes = 4;
+  int observation_obstacles = 4;  // the nearest boxes each agent observes (ObservationLayout)
+  double episode_time = 30.0;     // [s] per training episode (then truncated)
   // the MuJoCo simulation (the judge itself; cables slightly elastic) or the quasi-static model
   // (exact statics; motions the cables forbid are blocked)
   std::string backend = "mujoco";
   RewardConfig reward;
-  long eval_every = 50000;  // transitions between evaluations
-  int eval_episodes = 40;   // seeded validation cases (quasi-static)
+  long eval_every = 50000;      // transitions between evaluations
+  int eval_episodes = 40;       // cases of the validation generator, in the training backend
+  std::uint64_t eval_seed = 2;  // their seed (the reported validation suite is seed 1)
   // also export the actors at every evaluation as snapshots/policy-STEP.ctp (to choose among them
   // on a larger validation suite afterwards)
   bool keep_snapshots = false;
@@ -49,6 +53,9 @@ struct TrainConfig {
   // an overloaded cable ends the episode as the judge ends a run (false: only the tension
   // reward sees it, a gentler task for early training)
   bool end_on_overload = true;
+  // ... from this phase on (before it, only the tension reward sees overloads: exploration that
+  // cannot yet coordinate the cables lives long enough to learn to reach)
+  int overload_ends_from_phase = 1;
   double target_max_distance = 1e9;  // targets within this of the start [m]
   // fine-tuning: start from the networks (and optimizer states) of this run folder's checkpoint
   // instead of a random initialization ("" : random, from `seed`)

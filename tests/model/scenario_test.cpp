@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -242,6 +244,40 @@ TEST(ClutterSuite, ScenesFollowTheirRangesAndRepeatPerSeed) {
     EXPECT_TRUE(find_placement(s.robot, s.obstacles, s.target, 1).has_value());
   }
   EXPECT_THROW(generate_clutter_suite(1, 100000, 1), InputError);
+}
+
+TEST(ValidationSuite, ScenesFollowTheirRangesWithABoxInTheWay) {
+  const Suite a = generate_validation_suite(20, 1), b = generate_validation_suite(20, 1);
+  EXPECT_EQ(to_json(a).dump(), to_json(b).dump());
+  EXPECT_NE(to_json(a).dump(), to_json(generate_validation_suite(20, 2)).dump());
+  ASSERT_EQ(a.scenarios.size(), 20u);
+  EXPECT_EQ(a.scenarios[0].name, "validation-000");
+  const SceneRanges r = validation_ranges();
+  std::set<size_t> counts;
+  for (const Scenario& s : a.scenarios) {
+    ASSERT_GE(s.obstacles.size(), 1u);
+    ASSERT_LE(s.obstacles.size(), 4u);
+    counts.insert(s.obstacles.size());
+    for (const Obstacle& o : s.obstacles) {
+      const Vec3 size = o.size();
+      EXPECT_GE(size.minCoeff(), 0.05);
+      EXPECT_LE(std::max(size.x(), size.y()), 0.8);
+      EXPECT_LE(size.z(), 1.5);
+    }
+    // the first box stands across the segment from start to target (its footprint meets it)
+    const Eigen::Vector2d p = s.start.head<2>(), d = (s.target - s.start).head<2>();
+    const Eigen::Vector2d c = s.obstacles[0].bottom_center().head<2>();
+    const double t = std::clamp((c - p).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    EXPECT_LE((c - p - t * d).norm(), 0.5 * s.obstacles[0].size().head<2>().norm() + 1e-12);
+    EXPECT_LE(s.start.head<2>().norm(), r.start_radius + 1e-12);
+    const double dist = (s.target - s.start).norm();
+    EXPECT_GE(dist, r.target_lo - 1e-12);
+    EXPECT_LE(dist, r.target_hi + 1e-12);
+    EXPECT_TRUE(check_configuration(s.robot, s.obstacles, s.start_configuration(), s.robot.planning)
+                    .valid());
+    EXPECT_TRUE(find_placement(s.robot, s.obstacles, s.target, 1).has_value());
+  }
+  EXPECT_GE(counts.size(), 3u);  // several box counts among 20 cases
 }
 
 TEST(PaperSuite, CasesFollowTheProtocol) {

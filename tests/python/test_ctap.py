@@ -90,11 +90,12 @@ def test_policy_acts_and_checks_shapes():
 
 
 def test_environment_follows_the_parallel_api():
-    env = ctap.MultiAgentEnv(ctap.realworld())
+    policy = ctap.Policy.load()
+    env = ctap.MultiAgentEnv(ctap.realworld(), policy=policy)  # observing as the policy does
+    assert env.observation_size == policy.observation_size
     obs, infos = env.reset(seed=3)
     assert set(obs) == set(env.agents) == {"aerial_0", "aerial_1", "ground"}
     assert all(o.shape == (env.observation_size,) for o in obs.values())
-    policy = ctap.Policy.load()
     total = {a: 0.0 for a in env.agents}
     for _ in range(20):
         actions = {a: policy.act(a, obs[a]) for a in env.agents}

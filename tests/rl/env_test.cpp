@@ -23,13 +23,18 @@ TEST(Env, AgentsAndSizes) {
   const Scenario s = realworld_scenario();
   MultiAgentEnv env(s.robot);
   EXPECT_EQ(env.agents(), (std::vector<std::string>{"aerial_0", "aerial_1", "ground"}));
-  EXPECT_EQ(env.observation_size(), 45);
-  EXPECT_EQ(env.state_size(), 45);
+  // version 2: 22 for the robot, 4 boxes x 10, 6 for the target, 6 + 2 cable directions and
+  // slacks, 4 tensions; version 1 (policies trained before it): one obstacle, 45
+  EXPECT_EQ(env.observation_size(), 80);
+  EXPECT_EQ(env.state_size(), 80);
+  EnvConfig v1;
+  v1.observation = {1, 1};
+  EXPECT_EQ(MultiAgentEnv(s.robot, v1).observation_size(), 45);
   EXPECT_EQ(env.action_size(0), 3);
   EXPECT_EQ(env.action_size(2), 2);
   const auto obs = env.reset(s, 1);
   ASSERT_EQ(obs.size(), 3u);
-  for (const auto& o : obs) EXPECT_EQ(o.size(), 45);
+  for (const auto& o : obs) EXPECT_EQ(o.size(), 80);
   const EnvStep st = env.step(constant_actions(env, 0.0f));
   EXPECT_EQ(st.rewards.size(), 3u);
   EXPECT_EQ(st.observations.size(), 3u);
@@ -154,12 +159,18 @@ TEST(Env, ObstacleInflationChangesOnlyWhatTheAgentsSee) {
   MultiAgentEnv a(s.robot, plain), b(s.robot, inflated);
   std::vector<Eigen::VectorXf> oa = a.reset(s, 1), ob = b.reset(s, 1);
   const RobotParams& r = s.robot;
-  const int size = 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 3;  // the obstacle's size
+  const int slots = 6 + 6 * r.n_aerial() + 2 * r.n_ground();  // the first box's slot
+  // its size follows its flag and position, in every slot a box is in
+  auto grown = [&](int j) {
+    const int slot = (j - slots) / 10, at = (j - slots) % 10;
+    if (j < slots || slot >= static_cast<int>(s.obstacles.size()) || slot >= 4) return 0.0;
+    return at == 4 || at == 5 ? 0.1 : at == 6 ? 0.07 : 0.0;
+  };
   for (int k = 0; k < 5; ++k) {
     for (int i = 0; i < a.num_agents(); ++i) {
       ASSERT_EQ(oa[i].size(), ob[i].size());
       for (int j = 0; j < oa[i].size(); ++j) {
-        const double grow = j == size || j == size + 1 ? 0.1 : j == size + 2 ? 0.07 : 0.0;
+        const double grow = grown(j);
         EXPECT_NEAR(ob[i][j] - oa[i][j], grow, 1e-6) << "agent " << i << " entry " << j;
       }
     }
@@ -297,6 +308,29 @@ TEST(Env, QuasiStaticWinchGivesWayAndOverloadEndsTheEpisode) {
   ASSERT_TRUE(st.terminated[0]);
   EXPECT_TRUE(st.info.overloaded);
   EXPECT_LT(st.reward_groups[0][2], -5.0f);  // the overload penalty, coordination group
+}
+
+TEST(Env, ObservesTheNearestBoxesNearestFirstPadded) {
+  Scenario s = realworld_scenario();
+  // a far box first and a near one second: the near one takes the first slot
+  s.obstacles = {Obstacle::cuboid({2.0, 2.0, 0.0}, {0.2, 0.3, 0.4}),
+                 Obstacle::cuboid({s.start.x() + 0.6, s.start.y(), 0.0}, {0.1, 0.2, 0.3})};
+  MultiAgentEnv env(s.robot);
+  const Eigen::VectorXf o = env.reset(s, 1)[0];
+  const RobotParams& r = s.robot;
+  const int slot = 6 + 6 * r.n_aerial() + 2 * r.n_ground();
+  const Vec3 p = env.configuration().platform;
+  EXPECT_EQ(o[slot], 1.0f);
+  EXPECT_NEAR(o[slot + 1], (s.start.x() + 0.6 - p.x()) / 2.5, 1e-6);
+  EXPECT_NEAR(o[slot + 4], 0.1, 1e-6);
+  EXPECT_NEAR(o[slot + 6], 0.3, 1e-6);
+  EXPECT_EQ(o[slot + 10], 1.0f);
+  EXPECT_NEAR(o[slot + 14], 0.2, 1e-6);
+  for (int j = slot + 20; j < slot + 40; ++j) EXPECT_EQ(o[j], 0.0f) << j;  // empty slots
+  // the tensions close the observation, over their ratings
+  const int n = static_cast<int>(o.size());
+  for (int c = 0; c < r.n_cables(); ++c)
+    EXPECT_NEAR(o[n - r.n_cables() + c], env.tensions()[c] / r.tension_max(c), 1e-6);
 }
 
 }  // namespace

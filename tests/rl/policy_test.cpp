@@ -106,8 +106,8 @@ TEST(Team, ThreadedAgentsActExactlyAsSequentialOnes) {
   for (int k = 0; k < 200; ++k) {
     std::vector<Eigen::VectorXf> obs;
     for (int a = 0; a < 3; ++a) {
-      Eigen::VectorXf o(45);
-      for (int i = 0; i < 45; ++i) o[i] = static_cast<float>(rng.uniform(-1, 1));
+      Eigen::VectorXf o(p.observation_size());
+      for (int i = 0; i < o.size(); ++i) o[i] = static_cast<float>(rng.uniform(-1, 1));
       obs.push_back(o);  // each agent its own observation
     }
     EXPECT_EQ(threaded.act(obs), sequential.act(obs));
@@ -136,6 +136,27 @@ TEST(Team, MismatchedPolicyIsBadInput) {
   s.start_aerial = default_aerial_placement(s.robot, s.start);
   EXPECT_THROW(rollout(random_policy(RobotParams{}, {32, 32}, 6), s, EnvConfig{}, false, 1),
                InputError);
+}
+
+TEST(Team, RolloutObservesInThePolicysLayout) {
+  // a policy file without an "observation" header was trained on layout 1 (one obstacle, 45)
+  Policy p = random_policy(RobotParams{}, {16}, 7);
+  EXPECT_EQ(observation_layout(p), (ObservationLayout{2, 4}));
+  EXPECT_EQ(team_mismatch(p, RobotParams{}), "");
+  Policy old = p;
+  old.header.erase("observation");
+  EXPECT_EQ(observation_layout(old), (ObservationLayout{1, 1}));
+  EXPECT_NE(team_mismatch(old, RobotParams{}), "");  // 80 inputs, layout 1 has 45
+  old.header["observation"] = {{"version", 2}, {"obstacles", 3}};
+  EXPECT_NE(team_mismatch(old, RobotParams{}), "");  // 80 inputs, 3 boxes make 70
+  for (const char* bad : {R"({"version": 3, "obstacles": 4})", R"({"version": 2})",
+                          R"({"version": 1, "obstacles": 4})", R"([2, 4])"}) {
+    Policy b = p;
+    b.header["observation"] = nlohmann::json::parse(bad);
+    EXPECT_THROW(observation_layout(b), InputError) << bad;
+  }
+  const Rollout r = rollout(p, realworld_scenario(), EnvConfig{}, false, 1);
+  EXPECT_GE(r.trajectory.size(), 2);
 }
 
 }  // namespace

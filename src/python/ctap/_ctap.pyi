@@ -84,6 +84,7 @@ class MultiAgentEnv:
         backend: str = "quasi_static",
         time_limit: float = 40.0,
         end_on_overload: bool = True,
+        policy: Optional[Policy] = None,
     ) -> None: ...
     @property
     def possible_agents(self) -> List[str]: ...
