@@ -96,6 +96,12 @@ std::string box_plots(const std::string& title, const std::vector<std::string>& 
   return s.str() + "</svg>";
 }
 
+// a summary's statistic, a dash where it has none (no successful run: null)
+std::string statistic(const json& stats, const char* key, int digits) {
+  const auto it = stats.find(key);
+  return it != stats.end() && it->is_number() ? number(it->get<double>(), digits) : "&ndash;";
+}
+
 }  // namespace
 
 std::string bench_report_html(
@@ -136,9 +142,9 @@ td:first-child, th:first-child, td.l, th.l { text-align: left; } .bad { color: #
         fails += (fails.empty() ? "" : ", ") + k + " " + std::to_string(v.get<int>());
     h << "<tr><td>" << html_escape(p) << "</td><td>" << e.at("successes").get<int>() << "/"
       << e.at("runs").get<int>() << "</td><td class=\"l\">" << (fails.empty() ? "&ndash;" : fails)
-      << "</td><td>" << number(e.at("planning_time_s").value("median", 0.0)) << "</td><td>"
-      << number(e.at("planning_time_s").value("p95", 0.0)) << "</td><td>"
-      << number(e.at("path_length_ratio").value("median", 0.0), 4) << "</td></tr>";
+      << "</td><td>" << statistic(e.at("planning_time_s"), "median", 3) << "</td><td>"
+      << statistic(e.at("planning_time_s"), "p95", 3) << "</td><td>"
+      << statistic(e.at("path_length_ratio"), "median", 4) << "</td></tr>";
   }
   h << "</table>\n<div class=\"plots\">"
     << box_plots("planning time [s], log scale (box: quartiles; whiskers: 5-95 %)", planners, times,
@@ -158,8 +164,10 @@ td:first-child, th:first-child, td.l, th.l { text-align: left; } .bad { color: #
       << "</td><td>" << number(r.at("path_length_m").get<double>(), 4) << "</td><td>"
       << number(r.at("path_length_ratio").get<double>(), 4) << "</td><td>"
       << number(r.at("min_clearance_m").get<double>(), 3) << "</td><td>"
-      << number(r.at("max_tension_ratio").get<double>(), 3) << "</td><td>"
-      << (link.empty() ? "" : "<a href=\"" + html_escape(link) + "\">view</a>") << "</td></tr>";
+      << (r.contains("max_tension_ratio") ? number(r.at("max_tension_ratio").get<double>(), 3)
+                                          : std::string("&ndash;"))  // not simulated
+      << "</td><td>" << (link.empty() ? "" : "<a href=\"" + html_escape(link) + "\">view</a>")
+      << "</td></tr>";
   }
   h << R"(</tbody></table>
 <script>

@@ -74,6 +74,18 @@ TEST(Report, EveryPlannerAndRunWithBoxPlotsAndViewerLinks) {
   EXPECT_NE(page.find("<svg"), std::string::npos);
 }
 
+TEST(Report, RunsThatWereNotSimulatedShowNoTension) {
+  // an optimizer that finds no solution runs no simulation: the run has no tension figures
+  BenchSpec spec;
+  spec.suite = std::string(CTAP_SOURCE_DIR) + "/tests/data/no_solution.json";
+  spec.planners = {"opt"};
+  const nlohmann::json summary = run_bench(spec);
+  ASSERT_FALSE(summary.at("runs").at(0).contains("max_tension_ratio"));
+  const std::string page = bench_report_html(summary, nullptr);
+  EXPECT_NE(page.find("<td class=\"bad\">"), std::string::npos);
+  EXPECT_NE(page.find("&ndash;"), std::string::npos);
+}
+
 TEST(Viewer, MissingThreeJsIsBadInputSayingWhatToInstall) {
   setenv("CTAP_THREE_DIR", "/nonexistent-three", 1);
   try {
