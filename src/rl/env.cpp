@@ -24,7 +24,7 @@ ObservationLayout ObservationLayout::from_json(const nlohmann::json* j, const st
                        std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v->get<int>();
   };
-  l.version = integer("version", 1, 2);
+  l.version = integer("version", 1, 3);
   l.obstacles = integer("obstacles", 1, 64);
   if (l.version == 1 && l.obstacles != 1)
     throw InputError(source + ": observation.obstacles: version 1 observes 1 obstacle");
@@ -32,7 +32,8 @@ ObservationLayout ObservationLayout::from_json(const nlohmann::json* j, const st
 }
 
 int observation_size_for(const RobotParams& r, const ObservationLayout& layout) {
-  const int obstacles = layout.version == 1 ? 9 : 10 * layout.obstacles;
+  const int slot = layout.version == 2 ? 10 : 10 + r.n_cables();
+  const int obstacles = layout.version == 1 ? 9 : slot * layout.obstacles;
   const int tensions = layout.version == 1 ? 0 : r.n_cables();
   return 6 + 6 * r.n_aerial() + 2 * r.n_ground() + obstacles + 6 + 3 * r.n_aerial() + r.n_ground() +
          tensions;
@@ -129,16 +130,27 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
       for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
     }
   } else {
-    // the nearest boxes to the platform, nearest first (ties by index: deterministic)
+    // the nearest boxes, nearest first (ties by index: deterministic): to the platform; in
+    // version 3 to the platform or any cable, and each cable's clearance to each box follows
+    const bool cables = config_.observation.version >= 3;
     const Vec3 shift = scenario_.obstacle_velocity * time_;
+    auto cable_clearance = [&](const Obstacle& box, int c) {
+      const Vec3 end = c < r.n_aerial() ? aerial_[c] : r.ground_anchors[c - r.n_aerial()];
+      return box.distance(end - shift, platform_ - shift) - m;
+    };
     std::vector<std::pair<double, int>> near;
-    for (size_t b = 0; b < scenario_.obstacles.size(); ++b)
-      near.emplace_back(scenario_.obstacles[b].distance(platform_ - shift), static_cast<int>(b));
+    for (size_t b = 0; b < scenario_.obstacles.size(); ++b) {
+      const Obstacle& box = scenario_.obstacles[b];
+      double d = box.distance(platform_ - shift);
+      for (int c = 0; cables && c < r.n_cables(); ++c) d = std::min(d, cable_clearance(box, c));
+      near.emplace_back(d, static_cast<int>(b));
+    }
     const size_t slots = static_cast<size_t>(config_.observation.obstacles);
     std::partial_sort(near.begin(), near.begin() + std::min(slots, near.size()), near.end());
     for (size_t slot = 0; slot < slots; ++slot) {
       if (slot >= near.size()) {
         for (int c = 0; c < 10; ++c) o[k++] = 0.0f;
+        for (int c = 0; cables && c < r.n_cables(); ++c) o[k++] = 1.0f;  // no box: far
         continue;
       }
       const Obstacle& box = scenario_.obstacles[near[slot].second];
@@ -146,6 +158,8 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
       put_pos(box.bottom_center() + shift - platform_, 2.5);
       put(box.size() + grow, 1.0);
       put(scenario_.obstacle_velocity, va);
+      for (int c = 0; cables && c < r.n_cables(); ++c)
+        o[k++] = static_cast<float>(std::clamp(cable_clearance(box, c), -1.0, 1.0));
     }
   }
   put(scenario_.target, 2.5);

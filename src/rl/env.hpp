@@ -57,7 +57,9 @@ constexpr double kDefaultObstacleInflation = 0.04, kDefaultObstacleInflationTop 
 // Version 2: the `obstacles` nearest boxes to the platform, nearest first, each as (present,
 // bottom centre relative to the platform / 2.5, size, velocity / v_a), empty slots zero; and every
 // cable's tension / its rating. Version 1 (policies trained before it): the scenario's first
-// obstacle only, world frame, no flag, no tensions.
+// obstacle only, world frame, no flag, no tensions. Version 3: as 2, the boxes nearest the
+// platform or any cable, each slot followed by every cable's clearance to that box [m] (minus
+// the side inflation, clamped to [-1, 1]; 1 in an empty slot).
 struct ObservationLayout {
   int version = 2;
   int obstacles = 4;

@@ -238,7 +238,7 @@ class Trainer {
   std::vector<float> act(const Eigen::VectorXf& obs, double noise, bool random);
   void update();
   void evaluate();
-  ObservationLayout layout() const { return {2, c_.observation_obstacles}; }
+  ObservationLayout layout() const { return {c_.observation_version, c_.observation_obstacles}; }
   EnvConfig env_config() const {
     EnvConfig ec;
     ec.observation = layout();

@@ -40,6 +40,7 @@ json TrainConfig::to_json() const {
   j["curriculum_end"] = curriculum_end;
   j["max_boxes"] = max_boxes;
   j["observation_obstacles"] = observation_obstacles;
+  j["observation_version"] = observation_version;
   j["eval_seed"] = eval_seed;
   j["episode_time"] = episode_time;
   j["backend"] = backend;
@@ -147,6 +148,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "curriculum_end", c.curriculum_end, source);
   read_key(j, "max_boxes", c.max_boxes, source);
   read_key(j, "observation_obstacles", c.observation_obstacles, source);
+  read_key(j, "observation_version", c.observation_version, source);
   read_key(j, "eval_seed", c.eval_seed, source);
   read_key(j, "episode_time", c.episode_time, source);
   read_key(j, "backend", c.backend, source);
@@ -203,6 +205,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
         "3 sizes [length, width, height] (and curriculum_end too)");
   check(c.overload_ends_from_phase >= 1 && c.overload_ends_from_phase <= 3,
         "overload_ends_from_phase", "a phase 1, 2 or 3");
+  check(c.observation_version == 2 || c.observation_version == 3, "observation_version", "2 or 3");
   check(c.max_boxes >= 1 && c.max_boxes <= 16, "max_boxes", "1 to 16 boxes");
   check(c.observation_obstacles >= 1 && c.observation_obstacles <= 64, "observation_obstacles",
         "1 to 64 observed boxes");

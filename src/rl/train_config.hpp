@@ -37,6 +37,7 @@ struct TrainConfig {
   std::vector<double> curriculum_start{0.2, 0.2, 0.3}, curriculum_end{0.8, 0.8, 1.5};
   int max_boxes = 4;
   int observation_obstacles = 4;  // the nearest boxes each agent observes (ObservationLayout)
+  int observation_version = 2;    // ObservationLayout's version (2 or 3)
   double episode_time = 30.0;     // [s] per training episode (then truncated)
   // the MuJoCo simulation (the judge itself; cables slightly elastic) or the quasi-static model
   // (exact statics; motions the cables forbid are blocked)

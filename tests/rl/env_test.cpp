@@ -333,5 +333,29 @@ TEST(Env, ObservesTheNearestBoxesNearestFirstPadded) {
     EXPECT_NEAR(o[n - r.n_cables() + c], env.tensions()[c] / r.tension_max(c), 1e-6);
 }
 
+TEST(Env, Layout3AddsEachCablesClearanceToEachBox) {
+  Scenario s = realworld_scenario();
+  // a box far from the platform but just under ground cable 0's line: first in layout 3
+  const Vec3 anchor = s.robot.ground_anchors[0];
+  const Vec3 under = anchor + 0.6 * (s.start - anchor);
+  s.obstacles = {Obstacle::cuboid({s.start.x() + 0.5, s.start.y() + 0.5, 0.0}, {0.2, 0.2, 0.2}),
+                 Obstacle::cuboid({under.x(), under.y(), 0.0}, {0.1, 0.1, under.z() - 0.1})};
+  EnvConfig c;
+  c.observation = {3, 2};
+  MultiAgentEnv env(s.robot, c);
+  const RobotParams& r = s.robot;
+  const int slot = 6 + 6 * r.n_aerial() + 2 * r.n_ground(), width = 10 + r.n_cables();
+  EXPECT_EQ(env.observation_size(), observation_size_for(r, {2, 2}) + 2 * r.n_cables());
+  const Eigen::VectorXf o = env.reset(s, 1)[0];
+  EXPECT_NEAR(o[slot + 4], 0.1, 1e-6);  // the box under the cable comes first
+  const Vec3 p = env.configuration().platform;
+  for (int k = 0; k < r.n_cables(); ++k) {
+    const Vec3 end = k < r.n_aerial() ? env.configuration().aerial[k] : r.ground_anchors[k - 2];
+    EXPECT_NEAR(o[slot + 10 + k], std::clamp(s.obstacles[1].distance(end, p), -1.0, 1.0), 1e-6);
+  }
+  EXPECT_NEAR(o[slot + 10 + r.n_aerial()], 0.1, 0.11);  // ground cable 0 passes just above it
+  EXPECT_EQ(o[slot + width], 1.0f);                     // the second slot: the other box
+}
+
 }  // namespace
 }  // namespace ctap

@@ -149,7 +149,7 @@ TEST(Team, RolloutObservesInThePolicysLayout) {
   EXPECT_NE(team_mismatch(old, RobotParams{}), "");  // 80 inputs, layout 1 has 45
   old.header["observation"] = {{"version", 2}, {"obstacles", 3}};
   EXPECT_NE(team_mismatch(old, RobotParams{}), "");  // 80 inputs, 3 boxes make 70
-  for (const char* bad : {R"({"version": 3, "obstacles": 4})", R"({"version": 2})",
+  for (const char* bad : {R"({"version": 4, "obstacles": 4})", R"({"version": 2})",
                           R"({"version": 1, "obstacles": 4})", R"([2, 4])"}) {
     Policy b = p;
     b.header["observation"] = nlohmann::json::parse(bad);
