@@ -2,7 +2,7 @@
 # Runs every experiment of benchmarks/README.md into out/ (about 4 minutes on 2 cores) and prints
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
-#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise ablation
+#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation ablation
 #                                        kkt jobs timelimit clutter coltrans
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,6 +22,7 @@ run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
 run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
+run validation --suite validation --count 100 --seed 1 --planners opt,hybrid,marl
 # the KKT solver inside Ipopt: MUMPS and LDL interleaved ten cases at a time (shards, then
 # merged), so that the machine's drift falls on both alike; then the paper run on both cores
 if [ "$only" = all ] || [ "$only" = kkt ]; then
