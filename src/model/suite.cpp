@@ -1,4 +1,5 @@
-// The seeded paper suite (model.md section 7).
+// The scene generators: the seeded paper suite (model.md section 7), cluttered scenes, and the
+// wider scenes of the learned planner's training and validation.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -241,6 +242,9 @@ Suite generate_validation_suite(int count, std::uint64_t seed) {
   suite.name = "validation";
   const SceneRanges ranges = validation_ranges();
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)
+      throw InputError("validation suite: no feasible case among " + std::to_string(attempt) +
+                       " draws");
     Rng rng(Rng::derive(seed, 0x20000000 + attempt));
     if (auto s = scene_case(rng, static_cast<int>(suite.scenarios.size()), ranges))
       suite.scenarios.push_back(std::move(*s));
