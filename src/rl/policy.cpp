@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <stdexcept>
 
 #include "model/random.hpp"
 #include "model/scenario.hpp"
@@ -35,6 +36,9 @@ void put(std::string& out, const T& v) {
 }  // namespace
 
 Eigen::VectorXf Mlp::forward(const Eigen::VectorXf& x) const {
+  if (x.size() != input_size())
+    throw std::invalid_argument("Mlp::forward: " + std::to_string(x.size()) + " inputs, expected " +
+                                std::to_string(input_size()));
   Eigen::VectorXf h = x;
   const size_t n = weights.size();
   for (size_t l = 0; l < n; ++l) {

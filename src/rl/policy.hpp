@@ -31,7 +31,7 @@ struct Mlp {
 
   int input_size() const { return static_cast<int>(weights.front().cols()); }
   int output_size() const { return static_cast<int>(weights.back().rows()); }
-  Eigen::VectorXf forward(const Eigen::VectorXf& x) const;
+  Eigen::VectorXf forward(const Eigen::VectorXf& x) const;  // std::invalid_argument: wrong size
 };
 
 struct Policy {

@@ -25,8 +25,9 @@ TEST(Policy, SaveLoadRoundTrip) {
   const Policy q = load_policy(path);
   ASSERT_EQ(q.actors.size(), 3u);
   EXPECT_EQ(q.agents, p.agents);
-  Eigen::VectorXf x = Eigen::VectorXf::Random(45);
+  Eigen::VectorXf x = Eigen::VectorXf::Random(p.observation_size());
   for (int a = 0; a < 3; ++a) EXPECT_EQ(q.actors[a].forward(x), p.actors[a].forward(x));
+  EXPECT_THROW(p.actors[0].forward(Eigen::VectorXf::Zero(45)), std::invalid_argument);  // layout 1
 }
 
 TEST(Policy, CorruptOrForeignFilesAreRejectedClearly) {
