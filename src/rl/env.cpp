@@ -91,8 +91,42 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
   }
   distance_ = (platform_ - scenario.target).norm();
   std::vector<Eigen::VectorXf> obs;
+  rank_obstacles();
   for (int a = 0; a < num_agents(); ++a) obs.push_back(observe(rng_.get()));
   return obs;
+}
+
+void MultiAgentEnv::rank_obstacles() {
+  // the nearest boxes, nearest first (ties by index: deterministic): to the platform; in version
+  // 3 to the platform or any cable, with each cable's clearance to each box (minus the side
+  // inflation)
+  nearest_.clear();
+  nearest_clearance_.clear();
+  if (config_.observation.version < 2) return;
+  const RobotParams& r = robot_;
+  const bool cables = config_.observation.version >= 3;
+  const int nc = cables ? r.n_cables() : 0;
+  const Vec3 shift = scenario_.obstacle_velocity * time_;
+  std::vector<double> clearance(scenario_.obstacles.size() * nc);
+  std::vector<std::pair<double, int>> near;
+  for (size_t b = 0; b < scenario_.obstacles.size(); ++b) {
+    const Obstacle& box = scenario_.obstacles[b];
+    double d = box.distance(platform_ - shift);
+    for (int c = 0; c < nc; ++c) {
+      const Vec3 end = c < r.n_aerial() ? aerial_[c] : r.ground_anchors[c - r.n_aerial()];
+      clearance[b * nc + c] =
+          box.distance(end - shift, platform_ - shift) - config_.obstacle_inflation;
+      d = std::min(d, clearance[b * nc + c]);
+    }
+    near.emplace_back(d, static_cast<int>(b));
+  }
+  const size_t slots = std::min(static_cast<size_t>(config_.observation.obstacles), near.size());
+  std::partial_sort(near.begin(), near.begin() + slots, near.end());
+  for (size_t slot = 0; slot < slots; ++slot) {
+    nearest_.push_back(near[slot].second);
+    for (int c = 0; c < nc; ++c)
+      nearest_clearance_.push_back(clearance[near[slot].second * nc + c]);
+  }
 }
 
 Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
@@ -130,36 +164,23 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
       for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
     }
   } else {
-    // the nearest boxes, nearest first (ties by index: deterministic): to the platform; in
-    // version 3 to the platform or any cable, and each cable's clearance to each box follows
+    // the boxes ranked once per step (rank_obstacles), the same for every agent
     const bool cables = config_.observation.version >= 3;
     const Vec3 shift = scenario_.obstacle_velocity * time_;
-    auto cable_clearance = [&](const Obstacle& box, int c) {
-      const Vec3 end = c < r.n_aerial() ? aerial_[c] : r.ground_anchors[c - r.n_aerial()];
-      return box.distance(end - shift, platform_ - shift) - m;
-    };
-    std::vector<std::pair<double, int>> near;
-    for (size_t b = 0; b < scenario_.obstacles.size(); ++b) {
-      const Obstacle& box = scenario_.obstacles[b];
-      double d = box.distance(platform_ - shift);
-      for (int c = 0; cables && c < r.n_cables(); ++c) d = std::min(d, cable_clearance(box, c));
-      near.emplace_back(d, static_cast<int>(b));
-    }
-    const size_t slots = static_cast<size_t>(config_.observation.obstacles);
-    std::partial_sort(near.begin(), near.begin() + std::min(slots, near.size()), near.end());
-    for (size_t slot = 0; slot < slots; ++slot) {
-      if (slot >= near.size()) {
+    const int nc = cables ? r.n_cables() : 0;
+    for (size_t slot = 0; slot < static_cast<size_t>(config_.observation.obstacles); ++slot) {
+      if (slot >= nearest_.size()) {
         for (int c = 0; c < 10; ++c) o[k++] = 0.0f;
-        for (int c = 0; cables && c < r.n_cables(); ++c) o[k++] = 1.0f;  // no box: far
+        for (int c = 0; c < nc; ++c) o[k++] = 1.0f;  // no box: far
         continue;
       }
-      const Obstacle& box = scenario_.obstacles[near[slot].second];
+      const Obstacle& box = scenario_.obstacles[nearest_[slot]];
       o[k++] = 1.0f;
       put_pos(box.bottom_center() + shift - platform_, 2.5);
       put(box.size() + grow, 1.0);
       put(scenario_.obstacle_velocity, va);
-      for (int c = 0; cables && c < r.n_cables(); ++c)
-        o[k++] = static_cast<float>(std::clamp(cable_clearance(box, c), -1.0, 1.0));
+      for (int c = 0; c < nc; ++c)
+        o[k++] = static_cast<float>(std::clamp(nearest_clearance_[slot * nc + c], -1.0, 1.0));
     }
   }
   put(scenario_.target, 2.5);
@@ -346,6 +367,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   done_ = terminated || truncated;
   out.terminated.assign(n, terminated);
   out.truncated.assign(n, truncated);
+  rank_obstacles();
   for (int a = 0; a < n; ++a) out.observations.push_back(observe(rng_.get()));
   out.info = std::move(info);
   return out;

@@ -140,6 +140,10 @@ class MultiAgentEnv {
  private:
   // the observation, with noise drawn from `noise` when given
   Eigen::VectorXf observe(class Rng* noise) const;
+  // which boxes the observation shows (layouts 2, 3), once per reset and step
+  void rank_obstacles();
+  std::vector<int> nearest_;
+  std::vector<double> nearest_clearance_;  // [slot][cable], layout 3
   EnvConfig config_;
   RobotParams robot_;
   Scenario scenario_;
