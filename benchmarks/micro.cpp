@@ -282,6 +282,24 @@ void BM_AgentDecision(benchmark::State& state) {
 }
 BENCHMARK(BM_AgentDecision)->Args({64, 2})->Args({128, 2})->Args({256, 3});
 
+// a residual policy's guide (guide.hpp), which its agents add to the network's output: one
+// aerial agent's and the ground agent's, with 4 boxes observed (a validation scene's start)
+void BM_GuideDecision(benchmark::State& state) {
+  Scenario s = realworld_scenario();
+  const Vec3 c = s.start;
+  s.obstacles = {Obstacle::cuboid({c.x() + 0.5, c.y(), 0.0}, {0.3, 0.3, 0.6}),
+                 Obstacle::cuboid({c.x() - 0.6, c.y() + 0.3, 0.0}, {0.2, 0.5, 1.0}),
+                 Obstacle::cuboid({c.x(), c.y() - 0.7, 0.0}, {0.6, 0.1, 0.4}),
+                 Obstacle::cuboid({c.x() + 0.4, c.y() + 0.8, 0.0}, {0.1, 0.1, 1.2})};
+  EnvConfig config;
+  MultiAgentEnv env(s.robot, config);
+  const Eigen::VectorXf obs = env.reset(s, 1)[0];
+  const int agent = static_cast<int>(state.range(0));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(guide_action(s.robot, config.observation, config.guide, obs, agent));
+}
+BENCHMARK(BM_GuideDecision)->Arg(0)->Arg(2);
+
 // the HTML viewer page of one real-world run (opt), written to memory; its size as a counter
 void BM_ViewerPage(benchmark::State& state) {
   const Scenario s = realworld_scenario();

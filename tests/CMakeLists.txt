@@ -18,6 +18,7 @@ add_executable(ctap_tests
   api/bench_test.cpp
   api/time_limit_test.cpp
   rl/env_test.cpp
+  rl/guide_test.cpp
   rl/policy_test.cpp
   rl/trainer_test.cpp
   fuzz/corpus_test.cpp

@@ -120,7 +120,7 @@ class PyEnv {
         const rl::Policy* policy)
       : scenario_(s) {
     EnvConfig c;
-    if (policy) c.observation = rl::observation_layout(*policy);
+    if (policy) rl::configure_for(*policy, c);
     if (backend == "mujoco")
       c.backend = EnvBackend::kMuJoCo;
     else if (backend != "quasi_static")
@@ -417,7 +417,8 @@ PYBIND11_MODULE(_ctap, m) {
            }),
            py::arg("scenario"), py::arg("backend") = "quasi_static", py::arg("time_limit") = 40.0,
            py::arg("end_on_overload") = true, py::arg("policy") = nullptr,
-           "policy: observe in that policy's layout (default: the current layout)")
+           "policy: observe in that policy's layout and, for a residual policy, take actions as "
+           "corrections to its guide (default: the current layout, no guide)")
       .def_property_readonly("possible_agents", &PyEnv::agents)
       .def_property_readonly("agents", &PyEnv::agents)
       .def_property_readonly("observation_size", &PyEnv::observation_size)

@@ -93,6 +93,7 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
   std::vector<Eigen::VectorXf> obs;
   rank_obstacles();
   for (int a = 0; a < num_agents(); ++a) obs.push_back(observe(rng_.get()));
+  seen_ = obs;
   return obs;
 }
 
@@ -207,15 +208,29 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   const double dt = r.control_period;
   std::vector<Vec3> v(na);
   std::vector<double> rate(ng);
+  std::vector<Eigen::VectorXf> guided;
+  if (config_.guided) {
+    // guide + scale x residual, each agent from its own observation
+    for (int a = 0; a < num_agents(); ++a) {
+      const Eigen::VectorXf base = guide_action(r, config_.observation, config_.guide, seen_[a], a);
+      if (actions.at(a).size() != base.size())
+        throw std::invalid_argument("MultiAgentEnv::step: an action of another size");
+      guided.push_back((base + static_cast<float>(config_.guide.residual_scale) *
+                                   actions[a].cwiseMax(-1.0f).cwiseMin(1.0f))
+                           .cwiseMax(-1.0f)
+                           .cwiseMin(1.0f));
+    }
+  }
+  const std::vector<Eigen::VectorXf>& act = config_.guided ? guided : actions;
   for (int i = 0; i < na; ++i) {
-    const Eigen::VectorXf& a = actions.at(i);
+    const Eigen::VectorXf& a = act.at(i);
     v[i] =
         r.max_speed_aerial * Vec3(std::clamp<double>(a[0], -1, 1), std::clamp<double>(a[1], -1, 1),
                                   std::clamp<double>(a[2], -1, 1));
     if (v[i].norm() > r.max_speed_aerial) v[i] *= r.max_speed_aerial / v[i].norm();
   }
   for (int j = 0; j < ng; ++j)
-    rate[j] = r.max_rate_winch * std::clamp<double>(actions.at(na)[j], -1, 1);
+    rate[j] = r.max_rate_winch * std::clamp<double>(act.at(na)[j], -1, 1);
   const bool failed = time_ >= config_.sim.failure_time;
   for (int i = 0; i < na; ++i)
     if (failed && config_.sim.failed_actuator == i) v[i].setZero();
@@ -369,6 +384,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   out.truncated.assign(n, truncated);
   rank_obstacles();
   for (int a = 0; a < n; ++a) out.observations.push_back(observe(rng_.get()));
+  seen_ = out.observations;
   out.info = std::move(info);
   return out;
 }

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "model/scenario.hpp"
+#include "rl/guide.hpp"
 #include "sim/simulator.hpp"
 
 namespace ctap {
@@ -84,6 +85,10 @@ struct EnvConfig {
   // an overloaded cable ends the episode as the judge ends a run (off for rollouts that only
   // make an initial guess for the optimizer, which re-chooses the tensions)
   bool end_on_overload = true;
+  // a residual policy's environment: each agent's action is added to its guide's action
+  // (guide.hpp), which the environment computes from the observation it handed that agent
+  bool guided = false;
+  GuideConfig guide;
 };
 
 struct EnvInfo {
@@ -143,6 +148,7 @@ class MultiAgentEnv {
   // which boxes the observation shows (layouts 2, 3), once per reset and step
   void rank_obstacles();
   std::vector<int> nearest_;
+  std::vector<Eigen::VectorXf> seen_;      // what each agent was handed last (the guide's input)
   std::vector<double> nearest_clearance_;  // [slot][cable], layout 3
   EnvConfig config_;
   RobotParams robot_;

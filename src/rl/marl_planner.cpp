@@ -28,6 +28,12 @@ ObservationLayout observation_layout(const Policy& policy) {
   return ObservationLayout::from_json(j, "policy");
 }
 
+void configure_for(const Policy& policy, EnvConfig& config) {
+  config.observation = observation_layout(policy);
+  config.guided = policy.header.contains("guide");
+  if (config.guided) config.guide = GuideConfig::from_json(policy.header.at("guide"), "policy");
+}
+
 std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
   EnvConfig config;
   config.observation = observation_layout(policy);
@@ -37,10 +43,11 @@ std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
                 bool threaded, std::uint64_t seed, const Deadline& deadline) {
   EnvConfig config = env_config;
-  config.observation = observation_layout(policy);
+  configure_for(policy, config);
+  config.guided = false;  // the agents compute their guides themselves (the team)
   MultiAgentEnv env(scenario.robot, config);
   if (const std::string why = team_mismatch(policy, env); !why.empty()) throw InputError(why);
-  DecentralizedTeam team(policy, threaded);
+  DecentralizedTeam team(policy, threaded, scenario.robot);
   Rollout r;
   r.trajectory = Trajectory::for_robot(scenario.robot);
   std::vector<Eigen::VectorXf> obs = env.reset(scenario, seed);

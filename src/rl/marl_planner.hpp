@@ -31,6 +31,9 @@ struct Rollout {
 };
 // What the policy observes (its file's "observation" header; version 1 when absent).
 ObservationLayout observation_layout(const Policy& policy);
+// The environment as the policy was trained in: its observation layout and, for a residual
+// policy (its header has a "guide"), its guide; InputError when the header is bad.
+void configure_for(const Policy& policy, EnvConfig& config);
 // Why `policy` cannot drive this robot's team (its agents or observations differ: the policy was
 // trained for another team), naming both; empty when it can.
 std::string team_mismatch(const Policy& policy, const RobotParams& robot);

@@ -215,6 +215,11 @@ class Trainer {
       a.q2 = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
       a.q1_target = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
       a.q2_target = MlpNet(obs_ + act_total_, c.hidden, 1, c.negative_slope, false);
+      if (c.guided) {  // start from the guide: a zero residual
+        torch::NoGradGuard guard;
+        a.actor->layers.back()->weight.zero_();
+        a.actor->layers.back()->bias.zero_();
+      }
       hard_copy(*a.actor_target, *a.actor);
       hard_copy(*a.q1_target, *a.q1);
       hard_copy(*a.q2_target, *a.q2);
@@ -245,6 +250,8 @@ class Trainer {
     ec.reward = c_.reward;
     ec.end_on_overload = c_.end_on_overload;
     ec.backend = c_.backend == "mujoco" ? EnvBackend::kMuJoCo : EnvBackend::kQuasiStatic;
+    ec.guided = c_.guided;
+    ec.guide = c_.guide;
     return ec;
   }
   void checkpoint();
@@ -278,7 +285,7 @@ class Trainer {
 
 std::vector<float> Trainer::act(const Eigen::VectorXf& obs, double noise, bool random) {
   std::vector<float> a(act_total_);
-  if (random) {
+  if (random && !c_.guided) {  // (a residual policy explores around its guide from the start)
     for (float& x : a) x = static_cast<float>(rng_.uniform(-1, 1));
     return a;
   }
@@ -325,7 +332,7 @@ void Trainer::update() {
     A2 = torch::cat(parts, 1);
   }
   const torch::Tensor SA = torch::cat({O, A}, 1), SA2 = torch::cat({O2, A2}, 1);
-  const bool delayed = updates_ % c_.policy_delay == 0;
+  const bool delayed = updates_ % c_.policy_delay == 0 && step_ >= c_.actor_start_steps;
   double closs = 0, aloss = 0;
   for (int i = 0; i < n; ++i) {
     Agent& ag = agents_[i];
@@ -345,10 +352,11 @@ void Trainer::update() {
     if (delayed) {
       // replace this agent's action by its actor's; the others' from the buffer
       std::vector<torch::Tensor> parts;
+      const torch::Tensor own = ag.actor->forward(O);
       for (int j = 0; j < n; ++j)
-        parts.push_back(j == i ? ag.actor->forward(O) : A.slice(1, offsets_[j], offsets_[j + 1]));
-      const torch::Tensor aloss_t =
-          -ag.q1->forward(torch::cat({O, torch::cat(parts, 1)}, 1)).mean();
+        parts.push_back(j == i ? own : A.slice(1, offsets_[j], offsets_[j + 1]));
+      torch::Tensor aloss_t = -ag.q1->forward(torch::cat({O, torch::cat(parts, 1)}, 1)).mean();
+      if (c_.residual_penalty > 0.0) aloss_t = aloss_t + c_.residual_penalty * own.pow(2).mean();
       ag.actor_opt->zero_grad();
       aloss_t.backward();
       ag.actor_opt->step();
@@ -377,6 +385,7 @@ void Trainer::export_policy(const std::string& path) {
        wall_before_ +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count()}};
   p.header["observation"] = layout().to_json();
+  if (c_.guided) p.header["guide"] = c_.guide.to_json();
   p.header["n_aerial"] = n_aerial_;
   p.header["n_ground"] = act_sizes_.back();
   save_policy(p, path);

@@ -5,10 +5,17 @@
 #include <mutex>
 #include <thread>
 
+#include "rl/marl_planner.hpp"
+
 namespace ctap::rl {
 
 struct DecentralizedTeam::Agent {
   Mlp actor;  // this agent's own copy
+  // a residual policy's guide, computed by the agent from its own observation
+  bool guided = false;
+  RobotParams robot;
+  EnvConfig env;  // its observation layout and guide
+  int index = 0;
   std::mutex m;
   std::condition_variable cv;
   Eigen::VectorXf inbox, outbox;
@@ -19,6 +26,11 @@ struct DecentralizedTeam::Agent {
   void decide() {
     const auto t0 = std::chrono::steady_clock::now();
     Eigen::VectorXf action = actor.forward(inbox);
+    if (guided)
+      action = (guide_action(robot, env.observation, env.guide, inbox, index) +
+                static_cast<float>(env.guide.residual_scale) * action)
+                   .cwiseMax(-1.0f)
+                   .cwiseMin(1.0f);
     const auto t1 = std::chrono::steady_clock::now();
     latency.push_back(std::chrono::duration<double>(t1 - t0).count());
     outbox = std::move(action);
@@ -36,10 +48,17 @@ struct DecentralizedTeam::Agent {
   }
 };
 
-DecentralizedTeam::DecentralizedTeam(const Policy& policy, bool threaded) : threaded_(threaded) {
+DecentralizedTeam::DecentralizedTeam(const Policy& policy, bool threaded, const RobotParams& robot)
+    : threaded_(threaded) {
+  EnvConfig env;
+  configure_for(policy, env);
   for (const Mlp& actor : policy.actors) {
     auto a = std::make_unique<Agent>();
     a->actor = actor;
+    a->guided = env.guided;
+    a->robot = robot;
+    a->env = env;
+    a->index = static_cast<int>(agents_.size());
     agents_.push_back(std::move(a));
   }
   if (threaded_)

@@ -13,8 +13,10 @@ namespace ctap::rl {
 class DecentralizedTeam {
  public:
   // threaded: one thread per agent; otherwise the agents run one after another on the caller's
-  // thread (same actions, for comparison and for machines without threads to spare)
-  DecentralizedTeam(const Policy& policy, bool threaded);
+  // thread (same actions, for comparison and for machines without threads to spare). A residual
+  // policy's agents add their network's correction to their guide's action (guide.hpp), each
+  // computing its guide for `robot` from its own observation.
+  DecentralizedTeam(const Policy& policy, bool threaded, const RobotParams& robot = {});
   ~DecentralizedTeam();
   DecentralizedTeam(const DecentralizedTeam&) = delete;
   DecentralizedTeam& operator=(const DecentralizedTeam&) = delete;
@@ -23,7 +25,7 @@ class DecentralizedTeam {
   // Hand each agent its observation (a copy into that agent's own mailbox) and collect the actions.
   std::vector<Eigen::VectorXf> act(const std::vector<Eigen::VectorXf>& observations);
   // Every decision's latency per agent [s], measured on the agent's own thread around its forward
-  // pass.
+  // pass (and its guide).
   std::vector<std::vector<double>> latencies() const;
 
  private:

@@ -53,6 +53,10 @@ json TrainConfig::to_json() const {
   j["overload_ends_from_phase"] = overload_ends_from_phase;
   j["target_max_distance"] = target_max_distance;
   j["init_from"] = init_from;
+  j["guided"] = guided;
+  j["guide"] = guide.to_json();
+  j["actor_start_steps"] = actor_start_steps;
+  j["residual_penalty"] = residual_penalty;
   j["reward"] = {{"goal", reward.goal},
                  {"collision", reward.collision},
                  {"coordination", reward.coordination},
@@ -161,6 +165,10 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   read_key(j, "end_on_overload", c.end_on_overload, source);
   read_key(j, "overload_ends_from_phase", c.overload_ends_from_phase, source);
   read_key(j, "target_max_distance", c.target_max_distance, source);
+  read_key(j, "guided", c.guided, source);
+  if (j.contains("guide")) c.guide = GuideConfig::from_json(j.at("guide"), source);
+  read_key(j, "actor_start_steps", c.actor_start_steps, source);
+  read_key(j, "residual_penalty", c.residual_penalty, source);
   if (j.contains("reward")) {
     const json& r = j.at("reward");
     const std::string w = source + ": reward";

@@ -61,6 +61,12 @@ struct TrainConfig {
   // fine-tuning: start from the networks (and optimizer states) of this run folder's checkpoint
   // instead of a random initialization ("" : random, from `seed`)
   std::string init_from;
+  // a residual policy (guide.hpp): each agent's network corrects its guide's action; the actors'
+  // last layers start at zero, so training starts from the guide
+  bool guided = false;
+  GuideConfig guide;
+  long actor_start_steps = 0;     // no actor update before this step (the critics learn first)
+  double residual_penalty = 0.0;  // actor loss + this x the mean squared network output
 
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.

@@ -130,6 +130,33 @@ TEST(Team, RolloutInBothBackendsRunsToAnEnd) {
   }
 }
 
+// A residual policy's agents compute their guides themselves: the rollout (agents in threads,
+// an unguided environment) equals the guided environment stepped with the networks' outputs.
+TEST(Team, AResidualPolicysAgentsAddTheirNetworkToTheirOwnGuide) {
+  Policy p = random_policy(RobotParams{}, {16}, 8);
+  for (Mlp& m : p.actors) m.weights.back() *= 0.1f;  // a small residual
+  p.header["guide"] = GuideConfig{}.to_json();
+  const Scenario s = realworld_scenario();
+  EnvConfig c;
+  c.time_limit = 45.0;
+  const Rollout r = rollout(p, s, c, true, 1);
+  EXPECT_TRUE(r.last.reached) << r.last.distance;
+  EnvConfig guided = c;
+  configure_for(p, guided);
+  ASSERT_TRUE(guided.guided);
+  MultiAgentEnv env(s.robot, guided);
+  std::vector<Eigen::VectorXf> obs = env.reset(s, 1);
+  for (int k = 1; k < r.trajectory.size(); ++k) {
+    std::vector<Eigen::VectorXf> residual;
+    for (int i = 0; i < env.num_agents(); ++i) residual.push_back(p.actors[i].forward(obs[i]));
+    const EnvStep st = env.step(residual);
+    ASSERT_EQ(env.configuration().platform, r.trajectory.configuration(k).platform) << k;
+    obs = st.observations;
+  }
+  p.header["guide"] = {{"speed", -1}};
+  EXPECT_THROW(rollout(p, s, c, false, 1), InputError);
+}
+
 TEST(Team, MismatchedPolicyIsBadInput) {
   Scenario s = realworld_scenario();
   s.robot.aerial_cable_lengths = {1, 1, 1};

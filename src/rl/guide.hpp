@@ -1,0 +1,52 @@
+// The guide of a residual policy: a hand-written decentralized controller that every agent
+// computes alone from its own observation, to which the agent's network adds a learned
+// correction (residual reinforcement learning: Johannink et al. 2019, Silver et al. 2018).
+//
+// Every agent works out the same team intent from what it observes: a platform velocity toward
+// the target, pushed away from the observed boxes by every body and cable that comes near them
+// and slid along a box that blocks the way; each UAV keeps its cable taut in its current
+// direction and eases off when its cable's tension nears its rating; each winch reels at the
+// rate that the platform's motion asks of its cable and pays out or reels in toward a moderate
+// tension. The agent then takes its own part of that intent. With the same observation every
+// agent derives the same intent, so the team coordinates without messages; with noisy sensors
+// their intents differ as their observations do.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "model/robot.hpp"
+
+namespace ctap {
+
+struct ObservationLayout;
+
+struct GuideConfig {
+  double speed = 0.15;          // [m/s] the platform's speed toward the target
+  double slow_radius = 0.3;     // [m] inside it the speed falls linearly toward the target ...
+  double min_speed = 0.25;      // ... down to this fraction of the speed
+  double fade_radius = 0.6;     // [m] inside it the boxes' push fades linearly ...
+  double min_fade = 0.0;        // ... down to this fraction at the target
+  double over_height = 0.6;     // [m] a blocking box's top at most this above: over it, else around
+  double influence = 0.2;       // [m] clearance (over the planning radius) where pushing starts
+  double push = 0.3;            // [m/s] the push at zero clearance
+  double taut_gain = 1.0;       // [1/s] UAV correction toward its cable's length
+  double aerial_tension = 0.6;  // fraction of the rating above which a UAV eases off
+  double ground_tension = 0.15;  // fraction of the rating each winch regulates toward
+  double tension_gain = 0.2;     // [m/s] per unit of tension fraction off the above
+  // the residual's share: the action is guide + residual_scale * network, clamped to [-1, 1]
+  double residual_scale = 0.5;
+  nlohmann::json to_json() const;
+  // a policy header's "guide"; InputError naming `source` when bad
+  static GuideConfig from_json(const nlohmann::json& j, const std::string& source);
+};
+
+// Agent `agent`'s guide action (in [-1, 1], scaled as the environment's actions) from its
+// observation in `layout` (version 2 or 3).
+Eigen::VectorXf guide_action(const RobotParams& robot, const ObservationLayout& layout,
+                             const GuideConfig& config, const Eigen::VectorXf& observation,
+                             int agent);
+
+}  // namespace ctap
