@@ -26,6 +26,8 @@ nlohmann::json GuideConfig::to_json() const {
           {"fade_radius", fade_radius},
           {"min_fade", min_fade},
           {"over_height", over_height},
+          {"repel", repel},
+          {"aerial_repel", aerial_repel},
           {"residual_scale", residual_scale}};
 }
 
@@ -40,15 +42,9 @@ GuideConfig GuideConfig::from_json(const nlohmann::json& j, const std::string& s
                        ", " + std::to_string(hi) + "]");
     out = v.get<double>();
   };
-  for (const auto& [key, value] : j.items()) {
-    (void)value;
-    static const char* known[] = {
-        "speed",          "slow_radius",    "influence",    "push",           "taut_gain",
-        "aerial_tension", "ground_tension", "tension_gain", "residual_scale", "min_speed",
-        "fade_radius",    "min_fade",       "over_height"};
-    if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return key == k; }))
-      throw InputError(source + ": guide." + key + ": unknown key");
-  }
+  const nlohmann::json known = GuideConfig{}.to_json();
+  for (const auto& [key, value] : j.items())
+    if (!known.contains(key)) throw InputError(source + ": guide." + key + ": unknown key");
   number("speed", g.speed, 0.0, 10.0);
   number("slow_radius", g.slow_radius, 1e-3, 10.0);
   number("influence", g.influence, 1e-3, 10.0);
@@ -62,6 +58,8 @@ GuideConfig GuideConfig::from_json(const nlohmann::json& j, const std::string& s
   number("fade_radius", g.fade_radius, 1e-3, 10.0);
   number("min_fade", g.min_fade, 0.0, 1.0);
   number("over_height", g.over_height, -10.0, 10.0);
+  number("repel", g.repel, 0.0, 10.0);
+  number("aerial_repel", g.aerial_repel, 0.0, 10.0);
   return g;
 }
 
@@ -178,7 +176,7 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
       }
       if (escape.norm() > 1e-9) u += share * left * g.speed * escape.normalized();
     }
-    u += push_platform;
+    u += g.repel * push_platform;
   }
   if (u.norm() > g.speed) u *= g.speed / u.norm();
 
@@ -189,7 +187,14 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
     Vec3 dir = rel.norm() > 1e-9 ? Vec3(rel.normalized()) : up;
     if (dir.z() < 0.3) dir = (dir + (0.3 - dir.z()) * up).normalized();  // stay above
     const double L = r.aerial_cable_lengths[i];
-    Vec3 v = u + g.taut_gain * (p + L * dir - s.aerial[i]) + push_aerial[i];
+    Vec3 v = u + g.taut_gain * (p + L * dir - s.aerial[i]);
+    if (const double pushed_uav = push_aerial[i].norm(); pushed_uav > 1e-9) {
+      // as the platform: no motion into the box, plus a share of the push
+      const Vec3 n = push_aerial[i] / pushed_uav;
+      const double into = v.dot(n);
+      if (into < 0.0) v -= std::min(1.0, pushed_uav / (0.25 * g.push)) * into * n;
+      v += g.aerial_repel * push_aerial[i];
+    }
     v -= g.tension_gain * std::max(0.0, s.tension[i] - g.aerial_tension) * dir;
     const double spacing = r.min_uav_distance + 0.15;
     for (int l = 0; l < na; ++l) {

@@ -24,16 +24,20 @@ namespace ctap {
 struct ObservationLayout;
 
 struct GuideConfig {
-  double speed = 0.15;          // [m/s] the platform's speed toward the target
-  double slow_radius = 0.3;     // [m] inside it the speed falls linearly toward the target ...
-  double min_speed = 0.25;      // ... down to this fraction of the speed
-  double fade_radius = 0.6;     // [m] inside it the boxes' push fades linearly ...
-  double min_fade = 0.0;        // ... down to this fraction at the target
-  double over_height = 0.6;     // [m] a blocking box's top at most this above: over it, else around
-  double influence = 0.2;       // [m] clearance (over the planning radius) where pushing starts
-  double push = 0.3;            // [m/s] the push at zero clearance
-  double taut_gain = 1.0;       // [1/s] UAV correction toward its cable's length
-  double aerial_tension = 0.6;  // fraction of the rating above which a UAV eases off
+  double speed = 0.15;        // [m/s] the platform's speed toward the target
+  double slow_radius = 0.3;   // [m] inside it the speed falls linearly toward the target ...
+  double min_speed = 0.25;    // ... down to this fraction of the speed
+  double fade_radius = 0.6;   // [m] inside it the boxes' push fades linearly ...
+  double min_fade = 0.0;      // ... down to this fraction at the target
+  double repel = 0.0;         // the share of the push added to the platform's motion (the rest
+                              // only stops motion into a box)
+  double aerial_repel = 0.5;  // the same for each UAV's own push
+  // [m] a box blocking the platform with its top at most this above it: over it, else around
+  double over_height = 0.6;
+  double influence = 0.2;        // [m] clearance (over the planning radius) where pushing starts
+  double push = 0.3;             // [m/s] the push at zero clearance
+  double taut_gain = 1.0;        // [1/s] UAV correction toward its cable's length
+  double aerial_tension = 0.6;   // fraction of the rating above which a UAV eases off
   double ground_tension = 0.15;  // fraction of the rating each winch regulates toward
   double tension_gain = 0.2;     // [m/s] per unit of tension fraction off the above
   // the residual's share: the action is guide + residual_scale * network, clamped to [-1, 1]
