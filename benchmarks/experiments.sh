@@ -80,7 +80,7 @@ PY
 fi
 run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2
 # the reward ablation: each policy without execution margins, as trained
-for p in shipped no_goal no_collision no_coordination; do
+for p in shipped full no_goal no_collision no_coordination; do
   policy=data/ablation/retrain/$p/policy.ctp
   [ "$p" = shipped ] && policy=data/policy/policy.ctp
   CTAP_POLICY=$policy run "ablation/$p" --count 100 --seed 1 --planners marl \

@@ -50,9 +50,9 @@ struct RewardConfig {
 };
 
 // [m] the learned planners' default obstacle inflation at execution (sides, top), chosen for the
-// shipped policy on validation suites (seeds 2 and 3, not the reported seed 1;
-// data/policy/README.md)
-constexpr double kDefaultObstacleInflation = 0.04, kDefaultObstacleInflationTop = 0.12;
+// shipped residual policy on the validation generator's seed 2 (not the reported seed 1): none,
+// its guide keeps its own distance (data/policy/README.md)
+constexpr double kDefaultObstacleInflation = 0.0, kDefaultObstacleInflationTop = 0.0;
 
 // What the agents observe of the obstacles and cables (a policy file records its layout).
 // Version 2: the `obstacles` nearest boxes to the platform, nearest first, each as (present,
