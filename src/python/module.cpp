@@ -405,7 +405,12 @@ PYBIND11_MODULE(_ctap, m) {
             return array_of(p.actors[k].forward(vector_of(obs, p.observation_size(), "obs")));
           },
           py::arg("agent"), py::arg("obs"),
-          "The agent's action in [-1, 1] for its observation (float32, shape (observation_size,))");
+          "The agent's network output in [-1, 1] for its observation (float32, shape "
+          "(observation_size,)): its action, or for a residual policy (guided) the correction "
+          "that MultiAgentEnv(policy=this) adds to the agent's guide")
+      .def_property_readonly(
+          "guided", [](const rl::Policy& p) { return p.header.contains("guide"); },
+          "Whether this is a residual policy: actions are its guide's plus the scaled network's");
 
   py::class_<PyEnv>(m, "MultiAgentEnv",
                     "The multi-agent environment, PettingZoo's parallel API over numpy: one agent "

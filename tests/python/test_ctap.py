@@ -112,6 +112,19 @@ def test_environment_follows_the_parallel_api():
         env.step({"aerial_0": np.zeros(3), "aerial_1": np.zeros(3)})
 
 
+def test_the_shipped_residual_policy_reaches_the_realworld_target_in_the_environment():
+    policy = ctap.Policy.load()
+    assert policy.guided  # act() gives corrections; the environment adds each agent's guide
+    env = ctap.MultiAgentEnv(ctap.realworld(), time_limit=45.0, policy=policy)
+    obs, infos = env.reset(seed=1)
+    for _ in range(450):
+        obs, rewards, terminations, truncations, infos = env.step(
+            {a: policy.act(a, obs[a]) for a in env.agents})
+        if any(terminations.values()) or any(truncations.values()):
+            break
+    assert infos["aerial_0"]["reached"] and not infos["aerial_0"]["collided"]
+
+
 def test_bench_runs_a_list_of_scenarios_and_reports_progress():
     seen = []
     summary = ctap.bench(ctap.paper_suite(3, 1), planners=["opt", "ompl"],
