@@ -211,15 +211,9 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   std::vector<Eigen::VectorXf> guided;
   if (config_.guided) {
     // guide + scale x residual, each agent from its own observation
-    for (int a = 0; a < num_agents(); ++a) {
-      const Eigen::VectorXf base = guide_action(r, config_.observation, config_.guide, seen_[a], a);
-      if (actions.at(a).size() != base.size())
-        throw std::invalid_argument("MultiAgentEnv::step: an action of another size");
-      guided.push_back((base + static_cast<float>(config_.guide.residual_scale) *
-                                   actions[a].cwiseMax(-1.0f).cwiseMin(1.0f))
-                           .cwiseMax(-1.0f)
-                           .cwiseMin(1.0f));
-    }
+    for (int a = 0; a < num_agents(); ++a)
+      guided.push_back(
+          residual_action(r, config_.observation, config_.guide, seen_[a], a, actions.at(a)));
   }
   const std::vector<Eigen::VectorXf>& act = config_.guided ? guided : actions;
   for (int i = 0; i < na; ++i) {

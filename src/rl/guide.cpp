@@ -125,7 +125,7 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
   for (const Aabb& box : s.boxes) {
     Vec3 on_platform = push(p, box, r.planning.platform);
     for (int i = 0; i < na; ++i) {
-      push_aerial[i] += push(s.aerial[i], box, r.planning.uav);
+      if (i == agent) push_aerial[i] += push(s.aerial[i], box, r.planning.uav);  // its own only
       double t = 0.0;
       segment_box_distance(p, s.aerial[i], box, &t);
       const Vec3 f = push(p + t * (s.aerial[i] - p), box, r.planning.cable);
@@ -214,6 +214,18 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
     }
   }
   return action;
+}
+
+Eigen::VectorXf residual_action(const RobotParams& robot, const ObservationLayout& layout,
+                                const GuideConfig& config, const Eigen::VectorXf& observation,
+                                int agent, const Eigen::VectorXf& residual) {
+  const Eigen::VectorXf base = guide_action(robot, layout, config, observation, agent);
+  if (residual.size() != base.size())
+    throw std::invalid_argument("residual_action: an action of another size");
+  return (base +
+          static_cast<float>(config.residual_scale) * residual.cwiseMax(-1.0f).cwiseMin(1.0f))
+      .cwiseMax(-1.0f)
+      .cwiseMin(1.0f);
 }
 
 }  // namespace ctap

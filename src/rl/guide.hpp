@@ -3,13 +3,13 @@
 // correction (residual reinforcement learning: Johannink et al. 2019, Silver et al. 2018).
 //
 // Every agent works out the same team intent from what it observes: a platform velocity toward
-// the target, pushed away from the observed boxes by every body and cable that comes near them
-// and slid along a box that blocks the way; each UAV keeps its cable taut in its current
-// direction and eases off when its cable's tension nears its rating; each winch reels at the
-// rate that the platform's motion asks of its cable and pays out or reels in toward a moderate
-// tension. The agent then takes its own part of that intent. With the same observation every
-// agent derives the same intent, so the team coordinates without messages; with noisy sensors
-// their intents differ as their observations do.
+// the target that a box near any body or cable stops from moving into it (and pushes away from
+// it by the `repel` share) and that slides along a box that blocks the way; each UAV keeps its
+// cable taut in its current direction and eases off when its cable's tension nears its rating; each
+// winch reels at the rate that the platform's motion asks of its cable and pays out or reels in
+// toward a moderate tension. The agent then takes its own part of that intent. With the same
+// observation every agent derives the same intent, so the team coordinates without messages; with
+// noisy sensors their intents differ as their observations do.
 #pragma once
 
 #include <string>
@@ -52,5 +52,11 @@ struct GuideConfig {
 Eigen::VectorXf guide_action(const RobotParams& robot, const ObservationLayout& layout,
                              const GuideConfig& config, const Eigen::VectorXf& observation,
                              int agent);
+
+// A residual policy's action: the guide's plus residual_scale x the network's `residual`
+// (clamped to [-1, 1] first), clamped to [-1, 1].
+Eigen::VectorXf residual_action(const RobotParams& robot, const ObservationLayout& layout,
+                                const GuideConfig& config, const Eigen::VectorXf& observation,
+                                int agent, const Eigen::VectorXf& residual);
 
 }  // namespace ctap

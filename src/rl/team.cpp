@@ -26,11 +26,7 @@ struct DecentralizedTeam::Agent {
   void decide() {
     const auto t0 = std::chrono::steady_clock::now();
     Eigen::VectorXf action = actor.forward(inbox);
-    if (guided)
-      action = (guide_action(robot, env.observation, env.guide, inbox, index) +
-                static_cast<float>(env.guide.residual_scale) * action)
-                   .cwiseMax(-1.0f)
-                   .cwiseMin(1.0f);
+    if (guided) action = residual_action(robot, env.observation, env.guide, inbox, index, action);
     const auto t1 = std::chrono::steady_clock::now();
     latency.push_back(std::chrono::duration<double>(t1 - t0).count());
     outbox = std::move(action);
