@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+
 namespace ctap {
 
 double point_box_distance(const Vec3& p, const Aabb& box) {
@@ -66,6 +68,73 @@ double segment_box_distance(const Vec3& a, const Vec3& b, const Aabb& box, doubl
   }
   if (t_closest) *t_closest = best_t;
   return best;
+}
+
+double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* direction) {
+  if (count <= 0) return std::numeric_limits<double>::infinity();
+  // the vertex of the Minkowski difference (hull - box) that minimises x . v
+  auto support = [&](const Vec3& x) {
+    int best = 0;
+    for (int j = 1; j < count; ++j)
+      if (x.dot(pts[j]) < x.dot(pts[best])) best = j;
+    return Vec3(pts[best] - (x.array() > 0).select(box.hi, box.lo).matrix());
+  };
+  double scale = 1.0;  // of the coordinates, for the tolerances
+  for (int j = 0; j < count; ++j) scale = std::max(scale, pts[j].cwiseAbs().maxCoeff());
+  scale = std::max({scale, box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()});
+  const double tol = 1e-12 * scale * scale;
+  // the corral: at most four affinely independent vertices in 3D, with convex weights
+  std::array<Vec3, 5> S;
+  std::array<double, 5> w{};
+  int n = 1;
+  S[0] = support(pts[0] - 0.5 * (box.lo + box.hi));  // any vertex
+  w[0] = 1.0;
+  Vec3 x = S[0];
+  for (int major = 0; major < 64; ++major) {
+    const Vec3 v = support(x);
+    if (x.dot(x) - x.dot(v) <= tol) break;  // x is the minimum-norm point
+    if (n == 4) break;                      // cannot happen in exact arithmetic: x = 0
+    S[n] = v;
+    w[n++] = 0.0;
+    for (int minor = 0; minor < 8; ++minor) {
+      // the minimum-norm point of the corral's affine hull: sum a S = y, sum a = 1, S^T y // 1
+      Eigen::Matrix<double, 5, 5> K = Eigen::Matrix<double, 5, 5>::Zero();
+      Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) K(i, j) = S[i].dot(S[j]);
+        K(i, n) = K(n, i) = 1.0;
+      }
+      rhs[n] = 1.0;
+      const Eigen::VectorXd a = K.topLeftCorner(n + 1, n + 1).fullPivLu().solve(rhs.head(n + 1));
+      bool inside = true;
+      for (int i = 0; i < n; ++i) inside = inside && a[i] > 1e-14;
+      if (inside) {
+        for (int i = 0; i < n; ++i) w[i] = a[i];
+        break;
+      }
+      // move from w towards a until a weight reaches zero, and drop the vertices at zero
+      double theta = 1.0;
+      for (int i = 0; i < n; ++i)
+        if (a[i] <= 1e-14 && w[i] - a[i] > 0.0) theta = std::min(theta, w[i] / (w[i] - a[i]));
+      for (int i = 0; i < n; ++i) w[i] = theta * a[i] + (1.0 - theta) * w[i];
+      int kept = 0;
+      for (int i = 0; i < n; ++i)
+        if (w[i] > 1e-14) {
+          S[kept] = S[i];
+          w[kept++] = w[i];
+        }
+      n = std::max(kept, 1);
+    }
+    x.setZero();
+    double total = 0.0;
+    for (int i = 0; i < n; ++i) total += w[i];
+    for (int i = 0; i < n; ++i) x += (w[i] / total) * S[i];
+    if (n == 4) break;  // the origin is inside: they meet
+  }
+  const double d = n == 4 ? 0.0 : x.norm();
+  if (d <= 1e-9 * scale) return 0.0;
+  if (direction) *direction = x / d;
+  return d;
 }
 
 bool segment_crosses_box_interior(const Vec3& a, const Vec3& b, const Aabb& box, double eps) {

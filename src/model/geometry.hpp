@@ -32,6 +32,13 @@ double point_box_signed_distance(const Vec3& p, const Aabb& box);
 double segment_box_distance(const Vec3& a, const Vec3& b, const Aabb& box,
                             double* t_closest = nullptr);
 
+// Exact distance between the convex hull of `count` points and a box (0 when they meet), by
+// Wolfe's minimum-norm-point algorithm on their Minkowski difference, whose vertices are the
+// points minus the box's corners. When they are apart, `direction` (if given) receives the unit
+// normal n of the separating plane of largest margin: min over the points of n . e minus max over
+// the box of n . y equals the distance.
+double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* direction = nullptr);
+
 // Whether the segment [a, b] passes through the open interior of the box shrunk by `eps`
 // (touching a face, edge or corner does not count).
 bool segment_crosses_box_interior(const Vec3& a, const Vec3& b, const Aabb& box, double eps);

@@ -167,30 +167,35 @@ namespace {
 
 // The separating plane of largest margin between points and an axis-aligned box, as a box
 // certificate lambda (rows +x +y +z -x -y -z): maximise m(n) = min_j n.e_j - max_{y in box} n.y
-// over unit n (concave) by supergradient ascent from the best face normal. Interior-point solvers
+// over unit n. Apart, the maximiser is the direction of the shortest vector between the points'
+// hull and the box (hull_box_distance, exact); where they meet, supergradient ascent (m is
+// concave) from the best face normal gives the plane of least penetration. Interior-point solvers
 // converge much faster from this plane than from a face normal: the optimum's certificates are
 // mostly edge and corner planes.
 Eigen::Matrix<double, 6, 1> box_certificate(const std::vector<Vec3>& pts, const Aabb& box, Vec3 n) {
-  auto margin = [&](const Vec3& d, Vec3* grad) {
-    const Vec3 y = (d.array() > 0).select(box.hi, box.lo);  // the box's support point
-    double m = kInf;
-    for (const Vec3& e : pts)
-      if (d.dot(e) < m) {
-        m = d.dot(e);
-        if (grad) *grad = e - y;
+  Vec3 best = n;
+  if (!(hull_box_distance(pts.data(), static_cast<int>(pts.size()), box, &best) > 0.0)) {
+    auto margin = [&](const Vec3& d, Vec3* grad) {
+      const Vec3 y = (d.array() > 0).select(box.hi, box.lo);  // the box's support point
+      double m = kInf;
+      for (const Vec3& e : pts)
+        if (d.dot(e) < m) {
+          m = d.dot(e);
+          if (grad) *grad = e - y;
+        }
+      return m - d.dot(y);
+    };
+    Vec3 g = Vec3::Zero();
+    double best_m = margin(n, &g);  // g: a supergradient at n, kept for the next step
+    for (int it = 0; it < 40; ++it) {
+      const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12);
+      if (step.norm() < 1e-12) break;
+      n = step.normalized();
+      const double m = margin(n, &g);
+      if (m > best_m) {
+        best_m = m;
+        best = n;
       }
-    return m - d.dot(y);
-  };
-  Vec3 best = n, g = Vec3::Zero();
-  double best_m = margin(n, &g);  // g: a supergradient at n, kept for the next step
-  for (int it = 0; it < 40; ++it) {
-    const Vec3 step = n + (0.5 / (it + 1)) * g / std::max(g.norm(), 1e-12);
-    if (step.norm() < 1e-12) break;
-    n = step.normalized();
-    const double m = margin(n, &g);
-    if (m > best_m) {
-      best_m = m;
-      best = n;
     }
   }
   // just inside |A^T lambda| <= 1, so the solver does not start on that constraint

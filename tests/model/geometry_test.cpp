@@ -5,6 +5,10 @@
 #include <fcl/narrowphase/distance.h>
 #include <Eigen/Geometry>
 
+#include <cmath>
+#include <limits>
+#include <vector>
+
 #include "model/obstacle.hpp"
 #include "model/random.hpp"
 
@@ -89,6 +93,61 @@ TEST(Geometry, SegmentBoxMatchesDenseSampling) {
     const Vec3 a = random_point(rng, 1.5), b = random_point(rng, 1.5);
     EXPECT_NEAR(segment_box_distance(a, b, box), sampled_segment_box_distance(a, b, box), 1e-9);
   }
+}
+
+TEST(Geometry, HullBoxDistanceOfAPointAndASegmentIsTheirs) {
+  Rng rng(11);
+  for (int n = 0; n < 2000; ++n) {
+    const Aabb box = random_box(rng);
+    const Vec3 ab[2] = {random_point(rng, 1.5), random_point(rng, 1.5)};
+    EXPECT_NEAR(hull_box_distance(ab, 1, box), point_box_distance(ab[0], box), 1e-9);
+    EXPECT_NEAR(hull_box_distance(ab, 2, box), segment_box_distance(ab[0], ab[1], box), 1e-9);
+  }
+}
+
+// The distance between a hull and a box is the largest margin of a separating plane (duality):
+// the direction returned attains it, no direction exceeds it, and points of the hull come close.
+TEST(Geometry, HullBoxDistanceIsTheLargestSeparatingMargin) {
+  Rng rng(12);
+  auto margin = [](const std::vector<Vec3>& pts, const Aabb& box, const Vec3& d) {
+    double m = std::numeric_limits<double>::infinity();
+    for (const Vec3& e : pts) m = std::min(m, d.dot(e));
+    return m - d.dot((d.array() > 0).select(box.hi, box.lo).matrix());
+  };
+  int apart = 0, meet = 0;
+  for (int n = 0; n < 500; ++n) {
+    const Aabb box = random_box(rng);
+    std::vector<Vec3> pts(3 + n % 6);
+    const Vec3 c = random_point(rng, 1.5);
+    for (Vec3& p : pts) p = c + random_point(rng, 0.6);
+    Vec3 dir = Vec3::Zero();
+    const double d = hull_box_distance(pts.data(), static_cast<int>(pts.size()), box, &dir);
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 4000; ++k) {  // random convex combinations
+      Eigen::VectorXd w(pts.size());
+      for (int j = 0; j < w.size(); ++j) w[j] = std::pow(rng.uniform(0.0, 1.0), 4);
+      Vec3 q = Vec3::Zero();
+      for (size_t j = 0; j < pts.size(); ++j) q += w[j] / w.sum() * pts[j];
+      const double qd = point_box_distance(q, box);
+      EXPECT_GE(qd, d - 1e-9);
+      sampled = std::min(sampled, qd);
+    }
+    for (const Vec3& p : pts) sampled = std::min(sampled, point_box_distance(p, box));
+    EXPECT_LE(d, sampled + 1e-12);
+    EXPECT_LE(sampled, d + 0.05);
+    for (int k = 0; k < 200; ++k)
+      EXPECT_LE(margin(pts, box, random_point(rng, 1.0).normalized()), d + 1e-9);
+    if (d > 0.0) {
+      ++apart;
+      EXPECT_NEAR(dir.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(margin(pts, box, dir), d, 1e-9);
+    } else {
+      ++meet;
+      EXPECT_LE(sampled, 0.05);
+    }
+  }
+  EXPECT_GT(apart, 100);
+  EXPECT_GT(meet, 20);
 }
 
 TEST(Geometry, SegmentThroughBoxHasZeroDistance) {
