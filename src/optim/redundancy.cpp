@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -67,11 +68,22 @@ Eigen::Vector4d least_violation(const TensionSegment& seg, const Eigen::Vector4d
   return t0 + best * n;
 }
 
-// Four cables, fixed-size (the resolve evaluates these thousands of times); false: W is
-// rank-deficient, use the general path.
+// Four cables' regular tensions, fixed-size (the resolve evaluates these thousands of times),
+// with what their derivatives need.
+struct Regular4 {
+  Eigen::Matrix<double, 3, 4> W;  // unit cable directions from the platform
+  Eigen::Vector4d t;
+  bool feasible = false;
+  int active = -1;    // feasible: the cable held at a bound (an end of the segment), or -1
+  Eigen::Matrix3d K;  // active < 0: (W D W^T)^-1; else the inverse of W without that column
+  Vec3 nu;            // active < 0: the equilibrium's multiplier, t = mid + D W^T nu
+  Eigen::Vector4d d;  // D: the squared half-ranges
+};
+
+// false: W is rank-deficient, use the general path
 bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec3* aerial,
-                       Eigen::Vector4d& t, bool* feasible) {
-  Eigen::Matrix<double, 3, 4> W;
+                       Regular4& out) {
+  Eigen::Matrix<double, 3, 4>& W = out.W;
   Eigen::Vector4d lo, hi, mid, w;
   const int na = robot.n_aerial();
   for (int c = 0; c < 4; ++c) {
@@ -80,18 +92,65 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
     lo[c] = robot.tension_min;
     hi[c] = robot.tension_max(c);
     mid[c] = robot.tension_mid(c);
-    w[c] = 1.0 / (robot.tension_half_range(c) * robot.tension_half_range(c));
+    out.d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
+    w[c] = 1.0 / out.d[c];
   }
   const TensionSegment seg = tension_segment(W, robot.weight(), lo, hi);
   if (!seg.valid) return false;
-  *feasible = seg.feasible();
-  if (!*feasible) {
-    t = least_violation(seg, lo, hi);
+  out.feasible = seg.feasible();
+  if (!out.feasible) {
+    out.t = least_violation(seg, lo, hi);
     return true;
   }
   // minimise sum w (t0 + lambda n - mid)^2 over the feasible segment
-  const double lambda = -seg.n.cwiseProduct(w).dot(seg.t0 - mid) / seg.n.cwiseProduct(w).dot(seg.n);
-  t = seg.t0 + std::clamp(lambda, seg.lambda_lo, seg.lambda_hi) * seg.n;
+  const double free = -seg.n.cwiseProduct(w).dot(seg.t0 - mid) / seg.n.cwiseProduct(w).dot(seg.n);
+  const double lambda = std::clamp(free, seg.lambda_lo, seg.lambda_hi);
+  out.t = seg.t0 + lambda * seg.n;
+  if (lambda == free) {
+    out.active = -1;
+    const Eigen::Matrix3d S = W * out.d.asDiagonal() * W.transpose();
+    out.K = S.inverse();
+    out.nu = out.K * (Vec3(0.0, 0.0, robot.weight()) - W * mid);
+  } else {  // the cable whose bound ends the segment there
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 4; ++c) {
+      if (std::abs(seg.n[c]) < 1e-12) continue;
+      const double gap = std::min(std::abs(out.t[c] - lo[c]), std::abs(out.t[c] - hi[c]));
+      if (gap < nearest) {
+        nearest = gap;
+        out.active = c;
+      }
+    }
+    Eigen::Matrix3d M;
+    for (int c = 0, col = 0; c < 4; ++c)
+      if (c != out.active) M.col(col++) = W.col(c);
+    out.K = M.inverse();
+  }
+  return true;
+}
+
+// The change of feasible regular tensions for a change dW of the cable directions, from the
+// optimality conditions. Interior: t = mid + D W^T nu with W t = f, so
+// dt = D dW^T nu - D W^T (W D W^T)^-1 (dW t + W D dW^T nu). At an end of the segment the active
+// cable keeps its bound and the other three the equilibrium: W_-a dt_-a = -dW t.
+Eigen::Vector4d regular_tension_change(const Regular4& r, const Eigen::Matrix<double, 3, 4>& dW) {
+  Eigen::Vector4d dt;
+  if (r.active < 0) {
+    const Eigen::Vector4d dWnu = r.d.cwiseProduct(dW.transpose() * r.nu);  // D dW^T nu
+    dt = dWnu - r.d.asDiagonal() * r.W.transpose() * (r.K * (dW * r.t + r.W * dWnu));
+  } else {
+    const Vec3 rest = -r.K * (dW * r.t);
+    for (int c = 0, j = 0; c < 4; ++c) dt[c] = c == r.active ? 0.0 : rest[j++];
+  }
+  return dt;
+}
+
+bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec3* aerial,
+                       Eigen::Vector4d& t, bool* feasible) {
+  Regular4 r;
+  if (!regular_tensions4(robot, platform, aerial, r)) return false;
+  t = r.t;
+  *feasible = r.feasible;
   return true;
 }
 
@@ -218,6 +277,49 @@ void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* 
   }
 }
 
+bool RedundancyProblem::analytic_tensions(const State& s, int k,
+                                          const std::vector<std::array<Vec3, 2>>& basis,
+                                          Residuals& out) const {
+  if (m_ != 4) return false;
+  std::vector<Vec3>& a = aerial_scratch_;
+  a.resize(n_aerial_);
+  for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
+  Regular4 reg;
+  if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.feasible) return false;
+  const int rows = 2 * m_;
+  double* r = out.begin(rows);
+  for (int c = 0; c < m_; ++c) {
+    r[c] = tension_scale_[c] * (reg.t[c] - mid_[c]);
+    r[m_ + c] = 0.0;  // within the bounds
+  }
+  auto column = [&](int col, const Eigen::Matrix<double, 3, 4>& dW) {
+    const Eigen::Vector4d dt = regular_tension_change(reg, dW);
+    double* J = out.column(col);
+    for (int c = 0; c < m_; ++c) {
+      J[c] = tension_scale_[c] * dt[c];
+      J[m_ + c] = 0.0;
+    }
+  };
+  Eigen::Matrix<double, 3, 4> dW;
+  if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
+    for (int j = 0; j < 3; ++j) {
+      dW.setZero();
+      for (int c = n_aerial_; c < m_; ++c) {
+        const Vec3 w = reg.W.col(c);
+        const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
+        dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
+      }
+      column(p_column(k) + j, dW);
+    }
+  for (int i = 0; i < n_aerial_; ++i)
+    for (int j = 0; j < 2; ++j) {
+      dW.setZero();
+      dW.col(i) = basis[k * n_aerial_ + i][j];  // d normalize(u + h b) / dh, b orthogonal to u
+      column(u_column(k, i) + j, dW);
+    }
+  return true;
+}
+
 RedundancyProblem::State RedundancyProblem::retract(const State& s,
                                                     const Eigen::VectorXd& d) const {
   State out = s;
@@ -297,8 +399,9 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
       }
     }
   }
-  // tension regularity and bounds per knot: central differences in the knot's coordinates (the
-  // regular tensions have no closed-form derivative where a bound is active)
+  // tension regularity and bounds per knot: in closed form where four cables' tensions are
+  // feasible, otherwise central differences in the knot's coordinates (the least-violation
+  // tensions and the general statics have no closed-form derivative)
   const double h = 1e-6;
   const int rows = 2 * m_;
   std::array<double, 64> minus_buf;  // the residuals at the minus side of a difference
@@ -309,6 +412,7 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
     for (int q = 0; q < rows; ++q) column[q] = (column[q] - minus[q]) / (2 * h);
   };
   for (int k = 1; k <= N_; ++k) {
+    if (jacobians && analytic_tensions(s, k, basis, out)) continue;
     tension_residuals(s.p[k], s.u[k].data(), out.begin(rows));
     if (!jacobians) continue;
     if (platform_moves(k))

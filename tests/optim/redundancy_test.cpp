@@ -155,6 +155,47 @@ TEST(Redundancy, GradientMatchesFiniteDifferences) {
   }
 }
 
+// The tension terms alone (the other weights zero, tensions weighted heavily), so that the closed
+// form of the regular tensions' derivative (feasible knots: an interior optimum on the segment, or
+// one end of it) and the differenced one (infeasible knots) are each checked tightly.
+TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  TranscriptionOptions topt;
+  topt.weights.path = topt.weights.aerial = topt.weights.time = 0.0;
+  topt.weights.tension = 100.0;
+  const Transcription tr(s, topt);
+  const Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
+  std::mt19937 rng(8);
+  std::normal_distribution<double> normal;
+  const RedundancyProblem problem(tr, x, {});
+  int checked = 0;
+  for (double size : {0.02, 0.1, 0.4}) {
+    for (int rep = 0; rep < 4; ++rep) {
+      Eigen::VectorXd shake(problem.dimension());
+      for (int j = 0; j < shake.size(); ++j) shake[j] = size * normal(rng);
+      shake[shake.size() - 1] = 0.0;
+      RedundancyProblem::State st = problem.retract(problem.start(), shake);
+      st.T = 30.0 * problem.start().T;  // no speed penalty
+      Eigen::VectorXd g;
+      KnotBandedMatrix h = problem.hessian_shape();
+      problem.linearize(st, g, h);
+      for (int trial = 0; trial < 5; ++trial) {
+        Eigen::VectorXd d(problem.dimension());
+        for (int j = 0; j < d.size(); ++j) d[j] = normal(rng);
+        d[d.size() - 1] = 0.0;
+        const double eps = 1e-6;
+        const double fd = (problem.cost(problem.retract(st, eps * d)) -
+                           problem.cost(problem.retract(st, -eps * d))) /
+                          (2 * eps);
+        EXPECT_NEAR(g.dot(d), fd, 1e-6 * std::max(1.0, std::abs(fd)))
+            << "shake " << size << " trial " << trial;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 60);
+}
+
 // With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
 // guess might have them), resolving lowers the reduced cost and recovers the optimum's UAV
 // placements; the UAVs stay on their cable spheres and the tensions in equilibrium.
