@@ -105,7 +105,7 @@ double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* dire
         K(i, n) = K(n, i) = 1.0;
       }
       rhs[n] = 1.0;
-      const Eigen::VectorXd a = K.topLeftCorner(n + 1, n + 1).fullPivLu().solve(rhs.head(n + 1));
+      const Eigen::VectorXd a = K.topLeftCorner(n + 1, n + 1).partialPivLu().solve(rhs.head(n + 1));
       bool inside = true;
       for (int i = 0; i < n; ++i) inside = inside && a[i] > 1e-14;
       if (inside) {

@@ -286,19 +286,13 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
   for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
   Regular4 reg;
   if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.feasible) return false;
-  const int rows = 2 * m_;
-  double* r = out.begin(rows);
-  for (int c = 0; c < m_; ++c) {
-    r[c] = tension_scale_[c] * (reg.t[c] - mid_[c]);
-    r[m_ + c] = 0.0;  // within the bounds
-  }
+  // the regularity residuals; those of the bounds are zero within them and left out
+  double* r = out.begin(m_);
+  for (int c = 0; c < m_; ++c) r[c] = tension_scale_[c] * (reg.t[c] - mid_[c]);
   auto column = [&](int col, const Eigen::Matrix<double, 3, 4>& dW) {
     const Eigen::Vector4d dt = regular_tension_change(reg, dW);
     double* J = out.column(col);
-    for (int c = 0; c < m_; ++c) {
-      J[c] = tension_scale_[c] * dt[c];
-      J[m_ + c] = 0.0;
-    }
+    for (int c = 0; c < m_; ++c) J[c] = tension_scale_[c] * dt[c];
   };
   Eigen::Matrix<double, 3, 4> dW;
   if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u

@@ -99,8 +99,9 @@ class RedundancyProblem {
   Vec3 aerial(const State& s, int k, int i) const;
   // the 2m tension residuals of a knot's platform p and UAV directions u[0, n_aerial), into r
   void tension_residuals(const Vec3& p, const Vec3* u, double* r) const;
-  // the same residuals of knot k with their Jacobian columns in closed form, appended to out; false
-  // (nothing appended) where they have none: not four cables, or no feasible tensions
+  // knot k's regularity residuals (those of the bounds are zero here) with their Jacobian columns
+  // in closed form, appended to out; false (nothing appended) where there is no closed form: not
+  // four cables, or no feasible tensions
   bool analytic_tensions(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                          Residuals& out) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
