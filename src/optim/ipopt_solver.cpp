@@ -273,6 +273,19 @@ void set_option(Ipopt::IpoptApplication& app, const std::string& name, const std
   if (!ok) throw InputError(where + ": invalid value '" + value + "'");
 }
 
+// A fresh application with a fresh options list, over the registered options and journalist of
+// one made once per thread: registering Ipopt's few hundred options took a twentieth of a warm
+// solve. Ipopt's reference counts are not atomic, so nothing here is shared between threads. An
+// output file adds a journal to the journalist: such a solve gets an application of its own.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(const OptimizerOptions& options) {
+  for (const auto& option : options.ipopt)
+    if (option.first == "output_file") return IpoptApplicationFactory();
+  thread_local const Ipopt::SmartPtr<Ipopt::IpoptApplication> registry = IpoptApplicationFactory();
+  return new Ipopt::IpoptApplication(
+      registry->RegOptions(), new Ipopt::OptionsList(registry->RegOptions(), registry->Jnlst()),
+      registry->Jnlst());
+}
+
 }  // namespace
 
 OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
@@ -344,7 +357,7 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                                                  options.max_cpu_time, options.deadline);
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_application(options);
   app->Options()->SetIntegerValue("print_level", options.print_level);
   app->Options()->SetStringValue("sb", "yes");  // no banner
   app->Options()->SetNumericValue("tol", options.tolerance);
