@@ -185,7 +185,7 @@ int run(int argc, char** argv) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     guesses.emplace_back("marl",
                          ro.last.reached ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
-    // the hybrid's guess: the rollout shortcut and joined to the target
+    // the hybrid's guess for its primal and estimated starts: the rollout shortcut
     std::optional<Trajectory> shortcut;
     double shortcut_s = guess_time.back();
     if (ro.last.reached) {

@@ -19,9 +19,10 @@ namespace ctap {
 
 namespace {
 
-// The hybrid planner: the learned agents rolled out in the quasi-static model, shortcut, warm-start
-// the optimizer. A rollout that does not reach the target is replaced by the sampling planner's
-// path; a solve that fails returns the learned rollout, marked unrefined.
+// The hybrid planner: the learned agents rolled out in the quasi-static model, warm-start the
+// optimizer (the rollout resolved, or shortcut for the other starts). A rollout that does not reach
+// the target is replaced by the sampling planner's path; a solve that fails returns the learned
+// rollout, marked unrefined.
 class HybridPlanner : public OfflinePlanner {
  public:
   // `warm` starts from the learned guess, `cold` from the sampling seed (the warm-start study:
@@ -63,9 +64,11 @@ class HybridPlanner : public OfflinePlanner {
     std::optional<Trajectory> guess;
     std::string guess_name = "marl rollout", note;
     double guess_s = rollout_s;
-    if (ro.last.reached) {
+    if (ro.last.reached && warm.resolve_redundancy) {
+      guess = ro.trajectory;  // the resolve straightens it for the optimizer's own cost
+    } else if (ro.last.reached) {
       // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
-      // (the warm-start study in benchmarks/README.md)
+      // at Ipopt's defaults (the warm-start study in benchmarks/README.md)
       const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler);
       guess_s += sc.time_s;
       if (sc.solved) {

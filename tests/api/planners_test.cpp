@@ -184,11 +184,13 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
     opt.hybrid_start = start;
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);
-    EXPECT_EQ(r.initial_guess, "marl rollout, shortcut") << start;
+    // the resolve straightens the rollout itself; the other starts take it shortcut
+    EXPECT_EQ(r.initial_guess, start == "resolved" ? "marl rollout" : "marl rollout, shortcut")
+        << start;
     EXPECT_EQ(r.solver_status, "Solve_Succeeded") << start;
     std::cerr << start << ": " << r.iterations << " iterations\n";
     // no start is further from the optimum than the one before it, and the resolved one is
-    // nearer than the guess's own point (9, 9, 2 iterations on this case)
+    // nearer than the guess's own point (10, 9, 2 iterations on this case)
     if (previous > 0) {
       EXPECT_LE(r.iterations, previous) << start;
     }

@@ -241,7 +241,7 @@ TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
   }
 }
 
-// From the hybrid's own guess (the shipped policy's rollout, shortcut) on a paper case where the
+// From the hybrid's own guess (the shipped policy's rollout) on a paper case where the
 // learned path passes an obstacle away from the optimum's: one round against the guess's planes
 // stops about 1 % above the optimum's cost (a plane lets a body slide along a face, not round an
 // edge); rounds with re-derived planes come within 0.1 % of it and leave the estimate a KKT
@@ -254,11 +254,8 @@ TEST(Redundancy, PlaneRoundsBringALearnedGuessNearTheOptimum) {
   const rl::Rollout rollout =
       rl::planning_rollout(policy, s, 1, kDefaultObstacleInflation, kDefaultObstacleInflationTop);
   ASSERT_TRUE(rollout.last.reached);
-  const sampling::SamplerResult guess =
-      sampling::shortcut_path(s, rollout.trajectory, sampling::SamplerOptions{});
-  ASSERT_TRUE(guess.solved);
   const Transcription tr(s, {});
-  const Eigen::VectorXd x0 = tr.initial_point(guess.trajectory);
+  const Eigen::VectorXd x0 = tr.initial_point(rollout.trajectory);
   auto gap = [&](const Eigen::VectorXd& x) { return tr.nlp().cost(x.data()) / cold.objective - 1; };
   RedundancyOptions single;  // as many steps, one set of planes
   single.plane_rounds = 1;
