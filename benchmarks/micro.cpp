@@ -75,6 +75,28 @@ void BM_SegmentBoxDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_SegmentBoxDistance);
 
+// The hull of four points (a cable's sweep over an interval: within 0.2 m of each other, anywhere
+// within 1 m of a box, 6 of the 256 meeting it) against the box, with the separating direction
+// (the certificates' start, optim/transcription.cpp)
+void BM_HullBoxDistance(benchmark::State& state) {
+  const Aabb box = Obstacle::cuboid({0.45, -0.498, 0}, {0.4, 0.4, 0.8}).bounds();
+  Rng rng(1);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 256; ++i) {
+    const Vec3 c(rng.uniform(-0.5, 1.4), rng.uniform(-1.5, 0.5), rng.uniform(-0.5, 1.8));
+    for (int j = 0; j < 4; ++j)
+      pts.push_back(c +
+                    Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1)));
+  }
+  size_t k = 0;
+  Vec3 n;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(hull_box_distance(&pts[k & 1020], 4, box, &n));
+    k += 4;
+  }
+}
+BENCHMARK(BM_HullBoxDistance);
+
 void BM_ConfigurationClearance(benchmark::State& state) {
   const Scenario s = realworld_scenario();
   const Configuration q = s.start_configuration();

@@ -98,14 +98,16 @@ double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* dire
     w[n++] = 0.0;
     for (int minor = 0; minor < 8; ++minor) {
       // the minimum-norm point of the corral's affine hull: sum a S = y, sum a = 1, S^T y // 1
-      Eigen::Matrix<double, 5, 5> K = Eigen::Matrix<double, 5, 5>::Zero();
-      Eigen::Matrix<double, 5, 1> rhs = Eigen::Matrix<double, 5, 1>::Zero();
+      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
+      using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 5, 1>;
+      Small K = Small::Zero(n + 1, n + 1);
+      SmallVec rhs = SmallVec::Zero(n + 1);
       for (int i = 0; i < n; ++i) {
         for (int j = 0; j < n; ++j) K(i, j) = S[i].dot(S[j]);
         K(i, n) = K(n, i) = 1.0;
       }
       rhs[n] = 1.0;
-      const Eigen::VectorXd a = K.topLeftCorner(n + 1, n + 1).partialPivLu().solve(rhs.head(n + 1));
+      const SmallVec a = K.partialPivLu().solve(rhs);
       bool inside = true;
       for (int i = 0; i < n; ++i) inside = inside && a[i] > 1e-14;
       if (inside) {
