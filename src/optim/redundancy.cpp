@@ -74,10 +74,11 @@ struct Regular4 {
   Eigen::Matrix<double, 3, 4> W;  // unit cable directions from the platform
   Eigen::Vector4d t;
   bool feasible = false;
-  int active = -1;    // feasible: the cable held at a bound (an end of the segment), or -1
-  Eigen::Matrix3d K;  // active < 0: (W D W^T)^-1; else the inverse of W without that column
-  Vec3 nu;            // active < 0: the equilibrium's multiplier, t = mid + D W^T nu
-  Eigen::Vector4d d;  // D: the squared half-ranges
+  int active = -1;         // feasible: the cable held at a bound (an end of the segment), or -1
+  Eigen::Matrix3d K;       // active < 0: (W D W^T)^-1; else the inverse of W without that column
+  Vec3 nu;                 // active < 0: the equilibrium's multiplier, t = mid + D W^T nu
+  Eigen::Vector4d d;       // D: the squared half-ranges
+  bool derivable = false;  // feasible and K exists (the three other cables span space)
 };
 
 // false: W is rank-deficient, use the general path
@@ -111,6 +112,7 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
     const Eigen::Matrix3d S = W * out.d.asDiagonal() * W.transpose();
     out.K = S.inverse();
     out.nu = out.K * (Vec3(0.0, 0.0, robot.weight()) - W * mid);
+    out.derivable = true;
   } else {  // the cable whose bound ends the segment there
     double nearest = std::numeric_limits<double>::infinity();
     for (int c = 0; c < 4; ++c) {
@@ -124,7 +126,8 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
     Eigen::Matrix3d M;
     for (int c = 0, col = 0; c < 4; ++c)
       if (c != out.active) M.col(col++) = W.col(c);
-    out.K = M.inverse();
+    out.derivable = std::abs(M.determinant()) > 1e-9;
+    if (out.derivable) out.K = M.inverse();
   }
   return true;
 }
@@ -285,7 +288,7 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
   a.resize(n_aerial_);
   for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
   Regular4 reg;
-  if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.feasible) return false;
+  if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.derivable) return false;
   // the regularity residuals; those of the bounds are zero within them and left out
   double* r = out.begin(m_);
   for (int c = 0; c < m_; ++c) r[c] = tension_scale_[c] * (reg.t[c] - mid_[c]);

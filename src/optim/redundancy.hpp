@@ -101,7 +101,7 @@ class RedundancyProblem {
   void tension_residuals(const Vec3& p, const Vec3* u, double* r) const;
   // knot k's regularity residuals (those of the bounds are zero here) with their Jacobian columns
   // in closed form, appended to out; false (nothing appended) where there is no closed form: not
-  // four cables, or no feasible tensions
+  // four cables, no feasible tensions, or the cables other than one at its bound not spanning space
   bool analytic_tensions(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                          Residuals& out) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
