@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <thread>
+#include <vector>
 
+#include "model/geometry.hpp"
 #include "model/scenario.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/transcription.hpp"
@@ -28,12 +30,13 @@ TEST(Optimizer, SolvesTheRealWorldCase) {
 }
 
 // Certificates from the geometry are valid (lambda >= 0, |A^T lambda| <= 1) and separate each
-// swept body at least as well as the best face plane, better where it passes an edge.
+// swept body at least as well as the best face plane, better where it passes an edge; a body clear
+// of its box gets the largest margin there is (0.98 x its hull's distance to the box).
 TEST(Optimizer, GeometricCertificatesAreValidAndBeatTheBestFace) {
   const Scenario s = realworld_scenario();
   const Transcription tr(s, {});
   const Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
-  int better = 0;
+  int better = 0, apart = 0;
   for (const SweptBody& b : tr.swept_bodies()) {
     const Halfspaces& h = s.obstacles[b.obstacle].halfspaces();
     const Eigen::VectorXd lambda = x.segment(b.dual, h.A.rows());
@@ -49,8 +52,17 @@ TEST(Optimizer, GeometricCertificatesAreValidAndBeatTheBestFace) {
       margin = std::min(margin, (h.A * e.eval(x.data()) - h.b).dot(lambda));
     EXPECT_GE(margin, 0.98 * face - 1e-12);
     better += margin > face + 1e-3;
+    std::vector<Vec3> pts;
+    for (const PointRef& e : b.points) pts.push_back(e.eval(x.data()));
+    const double d = hull_box_distance(pts.data(), static_cast<int>(pts.size()),
+                                       s.obstacles[b.obstacle].bounds());
+    if (d > 0.0) {
+      EXPECT_NEAR(margin, 0.98 * d, 1e-9);
+      ++apart;
+    }
   }
   EXPECT_GT(better, 0);
+  EXPECT_GT(apart, static_cast<int>(tr.swept_bodies().size()) / 2);
 }
 
 // A re-solve of a slightly changed problem from the previous solution's whole point and
