@@ -97,7 +97,8 @@ double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* dire
     S[n] = v;
     w[n++] = 0.0;
     for (int minor = 0; minor < 8; ++minor) {
-      // the minimum-norm point of the corral's affine hull: sum a S = y, sum a = 1, S^T y // 1
+      // the minimum-norm point y = sum a_i S_i of the corral's affine hull (sum a_i = 1): the
+      // bordered system [S^T S, 1; 1^T, 0] (a, -y . y) = (0, 1)
       using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 5, 5>;
       using SmallVec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 5, 1>;
       Small K = Small::Zero(n + 1, n + 1);
