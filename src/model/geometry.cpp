@@ -93,7 +93,6 @@ double hull_box_distance(const Vec3* pts, int count, const Aabb& box, Vec3* dire
   for (int major = 0; major < 64; ++major) {
     const Vec3 v = support(x);
     if (x.dot(x) - x.dot(v) <= tol) break;  // x is the minimum-norm point
-    if (n == 4) break;                      // cannot happen in exact arithmetic: x = 0
     S[n] = v;
     w[n++] = 0.0;
     for (int minor = 0; minor < 8; ++minor) {

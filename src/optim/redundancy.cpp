@@ -74,11 +74,15 @@ struct Regular4 {
   Eigen::Matrix<double, 3, 4> W;  // unit cable directions from the platform
   Eigen::Vector4d t;
   bool feasible = false;
-  int active = -1;         // feasible: the cable held at a bound (an end of the segment), or -1
-  Eigen::Matrix3d K;       // active < 0: (W D W^T)^-1; else the inverse of W without that column
-  Vec3 nu;                 // active < 0: the equilibrium's multiplier, t = mid + D W^T nu
-  Eigen::Vector4d d;       // D: the squared half-ranges
-  bool derivable = false;  // feasible and K exists (the three other cables span space)
+  Eigen::Vector4d n;    // feasible: the segment's direction (W n = 0) ...
+  bool at_end = false;  // ... and whether t is at one of its ends, not inside
+  Eigen::Vector4d d;    // D: the squared half-ranges
+  // set by derivative_data: the cable held at a bound at an end of the segment (-1: inside);
+  // K = (W D W^T)^-1 inside, else the inverse of W without the active column; inside, the
+  // equilibrium's multiplier nu, t = mid + D W^T nu
+  int active = -1;
+  Eigen::Matrix3d K;
+  Vec3 nu;
 };
 
 // false: W is rank-deficient, use the general path
@@ -107,28 +111,39 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
   const double free = -seg.n.cwiseProduct(w).dot(seg.t0 - mid) / seg.n.cwiseProduct(w).dot(seg.n);
   const double lambda = std::clamp(free, seg.lambda_lo, seg.lambda_hi);
   out.t = seg.t0 + lambda * seg.n;
-  if (lambda == free) {
-    out.active = -1;
-    const Eigen::Matrix3d S = W * out.d.asDiagonal() * W.transpose();
-    out.K = S.inverse();
-    out.nu = out.K * (Vec3(0.0, 0.0, robot.weight()) - W * mid);
-    out.derivable = true;
-  } else {  // the cable whose bound ends the segment there
-    double nearest = std::numeric_limits<double>::infinity();
-    for (int c = 0; c < 4; ++c) {
-      if (std::abs(seg.n[c]) < 1e-12) continue;
-      const double gap = std::min(std::abs(out.t[c] - lo[c]), std::abs(out.t[c] - hi[c]));
-      if (gap < nearest) {
-        nearest = gap;
-        out.active = c;
-      }
-    }
-    Eigen::Matrix3d M;
-    for (int c = 0, col = 0; c < 4; ++c)
-      if (c != out.active) M.col(col++) = W.col(c);
-    out.derivable = std::abs(M.determinant()) > 1e-9;
-    if (out.derivable) out.K = M.inverse();
+  out.n = seg.n;
+  out.at_end = lambda != free;
+  return true;
+}
+
+// What regular_tension_change needs of feasible tensions r (only the Jacobian's evaluations pay
+// for it); false where there is no closed form: the three cables besides the one at its bound do
+// not span space.
+bool derivative_data(const RobotParams& robot, Regular4& r) {
+  if (!r.at_end) {
+    r.active = -1;
+    Eigen::Vector4d mid;
+    for (int c = 0; c < 4; ++c) mid[c] = robot.tension_mid(c);
+    const Eigen::Matrix3d S = r.W * r.d.asDiagonal() * r.W.transpose();
+    r.K = S.inverse();
+    r.nu = r.K * (Vec3(0.0, 0.0, robot.weight()) - r.W * mid);
+    return true;
   }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int c = 0; c < 4; ++c) {
+    if (std::abs(r.n[c]) < 1e-12) continue;
+    const double gap =
+        std::min(std::abs(r.t[c] - robot.tension_min), std::abs(r.t[c] - robot.tension_max(c)));
+    if (gap < nearest) {
+      nearest = gap;
+      r.active = c;
+    }
+  }
+  Eigen::Matrix3d M;
+  for (int c = 0, col = 0; c < 4; ++c)
+    if (c != r.active) M.col(col++) = r.W.col(c);
+  if (!(std::abs(M.determinant()) > 1e-9)) return false;
+  r.K = M.inverse();
   return true;
 }
 
@@ -288,7 +303,9 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
   a.resize(n_aerial_);
   for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
   Regular4 reg;
-  if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.derivable) return false;
+  if (!regular_tensions4(robot_, s.p[k], a.data(), reg) || !reg.feasible ||
+      !derivative_data(robot_, reg))
+    return false;
   // the regularity residuals; those of the bounds are zero within them and left out
   double* r = out.begin(m_);
   for (int c = 0; c < m_; ++c) r[c] = tension_scale_[c] * (reg.t[c] - mid_[c]);

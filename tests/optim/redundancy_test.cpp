@@ -168,7 +168,7 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
   std::mt19937 rng(8);
   std::normal_distribution<double> normal;
   const RedundancyProblem problem(tr, x, {});
-  int checked = 0;
+  int inside = 0, at_end = 0, infeasible = 0;  // the knots of the shaken states, by case
   for (double size : {0.02, 0.1, 0.4}) {
     for (int rep = 0; rep < 4; ++rep) {
       Eigen::VectorXd shake(problem.dimension());
@@ -176,6 +176,18 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
       shake[shake.size() - 1] = 0.0;
       RedundancyProblem::State st = problem.retract(problem.start(), shake);
       st.T = 30.0 * problem.start().T;  // no speed penalty
+      for (size_t k = 1; k < st.p.size(); ++k) {
+        std::vector<Vec3> a;
+        for (size_t i = 0; i < st.u[k].size(); ++i)
+          a.push_back(st.p[k] + s.robot.aerial_cable_lengths[i] * st.u[k][i]);
+        bool feasible = false;
+        const Eigen::VectorXd t = regular_tensions(s.robot, st.p[k], a, &feasible);
+        bool bound = false;
+        for (int c = 0; c < t.size(); ++c)
+          bound = bound || std::abs(t[c] - s.robot.tension_min) < 1e-9 ||
+                  std::abs(t[c] - s.robot.tension_max(c)) < 1e-9;
+        (feasible ? (bound ? at_end : inside) : infeasible) += 1;
+      }
       Eigen::VectorXd g;
       KnotBandedMatrix h = problem.hessian_shape();
       problem.linearize(st, g, h);
@@ -189,11 +201,12 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
                           (2 * eps);
         EXPECT_NEAR(g.dot(d), fd, 1e-6 * std::max(1.0, std::abs(fd)))
             << "shake " << size << " trial " << trial;
-        ++checked;
       }
     }
   }
-  EXPECT_EQ(checked, 60);
+  EXPECT_GT(inside, 0);
+  EXPECT_GT(at_end, 0);
+  EXPECT_GT(infeasible, 0);
 }
 
 // With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
