@@ -8,12 +8,14 @@
 //     between analysis and factorization; Ipopt keeps IW between factorizations).
 //   A (doubles): the caller's nz values | C's values | Lx | D | workspace | pivot thresholds
 // where C is the permuted matrix P A Pᵀ, upper triangle, duplicates kept (LDL sums them).
+// Outside them, per thread: the last analyses (Analysis below).
 #include "optim/kkt_solver.hpp"
 
 #include <algorithm>
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -74,6 +76,56 @@ void permuted_upper(int n, int nz, const int* irn, const int* icn, const int* pi
 
 thread_local const Deadline* t_deadline = nullptr;
 
+// An analysis made before: the pattern, the ordering and symbolic factorization AMD and LDL made
+// of it (IKEEP as ma27ad leaves it, the sizes it reports) and what the first factorization builds
+// from them (C's pattern, each entry's place in it). A solve whose KKT pattern this thread has
+// analysed before (the next case of a suite, a replanning step) skips both. The same pattern gives
+// the same ordering either way, so results do not depend on what was cached, and nothing is shared
+// between threads.
+struct Analysis {
+  int n = 0;
+  std::vector<int> irn, icn;  // the pattern as given
+  std::vector<int> ikeep;     // 3n
+  int64_t nnz_l = 0;
+  double ops = 0.0;
+  int ignored = 0;
+  std::vector<int> cp, ci, map;
+  bool same_pattern(int n_, int nz, const int* irn_, const int* icn_) const {
+    return n == n_ && static_cast<int>(irn.size()) == nz &&
+           std::equal(irn_, irn_ + nz, irn.data()) && std::equal(icn_, icn_ + nz, icn.data());
+  }
+};
+constexpr size_t kKeptAnalyses = 4;
+thread_local std::vector<std::shared_ptr<const Analysis>> t_analyses;  // the most recent first
+
+// the kept analysis of this pattern (and, unless null, this ordering), moved to the front; or null
+const Analysis* kept_analysis(int n, int nz, const int* irn, const int* icn, const int* perm) {
+  for (size_t k = 0; k < t_analyses.size(); ++k) {
+    const Analysis& e = *t_analyses[k];
+    if (!e.same_pattern(n, nz, irn, icn) || (perm && !std::equal(perm, perm + n, e.ikeep.data())))
+      continue;
+    std::rotate(t_analyses.begin(), t_analyses.begin() + k, t_analyses.begin() + k + 1);
+    return t_analyses.front().get();
+  }
+  return nullptr;
+}
+
+void keep_analysis(std::shared_ptr<const Analysis> analysis) {
+  t_analyses.insert(t_analyses.begin(), std::move(analysis));
+  if (t_analyses.size() > kKeptAnalyses) t_analyses.pop_back();
+}
+
+void report_analysis(int nnz_l, int n, int64_t need_a, int64_t need_iw, int ignored, int* info) {
+  if (ignored > 0) {
+    info[0] = 1;  // MA27's warning: out-of-range entries ignored
+    info[1] = ignored;
+  }
+  info[2] = info[4] = static_cast<int>(need_a);   // NRLTOT, NRLNEC
+  info[3] = info[5] = static_cast<int>(need_iw);  // NIRTOT, NIRNEC
+  info[6] = nnz_l + n;                            // NRLADU: reals in the factors
+  info[7] = nnz_l + 2 * n + 1;                    // NIRADU: integers in the factors
+}
+
 bool deadline_passed(int* info) {
   if (!t_deadline || !t_deadline->passed()) return false;
   info[0] = kDeadlinePassed;
@@ -109,6 +161,15 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
     return;
   }
   if (deadline_passed(info)) return;
+  if (*iflag != 1)
+    if (const Analysis* kept = kept_analysis(n, nz, irn, icn, nullptr)) {
+      std::copy(kept->ikeep.begin(), kept->ikeep.end(), ikeep);
+      const Sizes need = sizes(n, nz, kept->nnz_l);
+      report_analysis(static_cast<int>(kept->nnz_l), n, need.a, need.iw, kept->ignored, info);
+      *nsteps = 1;
+      *ops = kept->ops;
+      return;
+    }
   int ignored = 0;
   for (int k = 0; k < nz; ++k) ignored += !valid_entry(irn[k], icn[k], n);
 
@@ -149,8 +210,13 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
   for (int k = 0; k < n; ++k) pinv[perm[k]] = k;
 
   // the elimination tree and the column counts of L
-  std::vector<int> cp(n + 1), ci(nz + n), lp(n + 1), lnz(n), flag(n);
-  permuted_upper(n, nz, irn, icn, pinv.data(), cp.data(), ci.data(), nullptr, work.data());
+  auto kept = std::make_shared<Analysis>();
+  std::vector<int>&cp = kept->cp, &ci = kept->ci;
+  cp.resize(n + 1);
+  ci.resize(nz + n);
+  kept->map.resize(nz);
+  std::vector<int> lp(n + 1), lnz(n), flag(n);
+  permuted_upper(n, nz, irn, icn, pinv.data(), cp.data(), ci.data(), kept->map.data(), work.data());
   // LDL counts in int; their sum is checked in 64 bits below (every later index is an int)
   std::fill(lnz.begin(), lnz.end(), 0);
   ldl_symbolic(n, cp.data(), ci.data(), lp.data(), parent, lnz.data(), flag.data(), nullptr,
@@ -167,17 +233,17 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
     return;
   }
   std::copy(lp.begin() + 1, lp.end(), ikeep + 2 * n);
-
-  if (ignored > 0) {
-    info[0] = 1;  // MA27's warning: out-of-range entries ignored
-    info[1] = ignored;
-  }
-  info[2] = info[4] = static_cast<int>(need.a);   // NRLTOT, NRLNEC
-  info[3] = info[5] = static_cast<int>(need.iw);  // NIRTOT, NIRNEC
-  info[6] = static_cast<int>(nnz_l + n);          // NRLADU: reals in the factors
-  info[7] = static_cast<int>(nnz_l + 2 * n + 1);  // NIRADU: integers in the factors
+  report_analysis(static_cast<int>(nnz_l), n, need.a, need.iw, ignored, info);
   *nsteps = 1;  // no assembly tree: the solves need no per-step workspace
   *ops = static_cast<double>(flops);
+  kept->n = n;
+  kept->irn.assign(irn, irn + nz);
+  kept->icn.assign(icn, icn + nz);
+  kept->ikeep.assign(ikeep, ikeep + 3 * n);
+  kept->nnz_l = nnz_l;
+  kept->ops = *ops;
+  kept->ignored = ignored;
+  keep_analysis(std::move(kept));
 }
 
 void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* la, int* iw,
@@ -231,8 +297,14 @@ void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* l
     std::copy(icn, icn + nz, icn_copy);
     lp[0] = 0;
     std::copy(ikeep + 2 * n, ikeep + 3 * n, lp + 1);
-    for (int k = 0; k < n; ++k) flag[perm[k]] = k;  // pinv
-    permuted_upper(n, nz, irn, icn, flag, cp, ci, map, lnz);
+    if (const Analysis* kept = kept_analysis(n, nz, irn, icn, perm)) {
+      std::copy(kept->cp.begin(), kept->cp.end(), cp);
+      std::copy(kept->ci.begin(), kept->ci.end(), ci);
+      std::copy(kept->map.begin(), kept->map.end(), map);
+    } else {
+      for (int k = 0; k < n; ++k) flag[perm[k]] = k;  // pinv
+      permuted_upper(n, nz, irn, icn, flag, cp, ci, map, lnz);
+    }
   }
   head[4] = 0;
 

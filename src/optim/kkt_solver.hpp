@@ -4,7 +4,9 @@
 // Ipopt uses them without being rebuilt.
 //
 // Everything a factorization needs lives in the arrays Ipopt owns and passes to each call
-// (IKEEP, IW, A): no global state, so solves in different threads do not interfere.
+// (IKEEP, IW, A). Besides them each thread keeps its last few analyses (pattern, ordering,
+// symbolic factorization), so that a solve of a pattern it has analysed before skips AMD: the
+// same pattern gives the same ordering either way, and threads share nothing.
 // Without pivoting the factorization is only as stable as the matrix is quasi-definite; the
 // solver is used with Ipopt's permanent constraint regularization (perturb_always_cd), and a
 // pivot that is zero, tiny or not finite is reported as a singular matrix, which makes Ipopt

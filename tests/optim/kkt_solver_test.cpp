@@ -253,6 +253,45 @@ TEST(KktSolver, RefactorsNewValuesAndNewPatternsInTheSameWorkspace) {
   EXPECT_LT(relative_residual(u.dense(), s.solve(b), b), 1e-10);
 }
 
+// The thread keeps its last analyses: a pattern analysed again (in a new workspace, as the next
+// solve's) gets the same ordering and sizes, and a pattern of the same size and entry count but
+// other entries, or more patterns than are kept, never takes another's.
+TEST(KktSolver, AnalysesOfAPatternSeenBeforeAreTheSame) {
+  std::mt19937 rng(8);
+  std::vector<Triplets> patterns;
+  for (int p = 0; p < 6; ++p) patterns.push_back(quasi_definite(40, 12, rng, 1e-4));
+  Triplets mirrored = patterns[0];  // same n and nz, the entries' rows and columns swapped
+  std::swap(mirrored.irn, mirrored.icn);
+  Triplets shifted = patterns[0];  // same n and nz, other entries
+  for (size_t k = 0; k < shifted.a.size(); ++k)
+    if (shifted.irn[k] != shifted.icn[k] && shifted.irn[k] > 40)
+      shifted.icn[k] = shifted.icn[k] % 40 + 1;
+  patterns.push_back(mirrored);
+  patterns.push_back(shifted);
+  std::vector<std::vector<int>> first_ikeep(patterns.size());
+  std::vector<std::vector<int>> first_info(patterns.size());
+  for (int round = 0; round < 3; ++round)
+    for (size_t p = 0; p < patterns.size(); ++p) {
+      const size_t q = round == 1 ? patterns.size() - 1 - p : p;  // also in the other order
+      const Triplets& t = patterns[q];
+      Ma27 s;
+      ASSERT_EQ(s.analyse(t), 0);
+      const std::vector<int> info(s.info, s.info + 8);
+      if (round == 0) {
+        first_ikeep[q] = s.ikeep;
+        first_info[q] = info;
+      } else {
+        EXPECT_EQ(s.ikeep, first_ikeep[q]) << "pattern " << q << ", round " << round;
+        EXPECT_EQ(info, first_info[q]) << "pattern " << q << ", round " << round;
+      }
+      ASSERT_EQ(s.factor(t), 0) << "pattern " << q << ", round " << round;
+      EXPECT_EQ(s.info[14], 12) << "pattern " << q << ", round " << round;
+      const Eigen::VectorXd b = Eigen::VectorXd::Random(t.n);
+      EXPECT_LT(relative_residual(t.dense(), s.solve(b), b), 1e-10)
+          << "pattern " << q << ", round " << round;
+    }
+}
+
 TEST(KktSolver, AsksForMoreWorkspaceAndTakesAGivenOrder) {
   std::mt19937 rng(6);
   const Triplets t = quasi_definite(25, 8, rng);
