@@ -172,6 +172,20 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
   return true;
 }
 
+// Three cables: the equilibrium's only tensions, t = W^-1 f, with W the unit cable directions;
+// false where W is (nearly) singular.
+bool tensions3(const RobotParams& robot, const Vec3& platform, const Vec3* aerial,
+               Eigen::Matrix3d& W, Vec3& t) {
+  const int na = robot.n_aerial();
+  for (int c = 0; c < 3; ++c) {
+    const Vec3 anchor = c < na ? aerial[c] : robot.ground_anchors[c - na];
+    W.col(c) = (anchor - platform).normalized();
+  }
+  if (!(std::abs(W.determinant()) > 1e-9)) return false;
+  t = W.inverse() * Vec3(0.0, 0.0, robot.weight());
+  return true;
+}
+
 }  // namespace
 
 Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
@@ -283,11 +297,15 @@ void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* 
   a.resize(n_aerial_);
   for (int i = 0; i < n_aerial_; ++i) a[i] = p + robot_.aerial_cable_lengths[i] * u[i];
   bool feasible = false;
-  Eigen::Vector4d t4;  // four cables without a heap allocation: the common case, evaluated most
+  // four or three cables without a heap allocation: the common cases, evaluated most
+  Eigen::Vector4d t4;
+  Eigen::Matrix3d W3;
+  Vec3 t3;
   const bool four = m_ == 4 && regular_tensions4(robot_, p, a.data(), t4, &feasible);
+  const bool three = m_ == 3 && tensions3(robot_, p, a.data(), W3, t3);
   const Eigen::VectorXd t_general =
-      four ? Eigen::VectorXd() : regular_tensions(robot_, p, a, &feasible);
-  const double* t = four ? t4.data() : t_general.data();
+      four || three ? Eigen::VectorXd() : regular_tensions(robot_, p, a, &feasible);
+  const double* t = four ? t4.data() : three ? t3.data() : t_general.data();
   for (int c = 0; c < m_; ++c) {
     r[c] = tension_scale_[c] * (t[c] - mid_[c]);
     r[m_ + c] = tension_penalty_ * (std::max(0.0, robot_.tension_min - t[c]) +
@@ -298,6 +316,7 @@ void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* 
 bool RedundancyProblem::analytic_tensions(const State& s, int k,
                                           const std::vector<std::array<Vec3, 2>>& basis,
                                           Residuals& out) const {
+  if (m_ == 3) return analytic_tensions3(s, k, basis, out);
   if (m_ != 4) return false;
   std::vector<Vec3>& a = aerial_scratch_;
   a.resize(n_aerial_);
@@ -320,6 +339,47 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
       dW.setZero();
       for (int c = n_aerial_; c < m_; ++c) {
         const Vec3 w = reg.W.col(c);
+        const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
+        dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
+      }
+      column(p_column(k) + j, dW);
+    }
+  for (int i = 0; i < n_aerial_; ++i)
+    for (int j = 0; j < 2; ++j) {
+      dW.setZero();
+      dW.col(i) = basis[k * n_aerial_ + i][j];  // d normalize(u + h b) / dh, b orthogonal to u
+      column(u_column(k, i) + j, dW);
+    }
+  return true;
+}
+
+bool RedundancyProblem::analytic_tensions3(const State& s, int k,
+                                           const std::vector<std::array<Vec3, 2>>& basis,
+                                           Residuals& out) const {
+  std::vector<Vec3>& a = aerial_scratch_;
+  a.resize(n_aerial_);
+  for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
+  Eigen::Matrix3d W;
+  Vec3 t;
+  if (!tensions3(robot_, s.p[k], a.data(), W, t)) return false;
+  for (int c = 0; c < 3; ++c)
+    if (t[c] < robot_.tension_min || t[c] > robot_.tension_max(c)) return false;
+  // the regularity residuals (those of the bounds are zero within them); W t = f gives
+  // dt = -W^-1 dW t
+  const Eigen::Matrix3d Winv = W.inverse();
+  double* r = out.begin(3);
+  for (int c = 0; c < 3; ++c) r[c] = tension_scale_[c] * (t[c] - mid_[c]);
+  auto column = [&](int col, const Eigen::Matrix3d& dW) {
+    const Vec3 dt = -Winv * (dW * t);
+    double* J = out.column(col);
+    for (int c = 0; c < 3; ++c) J[c] = tension_scale_[c] * dt[c];
+  };
+  Eigen::Matrix3d dW;
+  if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
+    for (int j = 0; j < 3; ++j) {
+      dW.setZero();
+      for (int c = n_aerial_; c < 3; ++c) {
+        const Vec3 w = W.col(c);
         const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
         dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
       }

@@ -104,6 +104,9 @@ class RedundancyProblem {
   // four cables, no feasible tensions, or the cables other than one at its bound not spanning space
   bool analytic_tensions(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                          Residuals& out) const;
+  // the same for three cables, whose only tensions W^-1 f are feasible (else false)
+  bool analytic_tensions3(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
+                          Residuals& out) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
   bool platform_moves(int k) const { return options_.move_platform && k >= 1 && k < N_; }
   int p_column(int k) const { return offset_[k]; }  // platform_moves(k)

@@ -158,8 +158,12 @@ TEST(Redundancy, GradientMatchesFiniteDifferences) {
 // The tension terms alone (the other weights zero, tensions weighted heavily), so that the closed
 // form of the regular tensions' derivative (feasible knots: an interior optimum on the segment, or
 // one end of it) and the differenced one (infeasible knots) are each checked tightly.
-TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
-  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+// The knots of shaken states of `s`, by case, after checking the reduced cost's gradient against
+// central differences along random directions there (only the tension terms weigh).
+struct KnotCases {
+  int inside = 0, at_end = 0, infeasible = 0;
+};
+KnotCases check_tension_gradient(const Scenario& s) {
   TranscriptionOptions topt;
   topt.weights.path = topt.weights.aerial = topt.weights.time = 0.0;
   topt.weights.tension = 100.0;
@@ -168,7 +172,7 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
   std::mt19937 rng(8);
   std::normal_distribution<double> normal;
   const RedundancyProblem problem(tr, x, {});
-  int inside = 0, at_end = 0, infeasible = 0;  // the knots of the shaken states, by case
+  KnotCases cases;
   for (double size : {0.02, 0.1, 0.4}) {
     for (int rep = 0; rep < 4; ++rep) {
       Eigen::VectorXd shake(problem.dimension());
@@ -186,7 +190,7 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
         for (int c = 0; c < t.size(); ++c)
           bound = bound || std::abs(t[c] - s.robot.tension_min) < 1e-9 ||
                   std::abs(t[c] - s.robot.tension_max(c)) < 1e-9;
-        (feasible ? (bound ? at_end : inside) : infeasible) += 1;
+        (feasible ? (bound ? cases.at_end : cases.inside) : cases.infeasible) += 1;
       }
       Eigen::VectorXd g;
       KnotBandedMatrix h = problem.hessian_shape();
@@ -200,13 +204,33 @@ TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
                            problem.cost(problem.retract(st, -eps * d))) /
                           (2 * eps);
         EXPECT_NEAR(g.dot(d), fd, 1e-6 * std::max(1.0, std::abs(fd)))
-            << "shake " << size << " trial " << trial;
+            << s.robot.n_aerial() << " + " << s.robot.n_ground() << " cables, shake " << size
+            << " trial " << trial;
       }
     }
   }
-  EXPECT_GT(inside, 0);
-  EXPECT_GT(at_end, 0);
-  EXPECT_GT(infeasible, 0);
+  return cases;
+}
+
+TEST(Redundancy, TensionGradientMatchesFiniteDifferences) {
+  const KnotCases cases = check_tension_gradient(generate_paper_suite(3, 1).scenarios[2]);
+  EXPECT_GT(cases.inside, 0);
+  EXPECT_GT(cases.at_end, 0);
+  EXPECT_GT(cases.infeasible, 0);
+}
+
+// Three cables (three UAVs; two UAVs and a winch): the only tensions in equilibrium, in closed
+// form where they are within the bounds, central differences where not.
+TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
+  for (int winches : {0, 1}) {
+    Scenario s = generate_paper_suite(3, 1).scenarios[2];
+    s.robot.aerial_cable_lengths.assign(3 - winches, 1.0);
+    s.robot.ground_anchors.resize(winches);
+    s.start_aerial = default_aerial_placement(s.robot, s.start);
+    const KnotCases cases = check_tension_gradient(s);
+    EXPECT_GT(cases.inside, 0) << winches << " winches";
+    EXPECT_GT(cases.infeasible, 0) << winches << " winches";
+  }
 }
 
 // With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
