@@ -39,7 +39,7 @@ set_tests_properties(cli.compare_default PROPERTIES PASS_REGULAR_EXPRESSION "pat
 add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
 add_test(NAME cli.paper_suite_checks COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
-         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_check.cmake)
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_check.cmake)
 add_test(NAME cli.bench_ompl_log COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_outputs.cmake)
 add_test(NAME cli.bench_mpirun_shards COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>

@@ -137,9 +137,18 @@ void add_suite(CLI::App& app) {
                 "The learned planner's validation scenes (1-4 boxes, one in the way, wider ranges "
                 "than its training)")
       ->excludes("--clutter");
+  auto robot_file = std::make_shared<std::string>();
+  cmd->add_option("--robot", *robot_file,
+                  "The validation scenes' team: a JSON file of a robot object, as a scenario's "
+                  "\"robot\" key (default: the paper's two UAVs and two winches)")
+      ->needs("--validation");
   cmd->add_option("--out", *out, "Suite file to write")->required();
-  cmd->callback([count, seed, out, clutter, validation] {
-    const Suite suite = *validation     ? generate_validation_suite(*count, *seed)
+  cmd->callback([count, seed, out, clutter, validation, robot_file] {
+    RobotParams robot;
+    if (!robot_file->empty())
+      robot = robot_from_json(parse_json_text(read_text_file(*robot_file), *robot_file),
+                              *robot_file, "");
+    const Suite suite = *validation     ? generate_validation_suite(*count, *seed, robot)
                         : *clutter >= 0 ? generate_clutter_suite(*count, *clutter, *seed)
                                         : generate_paper_suite(*count, *seed);
     std::ofstream f(*out);

@@ -431,6 +431,10 @@ Suite load_scenarios(const std::string& path, bool* is_suite_file) {
   return suite;
 }
 
+RobotParams robot_from_json(const json& j, const std::string& source, const std::string& key) {
+  return read_robot(JsonReader(j, source, key));  // validated there
+}
+
 json to_json(const RobotParams& r) {
   json j;
   j["ground_anchors"] = vec_list(r.ground_anchors);

@@ -64,6 +64,10 @@ void check_start_tensions(const Scenario& s, const std::string& source);
 nlohmann::json to_json(const Scenario& s);
 nlohmann::json to_json(const Suite& s);
 nlohmann::json to_json(const RobotParams& r);
+// A robot object as a scenario's "robot" key holds it (defaults for what it leaves out), found at
+// `key` of `source` ("" : the top level); InputError naming both when bad.
+RobotParams robot_from_json(const nlohmann::json& j, const std::string& source,
+                            const std::string& key = "robot");
 
 // Limits of what ctap reads: any input larger or deeper is bad input, not an allocation or a
 // recursion without bound.
@@ -126,6 +130,7 @@ struct SceneRanges {
   double start_load = 0.7;
   // the first box stands across the straight line from start to target (in the way)
   bool block_line = false;
+  RobotParams robot;  // the team (default: the paper's two UAVs and two winches)
 };
 // One case drawn from `rng`, or nullopt when no feasible start and target were found (draw again).
 std::optional<Scenario> scene_case(class Rng& rng, int index, const SceneRanges& ranges);
@@ -133,7 +138,8 @@ std::optional<Scenario> scene_case(class Rng& rng, int index, const SceneRanges&
 // from the origin, targets up to 2.4 m away) and a box always in the way.
 SceneRanges validation_ranges();
 // `count` cases of the validation generator ("validation-000", ...), deterministic per (count,
-// seed); its seeds are drawn from their own stream, apart from the paper suite's and training's.
-Suite generate_validation_suite(int count, std::uint64_t seed);
+// seed, robot); its seeds are drawn from their own stream, apart from the paper suite's and
+// training's. `robot`: the team.
+Suite generate_validation_suite(int count, std::uint64_t seed, const RobotParams& robot = {});
 
 }  // namespace ctap

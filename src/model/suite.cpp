@@ -139,6 +139,7 @@ double footprint_distance(const Vec3& centre, const Vec3& a, const Vec3& b) {
 
 std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
   Scenario s;
+  s.robot = r.robot;
   const RobotParams& robot = s.robot;
   const double rs = r.start_radius * std::sqrt(rng.uniform()), as = rng.uniform(0, 2 * M_PI);
   s.start = {rs * std::cos(as), rs * std::sin(as), rng.uniform(r.start_z_lo, r.start_z_hi)};
@@ -237,10 +238,11 @@ SceneRanges validation_ranges() {
   return r;
 }
 
-Suite generate_validation_suite(int count, std::uint64_t seed) {
+Suite generate_validation_suite(int count, std::uint64_t seed, const RobotParams& robot) {
   Suite suite;
   suite.name = "validation";
-  const SceneRanges ranges = validation_ranges();
+  SceneRanges ranges = validation_ranges();
+  ranges.robot = robot;
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
     if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)
       throw InputError("validation suite: no feasible case among " + std::to_string(attempt) +

@@ -42,7 +42,7 @@ int observation_size_for(const RobotParams& r, const ObservationLayout& layout) 
 MultiAgentEnv::MultiAgentEnv(const RobotParams& robot, EnvConfig config)
     : config_(std::move(config)), robot_(robot), rng_(std::make_unique<Rng>(1)) {
   for (int i = 0; i < robot.n_aerial(); ++i) agents_.push_back("aerial_" + std::to_string(i));
-  agents_.push_back("ground");
+  if (robot.n_ground() > 0) agents_.push_back("ground");  // one agent for all the winches
 }
 
 MultiAgentEnv::~MultiAgentEnv() = default;

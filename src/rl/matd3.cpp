@@ -155,6 +155,7 @@ struct Stage {
 Stage stage_at(const TrainConfig& c, double frac) {
   Stage s;
   s.ranges.name = "train";
+  s.ranges.robot = c.robot;
   s.ranges.target_hi = std::min(s.ranges.target_hi, c.target_max_distance);
   const Vec3 start(c.curriculum_start[0], c.curriculum_start[1], c.curriculum_start[2]);
   const Vec3 end(c.curriculum_end[0], c.curriculum_end[1], c.curriculum_end[2]);
@@ -197,15 +198,17 @@ class Trainer {
  public:
   Trainer(const TrainConfig& c, std::string dir) : c_(c), dir_(std::move(dir)), rng_(c.seed) {
     torch::manual_seed(static_cast<std::uint64_t>(c.seed));
-    const RobotParams robot;
+    const RobotParams& robot = c.robot;
     n_aerial_ = robot.n_aerial();
     obs_ = observation_size_for(robot, layout());
     for (int i = 0; i < robot.n_aerial(); ++i) {
       act_sizes_.push_back(3);
       names_.push_back("aerial_" + std::to_string(i));
     }
-    act_sizes_.push_back(robot.n_ground());
-    names_.push_back("ground");
+    if (robot.n_ground() > 0) {  // one agent for all the winches
+      act_sizes_.push_back(robot.n_ground());
+      names_.push_back("ground");
+    }
     act_total_ = std::accumulate(act_sizes_.begin(), act_sizes_.end(), 0);
     for (size_t i = 0; i < act_sizes_.size(); ++i) {
       Agent a;
@@ -387,7 +390,8 @@ void Trainer::export_policy(const std::string& path) {
   p.header["observation"] = layout().to_json();
   if (c_.guided) p.header["guide"] = c_.guide.to_json();
   p.header["n_aerial"] = n_aerial_;
-  p.header["n_ground"] = act_sizes_.back();
+  p.header["n_ground"] = c_.robot.n_ground();
+  p.header["robot"] = ctap::to_json(c_.robot);  // the team it was trained for
   save_policy(p, path);
 }
 
@@ -397,8 +401,9 @@ void Trainer::evaluate() {
   // obstacle-free runs: seeded cases of their own stage
   const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
   if (eval_cases_.scenarios.empty())
-    eval_cases_ =
-        c_.obstacle_free ? Suite{} : generate_validation_suite(c_.eval_episodes, c_.eval_seed);
+    eval_cases_ = c_.obstacle_free
+                      ? Suite{}
+                      : generate_validation_suite(c_.eval_episodes, c_.eval_seed, c_.robot);
   Rng vrng(Rng::derive(c_.seed, 424242));
   int ok = 0;
   for (int e = 0; e < c_.eval_episodes; ++e) {
@@ -584,7 +589,7 @@ void Trainer::run(bool resume, const std::function<void(const TrainProgress&)>& 
     eval_log_ << "step,phase,obstacle_scale,success_rate\n";
   }
 
-  RobotParams robot;
+  const RobotParams& robot = c_.robot;
   EnvConfig ec = env_config();
   ec.time_limit = c_.episode_time;
   envs_.clear();

@@ -57,7 +57,7 @@ Policy random_policy(const RobotParams& robot, const std::vector<int>& hidden, s
   Rng rng(seed);
   Policy p;
   const int obs = observation_size_for(robot);
-  for (int a = 0; a <= robot.n_aerial(); ++a) {
+  for (int a = 0; a < robot.n_aerial() + (robot.n_ground() > 0 ? 1 : 0); ++a) {
     const bool aerial = a < robot.n_aerial();
     Mlp m;
     std::vector<int> sizes = hidden;

@@ -57,6 +57,7 @@ json TrainConfig::to_json() const {
   j["guide"] = guide.to_json();
   j["actor_start_steps"] = actor_start_steps;
   j["residual_penalty"] = residual_penalty;
+  j["robot"] = ctap::to_json(robot);
   j["reward"] = {{"goal", reward.goal},
                  {"collision", reward.collision},
                  {"coordination", reward.coordination},
@@ -169,6 +170,7 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   if (j.contains("guide")) c.guide = GuideConfig::from_json(j.at("guide"), source);
   read_key(j, "actor_start_steps", c.actor_start_steps, source);
   read_key(j, "residual_penalty", c.residual_penalty, source);
+  if (j.contains("robot")) c.robot = robot_from_json(j.at("robot"), source);
   if (j.contains("reward")) {
     const json& r = j.at("reward");
     const std::string w = source + ": reward";

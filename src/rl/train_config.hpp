@@ -67,6 +67,9 @@ struct TrainConfig {
   GuideConfig guide;
   long actor_start_steps = 0;     // no actor update before this step (the critics learn first)
   double residual_penalty = 0.0;  // actor loss + this x the mean squared network output
+  // the team trained for, as a scenario's "robot" (default: the paper's two UAVs and two
+  // winches); a team without winches has no winch agent
+  RobotParams robot;
 
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.

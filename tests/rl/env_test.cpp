@@ -49,6 +49,19 @@ TEST(Env, AgentsAndSizes) {
   EXPECT_EQ(env3.observation_size(), observation_size_for(big.robot));
   EXPECT_EQ(env3.action_size(3), 3);
   EXPECT_THROW(env3.reset(s, 1), std::invalid_argument);  // another robot
+
+  // UAVs alone: no winch agent
+  Scenario uavs = s;
+  uavs.robot.aerial_cable_lengths = {1, 1, 1};
+  uavs.robot.ground_anchors.clear();
+  uavs.start_aerial = default_aerial_placement(uavs.robot, uavs.start);
+  MultiAgentEnv env30(uavs.robot);
+  EXPECT_EQ(env30.agents(), (std::vector<std::string>{"aerial_0", "aerial_1", "aerial_2"}));
+  const auto obs30 = env30.reset(uavs, 1);
+  ASSERT_EQ(obs30.size(), 3u);
+  const EnvStep st30 = env30.step(constant_actions(env30, 0.0f));
+  EXPECT_EQ(st30.rewards.size(), 3u);
+  EXPECT_EQ(st30.info.tensions.size(), 3u);
 }
 
 TEST(Env, DeterministicPerSeedWithNoise) {

@@ -47,6 +47,22 @@ TEST(Trainer, ConfigIsStrict) {
   EXPECT_THROW(TrainConfig::from_json({{"hidden", {1000000000}}}, "cfg.json"), InputError);
   EXPECT_THROW(TrainConfig::from_json({{"buffer_size", 1000000000000L}}, "cfg.json"), InputError);
   EXPECT_THROW(TrainConfig::from_json({{"envs", 100000}}, "cfg.json"), InputError);
+  // the team, as a scenario's robot
+  const TrainConfig team = TrainConfig::from_json(
+      {{"robot",
+        {{"aerial_cable_lengths", {1.0, 1.0, 1.0}}, {"ground_anchors", nlohmann::json::array()}}}},
+      "cfg.json");
+  EXPECT_EQ(team.robot.n_aerial(), 3);
+  EXPECT_EQ(team.robot.n_ground(), 0);
+  EXPECT_EQ(TrainConfig::from_json(team.to_json(), "round trip").to_json(), team.to_json());
+  try {
+    TrainConfig::from_json({{"robot", {{"aerial_cable_lengths", {1.0, -1.0}}}}}, "cfg.json");
+    ADD_FAILURE() << "a negative cable length was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.json: robot.aerial_cable_lengths[1]"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Every training configuration committed under data/ (the shipped policy's, its fine-tunings,
