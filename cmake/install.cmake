@@ -28,6 +28,8 @@ foreach(dir model sim render optim sampling rl api)
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/data/policy/policy.ctp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy)
+install(FILES ${PROJECT_SOURCE_DIR}/data/policy-3uav/policy.ctp
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy-3uav)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data)
 
 set(ctap_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ctap)

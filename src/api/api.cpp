@@ -122,18 +122,61 @@ class HybridPlanner : public OfflinePlanner {
 
 }  // namespace
 
+namespace {
+
+// data/: of an install (this library in PREFIX/lib, the data in PREFIX/share/ctap/data) when it
+// holds the paper team's policy, else of the source tree
+std::filesystem::path data_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&data_dir), &info) && info.dli_fname) {
+    const std::filesystem::path installed =
+        std::filesystem::path(info.dli_fname).parent_path() / ".." / "share" / "ctap" / "data";
+    std::error_code ec;
+    if (std::filesystem::exists(installed / "policy" / "policy.ctp", ec))
+      return installed.lexically_normal();
+  }
+  return CTAP_DATA_DIR;
+}
+
+// One learned planner per policy: each scenario goes to the planner whose policy was trained
+// for its team, else to the first.
+class ByTeamPlanner : public Planner {
+ public:
+  void add(rl::Policy policy, std::unique_ptr<Planner> planner) {
+    entries_.push_back({std::move(policy), std::move(planner)});
+  }
+  std::string name() const override { return entries_.front().planner->name(); }
+  PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
+    for (Entry& e : entries_)
+      if (rl::team_mismatch(e.policy, scenario.robot).empty())
+        return e.planner->solve(scenario, sim);
+    return entries_.front().planner->solve(scenario, sim);
+  }
+
+ private:
+  struct Entry {
+    rl::Policy policy;
+    std::unique_ptr<Planner> planner;
+  };
+  std::vector<Entry> entries_;
+};
+
+}  // namespace
+
 std::string default_policy_path() {
   if (const char* env = std::getenv("CTAP_POLICY")) return env;
-  // an install: this library in PREFIX/lib, the policy in PREFIX/share/ctap/data
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&default_policy_path), &info) && info.dli_fname) {
-    const std::filesystem::path installed = std::filesystem::path(info.dli_fname).parent_path() /
-                                            ".." / "share" / "ctap" / "data" / "policy" /
-                                            "policy.ctp";
+  return (data_dir() / "policy" / "policy.ctp").string();
+}
+
+std::vector<std::string> shipped_policy_paths() {
+  if (const char* env = std::getenv("CTAP_POLICY")) return {env};
+  std::vector<std::string> paths;
+  for (const char* team : {"policy", "policy-3uav"}) {
+    const std::filesystem::path p = data_dir() / team / "policy.ctp";
     std::error_code ec;
-    if (std::filesystem::exists(installed, ec)) return installed.lexically_normal().string();
+    if (std::filesystem::exists(p, ec)) paths.push_back(p.string());
   }
-  return std::string(CTAP_DATA_DIR) + "/policy/policy.ctp";  // the source tree
+  return paths;
 }
 
 std::vector<std::string> hybrid_start_names() {
@@ -143,6 +186,47 @@ std::vector<std::string> hybrid_start_names() {
 std::vector<std::string> planner_names() {
   return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
 }
+
+namespace {
+
+// A learned planner (marl, hybrid or replan) over `policy` (replan: none, the optimizer alone).
+std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
+                                         std::optional<rl::Policy> policy) {
+  sampling::SamplerOptions sampler = options.sampler;
+  sampler.seed = options.seed;
+  const double limit = options.time_limit_s;
+  if (options.planner == "replan") {
+    // the learned rollout is its second warm start, when a policy is at hand
+    ReplanOptions ro;
+    ro.obstacle_inflation = options.marl_inflation;
+    ro.obstacle_inflation_top = options.marl_inflation_top;
+    ro.time_limit_s = limit;
+    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), ro);
+  }
+  if (options.planner == "marl") {
+    rl::MarlOptions mo;
+    mo.obstacle_inflation = options.marl_inflation;
+    mo.obstacle_inflation_top = options.marl_inflation_top;
+    mo.wall_time_limit_s = limit;
+    return std::make_unique<rl::MarlPlanner>(std::move(*policy), mo);
+  }
+  const std::vector<std::string> starts = hybrid_start_names();
+  if (std::find(starts.begin(), starts.end(), options.hybrid_start) == starts.end())
+    throw InputError("--hybrid-start: expected primal, estimated or resolved, got '" +
+                     options.hybrid_start + "'");
+  optim::OptimizerOptions warm = options.optimizer;
+  if (options.hybrid_start != "primal") {
+    warm.estimate_multipliers = true;
+    warm.resolve_redundancy = options.hybrid_start == "resolved";
+    warm.estimated_mu = warm.resolve_redundancy ? kHybridResolvedMu : kHybridEstimatedMu;
+    if (warm.resolve_redundancy) warm.estimate_max_residual = kHybridResolvedMaxResidual;
+  }
+  return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,
+                                         options.marl_inflation_top, warm, options.optimizer,
+                                         sampler, limit);
+}
+
+}  // namespace
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   sampling::SamplerOptions sampler = options.sampler;
@@ -173,44 +257,26 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
       if (!(m >= 0.0 && m < 1.0))
         throw InputError(std::string(flag) + ": expected a margin in [0, 1) m, got " +
                          std::to_string(m));
-    const std::string path = options.policy.empty() ? default_policy_path() : options.policy;
-    const bool have_policy = !options.policy.empty() || std::ifstream(path).good();
-    if (options.planner == "replan") {
-      // the learned rollout is its second warm start, when a policy is at hand
-      ReplanOptions ro;
-      ro.obstacle_inflation = options.marl_inflation;
-      ro.obstacle_inflation_top = options.marl_inflation_top;
-      ro.time_limit_s = limit;
-      std::optional<rl::Policy> policy;
-      if (have_policy) policy = rl::load_policy(path);
-      return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), ro);
+    const std::vector<std::string> shipped = shipped_policy_paths();
+    if (!options.policy.empty() || shipped.size() < 2) {
+      const std::string path = !options.policy.empty() ? options.policy
+                               : shipped.empty()       ? default_policy_path()
+                                                       : shipped.front();
+      const bool have_policy = !options.policy.empty() || std::ifstream(path).good();
+      if (options.planner != "replan" && !have_policy)
+        throw InputError(path +
+                         ": no trained policy here; train one with `ctap train` or give "
+                         "--policy FILE");
+      return learned_planner(options,
+                             have_policy ? std::optional(rl::load_policy(path)) : std::nullopt);
     }
-    if (!have_policy)
-      throw InputError(path +
-                       ": no trained policy here; train one with `ctap train` or give "
-                       "--policy FILE");
-    rl::Policy policy = rl::load_policy(path);
-    if (options.planner == "marl") {
-      rl::MarlOptions mo;
-      mo.obstacle_inflation = options.marl_inflation;
-      mo.obstacle_inflation_top = options.marl_inflation_top;
-      mo.wall_time_limit_s = limit;
-      return std::make_unique<rl::MarlPlanner>(std::move(policy), mo);
+    auto by_team = std::make_unique<ByTeamPlanner>();
+    for (const std::string& path : shipped) {
+      rl::Policy policy = rl::load_policy(path);
+      std::unique_ptr<Planner> planner = learned_planner(options, policy);
+      by_team->add(std::move(policy), std::move(planner));
     }
-    const std::vector<std::string> starts = hybrid_start_names();
-    if (std::find(starts.begin(), starts.end(), options.hybrid_start) == starts.end())
-      throw InputError("--hybrid-start: expected primal, estimated or resolved, got '" +
-                       options.hybrid_start + "'");
-    optim::OptimizerOptions warm = options.optimizer;
-    if (options.hybrid_start != "primal") {
-      warm.estimate_multipliers = true;
-      warm.resolve_redundancy = options.hybrid_start == "resolved";
-      warm.estimated_mu = warm.resolve_redundancy ? kHybridResolvedMu : kHybridEstimatedMu;
-      if (warm.resolve_redundancy) warm.estimate_max_residual = kHybridResolvedMaxResidual;
-    }
-    return std::make_unique<HybridPlanner>(std::move(policy), options.marl_inflation,
-                                           options.marl_inflation_top, warm, options.optimizer,
-                                           sampler, limit);
+    return by_team;
   }
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;

@@ -49,8 +49,13 @@ struct PlanOptions {
   SimOptions sim;
 };
 
-// The shipped policy: data/policy/policy.ctp of the source tree (CTAP_POLICY overrides).
+// The shipped policy of the paper's team: data/policy/policy.ctp of the source tree or of an
+// install (CTAP_POLICY overrides).
 std::string default_policy_path();
+// Every shipped policy, one per team: the paper's (data/policy/), then three UAVs without winches
+// (data/policy-3uav/). Without PlanOptions::policy the learned planners take the one trained for
+// a scenario's team (the first when none is). CTAP_POLICY: that file alone.
+std::vector<std::string> shipped_policy_paths();
 
 // Planner names this build offers.
 std::vector<std::string> planner_names();

@@ -317,6 +317,8 @@ PYBIND11_MODULE(_ctap, m) {
       "Cluttered scenes of `boxes` small boxes (ctap suite --clutter)");
   m.def("planner_names", &planner_names);
   m.def("default_policy_path", &default_policy_path);
+  m.def("shipped_policy_paths", &shipped_policy_paths,
+        "Every shipped policy, one per team; the learned planners take a scenario's team's");
 
   m.def(
       "solve",

@@ -17,8 +17,9 @@ void expect_judged_success(const PlanResult& r, const Scenario& s) {
   EXPECT_EQ(r.status, PlanStatus::kReached);
   EXPECT_GE(r.min_clearance_m, 0.0);
   EXPECT_LE((r.trajectory.platform.back() - s.target).norm(), s.robot.reach_tolerance);
-  // a real path: no shorter than the bound (a little slack for tracking and settling)
-  EXPECT_GE(r.path_length_m, r.path_length_lower_bound_m - 0.01);
+  // a real path: no shorter than the bound (a little slack for tracking and settling), less what
+  // it stopped short of the target (a learned run ends within the reach tolerance)
+  EXPECT_GE(r.path_length_m, r.path_length_lower_bound_m - 0.01 - r.final_error_m);
   EXPECT_GT(r.planning_time_s, 0.0);
   // the cables as the judge saw them: within 1.1 x their ratings, the ground ones never slack
   ASSERT_EQ(static_cast<int>(r.cables.size()), s.robot.n_cables()) << r.planner;
@@ -257,6 +258,26 @@ TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("this robot has"), std::string::npos) << e.what();
   }
+}
+
+// Three UAVs without winches: the learned planners take the policy shipped for that team
+// (data/policy-3uav/) and reach the target, judged in simulation; the hybrid starts from its
+// rollout, not from the sampling seed.
+TEST(Planners, LearnedPlannersTakeThePolicyOfTheScenariosTeam) {
+  ASSERT_EQ(shipped_policy_paths().size(), 2u);
+  const Scenario s = load_scenario(kData + "team_3_0.json");
+  PlanOptions o;
+  o.planner = "marl";
+  expect_judged_success(solve(s, o), s);
+  o.planner = "hybrid";
+  const PlanResult r = solve(s, o);
+  expect_judged_success(r, s);
+  EXPECT_EQ(r.initial_guess.rfind("marl rollout", 0), 0u) << r.initial_guess;
+  EXPECT_EQ(r.note.find("another team"), std::string::npos) << r.note;
+  // the paper's team still gets the paper's policy
+  const Scenario paper = generate_paper_suite(3, 1).scenarios[1];
+  o.planner = "marl";
+  expect_judged_success(solve(paper, o), paper);
 }
 
 void expect_planned_and_judged(const std::string& file, const char* planner) {

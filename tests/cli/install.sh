@@ -30,6 +30,8 @@ if [ -d "$site/ctap" ]; then
 import ctap, sys
 assert ctap.__file__.startswith('$site'), ctap.__file__
 assert ctap.default_policy_path() == '$tmp/prefix/share/ctap/data/policy/policy.ctp'
+assert ctap.shipped_policy_paths() == ['$tmp/prefix/share/ctap/data/policy/policy.ctp',
+                                       '$tmp/prefix/share/ctap/data/policy-3uav/policy.ctp']
 r = ctap.solve(ctap.realworld())
 print('python', r.success, r.trajectory.platform.shape)
 sys.exit(0 if r.success else 1)"

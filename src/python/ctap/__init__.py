@@ -29,6 +29,7 @@ from ._ctap import (
     paper_suite,
     planner_names,
     realworld,
+    shipped_policy_paths,
     solve,
 )
 
@@ -48,6 +49,7 @@ __all__ = [
     "load_suite",
     "paper_suite",
     "planner_names",
+    "shipped_policy_paths",
     "realworld",
     "solve",
 ]
