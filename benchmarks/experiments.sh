@@ -2,8 +2,8 @@
 # Runs every experiment of benchmarks/README.md into out/ (about 4 minutes on 2 cores) and prints
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
-#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation ablation
-#                                        kkt jobs timelimit clutter coltrans
+#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation
+#                                        validation3uav ablation kkt jobs timelimit clutter coltrans
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -23,6 +23,13 @@ run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
 run validation --suite validation --count 100 --seed 1 --planners opt,hybrid,marl
+# the validation scenes of three UAVs without winches, planned with that team's shipped policy
+if [ "$only" = all ] || [ "$only" = validation3uav ]; then
+  mkdir -p out
+  "$ctap" suite --validation --robot tests/data/robot_3_0.json --count 100 --seed 1 \
+    --out out/validation-3uav.json 2>/dev/null
+fi
+run validation3uav --suite out/validation-3uav.json --planners opt,hybrid,marl
 # the KKT solver inside Ipopt: MUMPS and LDL interleaved ten cases at a time (shards, then
 # merged), so that the machine's drift falls on both alike; then the paper run on both cores
 if [ "$only" = all ] || [ "$only" = kkt ]; then
