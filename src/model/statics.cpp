@@ -354,13 +354,19 @@ WinchStatics winch_statics(const RobotParams& robot, const std::vector<Vec3>& ae
     Vec3 step = -(e.hessian + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(e.gradient);
     if (!step.allFinite() || step.dot(e.gradient) >= 0.0)
       step = -e.gradient / (1.0 + e.hessian.norm());
+    // where every cable is slack the energy is flat but for gravity and Newton's step has no
+    // bound (UAVs alone, each cable exactly at its length): at most kMaxStep of it
+    constexpr double kMaxStep = 0.1;  // [m]
+    if (step.norm() > kMaxStep) step *= kMaxStep / step.norm();
     double a = 1.0;
     PlatformEnergy next;
-    for (int ls = 0; ls < 40; ++ls, a *= 0.5) {
+    bool descended = false;
+    for (int ls = 0; ls < 40 && !descended; ++ls) {
       next = platform_energy(robot, aerial, winch_commands, feedforward, p + a * step);
-      if (next.value <= e.value + 1e-4 * a * step.dot(e.gradient)) break;
+      descended = next.value <= e.value + 1e-4 * a * step.dot(e.gradient);
+      if (!descended) a *= 0.5;
     }
-    if ((a * step).norm() < 1e-14) break;
+    if (!descended || (a * step).norm() < 1e-14) break;
     p += a * step;
     e = next;
   }

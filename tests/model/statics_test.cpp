@@ -241,5 +241,26 @@ TEST(WinchStatics, APlannedConfigurationIsItsOwnRest) {
   for (int k = 0; k < 4; ++k) EXPECT_NEAR(ws.tensions[k], ts.tensions[k], 0.02) << k;
 }
 
+// UAVs alone, the platform started where every cable is exactly at its length (slack: the energy
+// is gravity's alone there, and Newton's step unbounded, as in a UAV-only plan's exact check): the
+// platform settles in equilibrium, micrometres lower, in a few steps.
+TEST(WinchStatics, UavsAloneSettleFromWhereEveryCableIsAtItsLength) {
+  RobotParams r;
+  r.aerial_cable_lengths = {1.0, 1.0, 1.0};
+  r.ground_anchors.clear();
+  Rng rng(11);
+  for (int n = 0; n < 20; ++n) {
+    const Vec3 p(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(0.3, 1.2));
+    const std::vector<Vec3> a = default_aerial_placement(r, p);
+    const WinchStatics ws = winch_statics(r, a, {}, {}, p);
+    EXPECT_LT(ws.residual, 1e-6) << n;
+    EXPECT_LT(ws.iterations, 30) << n;
+    EXPECT_LT((ws.platform - p).norm(), 1e-4) << n;
+    Vec3 force(0, 0, -r.weight());
+    for (int k = 0; k < 3; ++k) force += ws.tensions[k] * (a[k] - ws.platform).normalized();
+    EXPECT_LT(force.norm(), 1e-6) << n;
+  }
+}
+
 }  // namespace
 }  // namespace ctap
