@@ -85,6 +85,10 @@ add_test(NAME cli.viewer_in_a_browser
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/viewer_check.py $<TARGET_FILE:ctap>
                  ${CMAKE_CURRENT_BINARY_DIR}/viewer-check "${CTAP_CHROMIUM}")
 set_tests_properties(cli.viewer_in_a_browser PROPERTIES TIMEOUT 300)
+# scripts/policy_guide.py: headers rewritten load and take effect
+add_test(NAME cli.policy_guide
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_guide_check.py
+                 $<TARGET_FILE:ctap> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/policy-guide)
 # ctap plan --video (MuJoCo frames through ffmpeg), and the message without ffmpeg
 add_test(NAME cli.plan_video COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)

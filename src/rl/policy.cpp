@@ -11,6 +11,7 @@
 #include "model/random.hpp"
 #include "model/scenario.hpp"
 #include "rl/env.hpp"
+#include "rl/guide.hpp"
 
 namespace ctap::rl {
 
@@ -132,6 +133,8 @@ Policy parse_policy(const std::string& bytes, const std::string& path) {
   if (16 + static_cast<size_t>(len) > bytes.size() - 8) fail("header length beyond the file");
   Policy p;
   p.header = parse_json_text(bytes.substr(16, len), path + ": header");
+  // a residual policy's guide settings checked here, where the file can be named
+  if (p.header.contains("guide")) GuideConfig::from_json(p.header.at("guide"), path + ": header");
   size_t pos = 16 + len;
   const size_t end = bytes.size() - 8;
   try {
