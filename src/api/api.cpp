@@ -161,34 +161,6 @@ class ByTeamPlanner : public Planner {
   std::vector<Entry> entries_;
 };
 
-}  // namespace
-
-std::string default_policy_path() {
-  if (const char* env = std::getenv("CTAP_POLICY")) return env;
-  return (data_dir() / "policy" / "policy.ctp").string();
-}
-
-std::vector<std::string> shipped_policy_paths() {
-  if (const char* env = std::getenv("CTAP_POLICY")) return {env};
-  std::vector<std::string> paths;
-  for (const char* team : {"policy", "policy-3uav"}) {
-    const std::filesystem::path p = data_dir() / team / "policy.ctp";
-    std::error_code ec;
-    if (std::filesystem::exists(p, ec)) paths.push_back(p.string());
-  }
-  return paths;
-}
-
-std::vector<std::string> hybrid_start_names() {
-  return {"primal", "estimated", "resolved"};
-}
-
-std::vector<std::string> planner_names() {
-  return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
-}
-
-namespace {
-
 // A learned planner (marl, hybrid or replan) over `policy` (replan: none, the optimizer alone).
 std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
                                          std::optional<rl::Policy> policy) {
@@ -227,6 +199,30 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
 }
 
 }  // namespace
+
+std::string default_policy_path() {
+  if (const char* env = std::getenv("CTAP_POLICY")) return env;
+  return (data_dir() / "policy" / "policy.ctp").string();
+}
+
+std::vector<std::string> shipped_policy_paths() {
+  if (const char* env = std::getenv("CTAP_POLICY")) return {env};
+  std::vector<std::string> paths;
+  for (const char* team : {"policy", "policy-3uav"}) {
+    const std::filesystem::path p = data_dir() / team / "policy.ctp";
+    std::error_code ec;
+    if (std::filesystem::exists(p, ec)) paths.push_back(p.string());
+  }
+  return paths;
+}
+
+std::vector<std::string> hybrid_start_names() {
+  return {"primal", "estimated", "resolved"};
+}
+
+std::vector<std::string> planner_names() {
+  return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
+}
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   sampling::SamplerOptions sampler = options.sampler;
