@@ -120,10 +120,6 @@ class HybridPlanner : public OfflinePlanner {
   double time_limit_s_;
 };
 
-}  // namespace
-
-namespace {
-
 // data/: of an install (this library in PREFIX/lib, the data in PREFIX/share/ctap/data) when it
 // holds the paper team's policy, else of the source tree
 std::filesystem::path data_dir() {
