@@ -313,6 +313,29 @@ void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* 
   }
 }
 
+template <class Directions, class Column>
+void RedundancyProblem::direction_columns(const State& s, int k,
+                                          const std::vector<std::array<Vec3, 2>>& basis,
+                                          const Directions& W, Column&& column) const {
+  Directions dW;
+  if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
+    for (int j = 0; j < 3; ++j) {
+      dW.setZero();
+      for (int c = n_aerial_; c < m_; ++c) {
+        const Vec3 w = W.col(c);
+        const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
+        dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
+      }
+      column(p_column(k) + j, dW);
+    }
+  for (int i = 0; i < n_aerial_; ++i)
+    for (int j = 0; j < 2; ++j) {
+      dW.setZero();
+      dW.col(i) = basis[k * n_aerial_ + i][j];  // d normalize(u + h b) / dh, b orthogonal to u
+      column(u_column(k, i) + j, dW);
+    }
+}
+
 bool RedundancyProblem::analytic_tensions(const State& s, int k,
                                           const std::vector<std::array<Vec3, 2>>& basis,
                                           Residuals& out) const {
@@ -333,23 +356,7 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
     double* J = out.column(col);
     for (int c = 0; c < m_; ++c) J[c] = tension_scale_[c] * dt[c];
   };
-  Eigen::Matrix<double, 3, 4> dW;
-  if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
-    for (int j = 0; j < 3; ++j) {
-      dW.setZero();
-      for (int c = n_aerial_; c < m_; ++c) {
-        const Vec3 w = reg.W.col(c);
-        const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
-        dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
-      }
-      column(p_column(k) + j, dW);
-    }
-  for (int i = 0; i < n_aerial_; ++i)
-    for (int j = 0; j < 2; ++j) {
-      dW.setZero();
-      dW.col(i) = basis[k * n_aerial_ + i][j];  // d normalize(u + h b) / dh, b orthogonal to u
-      column(u_column(k, i) + j, dW);
-    }
+  direction_columns(s, k, basis, reg.W, column);
   return true;
 }
 
@@ -374,23 +381,7 @@ bool RedundancyProblem::analytic_tensions3(const State& s, int k,
     double* J = out.column(col);
     for (int c = 0; c < 3; ++c) J[c] = tension_scale_[c] * dt[c];
   };
-  Eigen::Matrix3d dW;
-  if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
-    for (int j = 0; j < 3; ++j) {
-      dW.setZero();
-      for (int c = n_aerial_; c < 3; ++c) {
-        const Vec3 w = W.col(c);
-        const double len = (robot_.ground_anchors[c - n_aerial_] - s.p[k]).norm();
-        dW.col(c) = -(Vec3::Unit(j) - w * w[j]) / len;
-      }
-      column(p_column(k) + j, dW);
-    }
-  for (int i = 0; i < n_aerial_; ++i)
-    for (int j = 0; j < 2; ++j) {
-      dW.setZero();
-      dW.col(i) = basis[k * n_aerial_ + i][j];  // d normalize(u + h b) / dh, b orthogonal to u
-      column(u_column(k, i) + j, dW);
-    }
+  direction_columns(s, k, basis, W, column);
   return true;
 }
 

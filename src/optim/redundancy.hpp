@@ -107,6 +107,12 @@ class RedundancyProblem {
   // the same for three cables, whose only tensions W^-1 f are feasible (else false)
   bool analytic_tensions3(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                           Residuals& out) const;
+  // column(col, dW) for each of knot k's tangent coordinates, dW the change it makes of the unit
+  // cable directions W (3 x m, fixed size): the ground cables' when the platform moves, a UAV's
+  // own when its direction does
+  template <class Directions, class Column>
+  void direction_columns(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
+                         const Directions& W, Column&& column) const;
   void tangent_basis(const Vec3& u, Vec3& b1, Vec3& b2) const;
   bool platform_moves(int k) const { return options_.move_platform && k >= 1 && k < N_; }
   int p_column(int k) const { return offset_[k]; }  // platform_moves(k)
