@@ -87,9 +87,15 @@ TensionSegment tension_segment(const Eigen::Matrix<double, 3, 4>& W, double weig
                                const Eigen::Vector4d& lo, const Eigen::Vector4d& hi) {
   TensionSegment seg;
   const Eigen::Matrix3d G = W * W.transpose();
-  if (std::abs(G.determinant()) <= 1e-10) return seg;
+  const double det = G.determinant();
+  if (std::abs(det) <= 1e-10) return seg;
   seg.valid = true;
-  seg.t0 = W.transpose() * G.ldlt().solve(Vec3(0.0, 0.0, weight));
+  // the least-norm tensions W^T G^-1 f, f = (0, 0, weight): G^-1 f is weight times G^-1's last
+  // column, its cofactors over det (G symmetric)
+  const Vec3 y = (weight / det) * Vec3(G(0, 1) * G(1, 2) - G(0, 2) * G(1, 1),
+                                       G(0, 2) * G(0, 1) - G(0, 0) * G(1, 2),
+                                       G(0, 0) * G(1, 1) - G(0, 1) * G(0, 1));
+  seg.t0 = W.transpose() * y;
   seg.n = null_vector_3x4(W).normalized();
   seg.lambda_lo = -std::numeric_limits<double>::infinity();
   seg.lambda_hi = std::numeric_limits<double>::infinity();

@@ -5,9 +5,9 @@
 // ordering and symbolic analysis at this size (optim/redundancy.cpp's Levenberg-Marquardt).
 #pragma once
 
+#include <utility>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace ctap::optim {
@@ -42,6 +42,32 @@ class KnotBandedMatrix {
         out_of_shape(row, col);
     }
   }
+  // Adds v to entries (row, col) and (col, row) (once where they are the same): add(row, col, v)
+  // and add(col, row, v) in one lookup.
+  void add_symmetric(int row, int col, double v) {
+    const int g = dimension_ - 1;
+    if (row < col) std::swap(row, col);
+    if (col < 0 || row > g) out_of_shape(row, col);
+    if (row == g) {
+      if (col == g) {
+        c_ += v;
+      } else {
+        Block& b = blocks_[block_of_[col]];
+        b.h[col - b.start] += v;
+      }
+      return;
+    }
+    const int br = block_of_[row], bc = block_of_[col];
+    Block& b = blocks_[br];
+    if (br == bc) {
+      b.D(row - b.start, col - b.start) += v;
+      if (row != col) b.D(col - b.start, row - b.start) += v;
+    } else if (br == bc + 1) {
+      b.E(row - b.start, col - blocks_[bc].start) += v;
+    } else {
+      out_of_shape(row, col);
+    }
+  }
   double diagonal(int j) const;
   Eigen::MatrixXd dense() const;
 
@@ -51,24 +77,28 @@ class KnotBandedMatrix {
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
 
  private:
+  // The factors in plain column-major arrays with loops: blocks are a few coordinates wide (3 +
+  // 2 per UAV), where Eigen's dynamic-size kernels cost more in dispatch than in arithmetic.
   struct Block {
     int start = 0, size = 0;
-    Eigen::MatrixXd D;  // the diagonal block, both triangles
-    Eigen::MatrixXd E;  // coupling to the previous block: rows this one, columns that one
-    Eigen::VectorXd h;  // coupling to the global coordinate
-    Eigen::LLT<Eigen::MatrixXd> L;  // factor of the Schur complement
-    Eigen::MatrixXd F;              // E L_prev^-T
-    Eigen::VectorXd z;              // (banded part)^-1 h, this block's rows
+    Eigen::MatrixXd D;    // the diagonal block, both triangles
+    Eigen::MatrixXd E;    // coupling to the previous block: rows this one, columns that one
+    Eigen::VectorXd h;    // coupling to the global coordinate
+    Eigen::MatrixXd L;    // lower Cholesky factor of the Schur complement (upper part unused)
+    Eigen::VectorXd inv;  // the reciprocals of L's diagonal
+    Eigen::MatrixXd F;    // E L_prev^-T
+    Eigen::VectorXd z;    // (banded part)^-1 h, this block's rows
   };
   [[noreturn]] static void out_of_shape(int row, int col);
   // the banded part's inverse applied to b (all coordinates but the last), in place
-  void solve_banded(Eigen::VectorXd& b) const;
+  void solve_banded(double* b) const;
 
   int dimension_;
   std::vector<Block> blocks_;
-  std::vector<int> block_of_;  // per coordinate but the last
-  double c_ = 0.0;             // the global coordinate's diagonal entry
-  double schur_ = 0.0;         // its Schur complement in the factorization
+  std::vector<int> block_of_;     // per coordinate but the last
+  double c_ = 0.0;                // the global coordinate's diagonal entry
+  double schur_ = 0.0;            // its Schur complement in the factorization
+  mutable Eigen::VectorXd work_;  // the banded part's right-hand side, in factorize and solve
 };
 
 }  // namespace ctap::optim

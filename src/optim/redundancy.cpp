@@ -214,19 +214,28 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
   return t;
 }
 
-double* RedundancyProblem::Residuals::begin(int rows) {
-  blocks.push_back({static_cast<int>(r.size()), rows, static_cast<int>(cols.size()), 0,
-                    static_cast<int>(J.size())});
-  r.resize(r.size() + rows);
-  return &r[blocks.back().row0];
+namespace {
+template <class T>
+void grow(std::vector<T>& v, int size) {
+  if (static_cast<int>(v.size()) < size) v.resize(std::max<size_t>(size, 2 * v.size()));
+}
+}  // namespace
+
+double* RedundancyProblem::Residuals::begin(int n) {
+  blocks.push_back({rows, n, ncols, 0, values});
+  rows += n;
+  grow(r, rows);
+  return &r[rows - n];
 }
 
 double* RedundancyProblem::Residuals::column(int col) {
   Block& b = blocks.back();
-  cols.push_back(col);
+  grow(cols, ncols + 1);
+  cols[ncols++] = col;
   ++b.ncols;
-  J.resize(J.size() + b.rows);
-  return &J[J.size() - b.rows];
+  values += b.rows;
+  grow(J, values);
+  return &J[values - b.rows];
 }
 
 RedundancyProblem::RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x,
@@ -406,10 +415,12 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
   const int tcol = dimension_ - 1;
   out.clear();
   out.linear = time_weight_ * s.T;
-  std::vector<std::array<Vec3, 2>> basis((N_ + 1) * n_aerial_);
-  for (int k = 1; k <= N_; ++k)
-    for (int i = 0; i < n_aerial_; ++i)
-      tangent_basis(s.u[k][i], basis[k * n_aerial_ + i][0], basis[k * n_aerial_ + i][1]);
+  std::vector<std::array<Vec3, 2>>& basis = basis_scratch_;  // only the Jacobians use it
+  basis.resize((N_ + 1) * n_aerial_);
+  if (jacobians)
+    for (int k = 1; k <= N_; ++k)
+      for (int i = 0; i < n_aerial_; ++i)
+        tangent_basis(s.u[k][i], basis[k * n_aerial_ + i][0], basis[k * n_aerial_ + i][1]);
   // Columns of the newest block from its derivative D (rows x 3) with respect to one point: the
   // platform (i < 0) or UAV i at knot k, chained to the tangent coordinates.
   using D3 = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, 3, 3>;  // 1 or 3 rows
@@ -524,7 +535,7 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
 double RedundancyProblem::cost(const State& s) const {
   evaluate(s, scratch_, false);
   double f = scratch_.linear;
-  for (double r : scratch_.r) f += r * r;
+  for (int q = 0; q < scratch_.rows; ++q) f += scratch_.r[q] * scratch_.r[q];
   return f;
 }
 
@@ -540,16 +551,18 @@ void RedundancyProblem::linearize(const State& s, Eigen::VectorXd& gradient,
   hessian.set_zero();
   // 2 J^T r and 2 J^T J of each block
   for (const Residuals::Block& b : scratch_.blocks) {
-    const Eigen::Map<const Eigen::VectorXd> r(&scratch_.r[b.row0], b.rows);
-    const Eigen::Map<const Eigen::MatrixXd> J(&scratch_.J[b.j0], b.rows, b.ncols);
+    const double* r = &scratch_.r[b.row0];
     for (int a = 0; a < b.ncols; ++a) {
       const int ca = scratch_.cols[b.col0 + a];
-      gradient[ca] += 2.0 * J.col(a).dot(r);
+      const double* ja = &scratch_.J[b.j0 + a * b.rows];
+      double g = 0.0;
+      for (int q = 0; q < b.rows; ++q) g += ja[q] * r[q];
+      gradient[ca] += 2.0 * g;
       for (int c = 0; c <= a; ++c) {
-        const int cc = scratch_.cols[b.col0 + c];
-        const double v = 2.0 * J.col(a).dot(J.col(c));
-        hessian.add(ca, cc, v);
-        if (c != a) hessian.add(cc, ca, v);
+        const double* jc = &scratch_.J[b.j0 + c * b.rows];
+        double v = 0.0;
+        for (int q = 0; q < b.rows; ++q) v += ja[q] * jc[q];
+        hessian.add_symmetric(ca, scratch_.cols[b.col0 + c], 2.0 * v);
       }
     }
   }

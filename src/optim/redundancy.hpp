@@ -82,14 +82,15 @@ class RedundancyProblem {
     struct Block {
       int row0, rows, col0, ncols, j0;
     };
+    // the arrays keep their size between evaluations (no refill); rows, values and ncols say how
+    // much of r, J and cols is in use
     std::vector<double> r, J;
     std::vector<int> cols;
     std::vector<Block> blocks;
+    int rows = 0, values = 0, ncols = 0;
     double linear = 0.0;  // the time term, w T
     void clear() {
-      r.clear();
-      J.clear();
-      cols.clear();
+      rows = values = ncols = 0;
       blocks.clear();
     }
     double* begin(int rows);  // a new block of `rows` residuals, to fill
@@ -127,7 +128,8 @@ class RedundancyProblem {
   std::vector<Eigen::RowVector3d> plane_normal_;  // per swept body, from x's certificates
   std::vector<double> plane_offset_;
   mutable Residuals scratch_;
-  mutable std::vector<Vec3> aerial_scratch_, u_scratch_;  // tension_residuals', evaluate's
+  mutable std::vector<Vec3> aerial_scratch_, u_scratch_;    // tension_residuals', evaluate's
+  mutable std::vector<std::array<Vec3, 2>> basis_scratch_;  // evaluate's tangent bases
   double path_scale_, motion_scale_;  // sqrt(weight * N) of the path and UAV-motion terms
   Eigen::VectorXd tension_scale_, mid_;
   double time_weight_;

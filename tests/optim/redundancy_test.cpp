@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include <Eigen/Cholesky>
+
 #include "api/api.hpp"
 #include "model/scenario.hpp"
 #include "model/statics.hpp"
@@ -389,6 +391,11 @@ TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
     for (int j = 0; j < n; ++j)
       if (M(i, j) != 0.0) H.add(i, j, M(i, j));
   EXPECT_LT((H.dense() - M).norm(), 1e-12 * M.norm());
+  KnotBandedMatrix Hs(starts, n);  // the same from one triangle, by add_symmetric
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j <= i; ++j)
+      if (M(i, j) != 0.0) Hs.add_symmetric(j, i, M(i, j));
+  EXPECT_LT((Hs.dense() - M).norm(), 1e-12 * M.norm());
   Eigen::VectorXd shift(n);
   for (int i = 0; i < n; ++i) shift[i] = 1e-3 * (1.0 + H.diagonal(i));
   ASSERT_TRUE(H.factorize(shift));
@@ -409,6 +416,8 @@ TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
   EXPECT_FALSE(H.factorize(minus));
   EXPECT_THROW(H.add(0, 20, 1.0), std::logic_error);  // blocks 0 and 3
   EXPECT_THROW(H.add(n, 0, 1.0), std::logic_error);
+  EXPECT_THROW(H.add_symmetric(20, 0, 1.0), std::logic_error);
+  EXPECT_THROW(H.add_symmetric(0, n, 1.0), std::logic_error);
 }
 
 }  // namespace
