@@ -12,6 +12,7 @@
 #include "model/random.hpp"
 #include "model/scenario.hpp"
 #include "model/statics.hpp"
+#include "optim/kkt_solver.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "optim/redundancy.hpp"
@@ -158,6 +159,103 @@ void BM_NlpHessian(benchmark::State& state) {
   state.counters["nonzeros"] = static_cast<double>(hess.size());
 }
 BENCHMARK(BM_NlpHessian)->Unit(benchmark::kMicrosecond);
+
+// The KKT solver's kernels on the real-world case's augmented system as Ipopt assembles it
+// (variables, slacks of the inequalities, multipliers: [W + D_x, 0, J_c^T, J_d^T; 0, D_s, 0, -I;
+// J_c, 0, -d, 0; J_d, -I, 0, -d], lower triangle) at the straight line, quasi-definite values
+struct KktFixture {
+  int n = 0, nz = 0, la = 0, liw = 0, nsteps = 0, maxfrt = 0;
+  int icntl[30], info[20];
+  double cntl[5];
+  std::vector<int> irn, icn, iw, ikeep, iw1;
+  std::vector<double> values, a;
+  KktFixture() {
+    NlpFixture f;
+    const optim::Nlp& nlp = f.tr.nlp();
+    optim::Triplets jac, hess;
+    nlp.jacobian(f.x.data(), jac);
+    nlp.jacobian(f.x.data(), jac);
+    nlp.hessian(f.x.data(), 1.0, f.y.data(), hess);
+    nlp.hessian(f.x.data(), 1.0, f.y.data(), hess);
+    Eigen::VectorXd g_lo, g_hi;
+    nlp.bounds(g_lo, g_hi);
+    const int nx = nlp.n, m = nlp.rows();
+    std::vector<int> slack(m, -1), row(m);  // an inequality's slack; each row's place
+    int ns = 0, nc = 0;
+    for (int r = 0; r < m; ++r)
+      if (g_lo[r] != g_hi[r]) slack[r] = ns++;
+    for (int r = 0; r < m; ++r) row[r] = slack[r] < 0 ? nx + ns + nc++ : 0;
+    for (int r = 0, nd = 0; r < m; ++r)
+      if (slack[r] >= 0) row[r] = nx + ns + nc + nd++;
+    n = nx + ns + m;
+    auto add = [&](int i, int j, double v) {  // 0-based, either triangle
+      irn.push_back(std::max(i, j) + 1);
+      icn.push_back(std::min(i, j) + 1);
+      values.push_back(v);
+    };
+    std::vector<double> diag(nx, 1.0);
+    for (size_t k = 0; k < hess.size(); ++k) {
+      const int i = hess.rows()[k], j = hess.cols()[k];
+      const double v = hess.values()[k];
+      if (i != j) {
+        diag[i] += std::abs(v);
+        diag[j] += std::abs(v);
+      }
+    }
+    for (size_t k = 0; k < hess.size(); ++k)
+      add(hess.rows()[k], hess.cols()[k],
+          hess.values()[k] + (hess.rows()[k] == hess.cols()[k] ? diag[hess.rows()[k]] : 0.0));
+    for (int j = 0; j < nx; ++j) add(j, j, diag[j]);
+    for (int s = 0; s < ns; ++s) add(nx + s, nx + s, 1.0);
+    for (size_t k = 0; k < jac.size(); ++k) add(row[jac.rows()[k]], jac.cols()[k], jac.values()[k]);
+    for (int r = 0; r < m; ++r) {
+      if (slack[r] >= 0) add(row[r], nx + slack[r], -1.0);
+      add(row[r], row[r], -1e-8);
+    }
+    nz = static_cast<int>(values.size());
+    optim::kkt::ma27id(icntl, cntl);
+    liw = 2 * (2 * nz + 3 * n + 1);
+    iw.assign(liw, 0);
+    ikeep.assign(3 * n, 0);
+    iw1.assign(2 * n, 0);
+    int iflag = 0;
+    double ops = 0.0;
+    optim::kkt::ma27ad(&n, &nz, irn.data(), icn.data(), iw.data(), &liw, ikeep.data(), iw1.data(),
+                       &nsteps, &iflag, icntl, cntl, info, &ops);
+    liw = info[5];
+    la = std::max(nz, info[4]);
+    iw.assign(liw, 0);
+    a.assign(la, 0.0);
+  }
+  int factor() {
+    std::copy(values.begin(), values.end(), a.begin());
+    optim::kkt::ma27bd(&n, &nz, irn.data(), icn.data(), a.data(), &la, iw.data(), &liw,
+                       ikeep.data(), &nsteps, &maxfrt, iw1.data(), icntl, cntl, info);
+    return info[0];
+  }
+};
+
+void BM_KktFactorization(benchmark::State& state) {
+  KktFixture k;
+  if (k.factor() != 0) state.SkipWithError("the KKT matrix did not factorize");
+  for (auto _ : state) benchmark::DoNotOptimize(k.factor());
+  state.counters["rows"] = k.n;
+  state.counters["entries"] = k.nz;
+  state.counters["negative pivots"] = k.info[14];
+}
+BENCHMARK(BM_KktFactorization)->Unit(benchmark::kMicrosecond);
+
+void BM_KktSolve(benchmark::State& state) {
+  KktFixture k;
+  if (k.factor() != 0) state.SkipWithError("the KKT matrix did not factorize");
+  std::vector<double> rhs(k.n, 1.0), w(k.maxfrt);
+  for (auto _ : state) {
+    optim::kkt::ma27cd(&k.n, k.a.data(), &k.la, k.iw.data(), &k.liw, w.data(), &k.maxfrt,
+                       rhs.data(), k.iw1.data(), &k.nsteps, k.icntl, k.cntl);
+    benchmark::DoNotOptimize(rhs.data());
+  }
+}
+BENCHMARK(BM_KktSolve)->Unit(benchmark::kMicrosecond);
 
 // the hybrid's warm-start extras at a collision-free point (the cold plan resampled): centring
 // every body's certificate, then the multiplier estimate

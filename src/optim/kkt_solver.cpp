@@ -2,10 +2,11 @@
 //   IKEEP (3n ints, kept from analysis to factorization): perm | elimination-tree parents |
 //     column pointers of L without the leading 0
 //   IW (ints, written by the factorizations, read by the solves): header | perm | Lp | Li |
-//     Cp | Ci | map | irn | icn | three n-workspaces. The first factorization after an analysis
-//     builds C's pattern, the map from each entry to its place in C, and copies of perm, irn
-//     and icn; later ones reuse them while those copies match (MA27 requires the same pattern
-//     between analysis and factorization; Ipopt keeps IW between factorizations).
+//     Cp | Ci | map | irn | icn | Rp | Rj | dest | three n-workspaces. The first factorization
+//     after an analysis builds C's pattern, the map from each entry to its place in C, L's
+//     pattern (Li) and the schedule of the numeric factorization (Schedule below), and copies of
+//     perm, irn and icn; later ones reuse them while those copies match (MA27 requires the same
+//     pattern between analysis and factorization; Ipopt keeps IW between factorizations).
 //   A (doubles): the caller's nz values | C's values | Lx | D | workspace | pivot thresholds
 // where C is the permuted matrix P A Pᵀ, upper triangle, duplicates kept (LDL sums them).
 // Outside them, per thread: the last analyses (Analysis below).
@@ -41,7 +42,7 @@ struct Sizes {
 };
 
 Sizes sizes(int64_t n, int64_t nz, int64_t nnz_l) {
-  return {kHeader + n + (n + 1) + nnz_l + (n + 1) + (nz + n) + 3 * nz + 3 * n,
+  return {kHeader + n + (n + 1) + nnz_l + (n + 1) + (nz + n) + 3 * nz + (n + 1) + 2 * nnz_l + 3 * n,
           nz + (nz + n) + nnz_l + 4 * n};
 }
 
@@ -74,6 +75,64 @@ void permuted_upper(int n, int nz, const int* irn, const int* icn, const int* pi
   }
 }
 
+// What LDL's up-looking factorization (ldl_numeric) works out anew in every call, worked out
+// once per pattern: row k of L's pattern, in the order ldl_numeric visits it (its elimination-tree
+// walk: rj[rp[k], rp[k + 1])), each entry's place in L's columns (dest) and so L's row indices
+// (li). numeric() then does ldl_numeric's arithmetic in its order without the walk: the same
+// factors to the bit, in about two thirds of the time.
+void schedule(int n, const int* cp, const int* ci, const int* parent, const int* lp, int* rp,
+              int* rj, int* dest, int* li, int* count, int* pattern, int* flag) {
+  std::fill(count, count + n, 0);
+  rp[0] = 0;
+  for (int k = 0; k < n; ++k) {
+    int top = n;
+    flag[k] = k;
+    for (int p = cp[k]; p < cp[k + 1]; ++p) {
+      int i = ci[p];
+      if (i > k) continue;
+      int len = 0;
+      for (; flag[i] != k; i = parent[i]) {
+        pattern[len++] = i;
+        flag[i] = k;
+      }
+      while (len > 0) pattern[--top] = pattern[--len];
+    }
+    int t = rp[k];
+    for (; top < n; ++top, ++t) {
+      const int i = pattern[top];
+      rj[t] = i;
+      dest[t] = lp[i] + count[i]++;
+      li[dest[t]] = k;
+    }
+    rp[k + 1] = t;
+  }
+}
+
+// ldl_numeric over a schedule; returns the number of pivots computed (n: all, none zero)
+int numeric(int n, const int* cp, const int* ci, const double* cx, const int* lp, const int* li,
+            double* lx, double* d, double* y, const int* rp, const int* rj, const int* dest) {
+  for (int k = 0; k < n; ++k) {
+    y[k] = 0.0;
+    for (int p = cp[k]; p < cp[k + 1]; ++p)
+      if (ci[p] <= k) y[ci[p]] += cx[p];
+    double dk = y[k];
+    y[k] = 0.0;
+    for (int t = rp[k]; t < rp[k + 1]; ++t) {
+      const int i = rj[t];
+      const double yi = y[i];
+      y[i] = 0.0;
+      const int end = dest[t];
+      for (int p = lp[i]; p < end; ++p) y[li[p]] -= lx[p] * yi;
+      const double l_ki = yi / d[i];
+      dk -= l_ki * yi;
+      lx[end] = l_ki;
+    }
+    d[k] = dk;
+    if (dk == 0.0) return k;
+  }
+  return n;
+}
+
 thread_local const Deadline* t_deadline = nullptr;
 
 // An analysis made before: the pattern, the ordering and symbolic factorization AMD and LDL made
@@ -90,6 +149,7 @@ struct Analysis {
   double ops = 0.0;
   int ignored = 0;
   std::vector<int> cp, ci, map;
+  std::vector<int> rp, rj, dest, li;  // schedule()'s
   bool same_pattern(int n_, int nz, const int* irn_, const int* icn_) const {
     return n == n_ && static_cast<int>(irn.size()) == nz &&
            std::equal(irn_, irn_ + nz, irn.data()) && std::equal(icn_, icn_ + nz, icn.data());
@@ -233,6 +293,13 @@ void ma27ad(int* n_, int* nz_, const int* irn, const int* icn, int* /*iw*/, int*
     return;
   }
   std::copy(lp.begin() + 1, lp.end(), ikeep + 2 * n);
+  kept->rp.resize(n + 1);
+  kept->rj.resize(nnz_l);
+  kept->dest.resize(nnz_l);
+  kept->li.resize(nnz_l);
+  std::vector<int> pattern(n);
+  schedule(n, cp.data(), ci.data(), parent, lp.data(), kept->rp.data(), kept->rj.data(),
+           kept->dest.data(), kept->li.data(), lnz.data(), pattern.data(), flag.data());
   report_analysis(static_cast<int>(nnz_l), n, need.a, need.iw, ignored, info);
   *nsteps = 1;  // no assembly tree: the solves need no per-step workspace
   *ops = static_cast<double>(flops);
@@ -275,7 +342,10 @@ void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* l
   int* map = ci + nz + n;
   int* irn_copy = map + nz;
   int* icn_copy = irn_copy + nz;
-  int* lnz = icn_copy + nz;
+  int* rp = icn_copy + nz;
+  int* rj = rp + n + 1;
+  int* dest = rj + nnz_l;
+  int* lnz = dest + nnz_l;
   int* pattern = lnz + n;
   int* flag = pattern + n;
   double* cx = a + nz;
@@ -301,9 +371,14 @@ void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* l
       std::copy(kept->cp.begin(), kept->cp.end(), cp);
       std::copy(kept->ci.begin(), kept->ci.end(), ci);
       std::copy(kept->map.begin(), kept->map.end(), map);
+      std::copy(kept->rp.begin(), kept->rp.end(), rp);
+      std::copy(kept->rj.begin(), kept->rj.end(), rj);
+      std::copy(kept->dest.begin(), kept->dest.end(), dest);
+      std::copy(kept->li.begin(), kept->li.end(), li);
     } else {
       for (int k = 0; k < n; ++k) flag[perm[k]] = k;  // pinv
       permuted_upper(n, nz, irn, icn, flag, cp, ci, map, lnz);
+      schedule(n, cp, ci, parent, lp, rp, rj, dest, li, lnz, pattern, flag);
     }
   }
   head[4] = 0;
@@ -328,8 +403,7 @@ void ma27bd(int* n_, int* nz_, const int* irn, const int* icn, double* a, int* l
     threshold[k] = kTinyPivot * y[i];
     cx[cp[k]] = flag[i] ? 0.0 : -kRegularization * y[i];
   }
-  const int done =
-      ldl_numeric(n, cp, ci, cx, lp, parent, lnz, li, lx, d, y, pattern, flag, nullptr, nullptr);
+  const int done = numeric(n, cp, ci, cx, lp, li, lx, d, y, rp, rj, dest);
   int negative = 0;
   bool singular = done < n;
   for (int k = 0; k < n && !singular; ++k) {

@@ -253,6 +253,27 @@ TEST(KktSolver, RefactorsNewValuesAndNewPatternsInTheSameWorkspace) {
   EXPECT_LT(relative_residual(u.dense(), s.solve(b), b), 1e-10);
 }
 
+// A factorization whose analysis the thread no longer keeps (more patterns analysed since) works
+// out C's pattern and its schedule from the workspace alone, to the same factors.
+TEST(KktSolver, FactorsAfterItsAnalysisIsNoLongerKept) {
+  std::mt19937 rng(9);
+  const Triplets t = quasi_definite(30, 10, rng, 1e-4);
+  Ma27 kept, evicted;
+  ASSERT_EQ(kept.analyse(t), 0);
+  ASSERT_EQ(kept.factor(t), 0);
+  ASSERT_EQ(evicted.analyse(t), 0);
+  for (int p = 0; p < 6; ++p) {
+    Ma27 other;
+    ASSERT_EQ(other.analyse(quasi_definite(20 + p, 5, rng)), 0);
+  }
+  ASSERT_EQ(evicted.factor(t), 0);
+  EXPECT_EQ(evicted.info[14], 10);
+  const Eigen::VectorXd b = Eigen::VectorXd::Random(t.n);
+  const Eigen::VectorXd x = evicted.solve(b);
+  EXPECT_LT(relative_residual(t.dense(), x, b), 1e-10);
+  EXPECT_EQ(x, kept.solve(b));  // the same arithmetic either way
+}
+
 // The thread keeps its last analyses: a pattern analysed again (in a new workspace, as the next
 // solve's) gets the same ordering and sizes, and a pattern of the same size and entry count but
 // other entries, or more patterns than are kept, never takes another's.
