@@ -237,6 +237,36 @@ void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
 
 namespace {
 
+// hess^-1 g for the barrier's Hessian (positive definite on the set): Cholesky in loops (a box's
+// 6 x 6 system; Eigen's pivoting LDLT took a third of the centring)
+template <class Mat, class Vec>
+Vec newton_step(const Mat& hess, const Vec& g) {
+  const int n = static_cast<int>(g.size());
+  Mat H = hess;
+  Vec x = g;
+  for (int j = 0; j < n; ++j) {
+    double d = H(j, j);
+    for (int p = 0; p < j; ++p) d -= H(j, p) * H(j, p);
+    if (!(d > 0.0)) return hess.ldlt().solve(g);  // rounding: the pivoting factorization
+    H(j, j) = std::sqrt(d);
+    const double inv = 1.0 / H(j, j);
+    for (int i = j + 1; i < n; ++i) {
+      double v = H(i, j);
+      for (int p = 0; p < j; ++p) v -= H(i, p) * H(j, p);
+      H(i, j) = v * inv;
+    }
+  }
+  for (int j = 0; j < n; ++j) {  // L y = g, then L^T x = y
+    for (int p = 0; p < j; ++p) x[j] -= H(j, p) * x[p];
+    x[j] /= H(j, j);
+  }
+  for (int j = n; j-- > 0;) {
+    for (int i = j + 1; i < n; ++i) x[j] -= H(i, j) * x[i];
+    x[j] /= H(j, j);
+  }
+  return x;
+}
+
 // One body's certificate moved to the analytic centre of its feasible set (see
 // center_certificates) in vectors of at most MaxF faces (fixed capacity: no heap allocation for
 // boxes, which the centring meets most), for a body's points against the obstacle's faces h.
@@ -297,7 +327,7 @@ bool center_certificate(const Halfspaces& h, const std::vector<Vec3>& points, do
   Mat hess;
   for (int it = 0; it < 50; ++it) {
     barrier(l, &grad, &hess);
-    const Vec d = -hess.ldlt().solve(grad);
+    const Vec d = -newton_step(hess, grad);
     const double decrement = -grad.dot(d);
     if (!(decrement > 1e-12)) break;
     double a = 1.0, trial = kInf;
