@@ -1,6 +1,7 @@
 // Robot parameters of a CTAP: actuators, cables, limits, radii. Defaults are model.md section 1.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,11 @@ struct RobotParams {
   double weight() const { return platform_mass * gravity; }
   double tension_max(int cable) const {
     return cable < n_aerial() ? tension_max_aerial : tension_max_ground;
+  }
+  // the most a plan may ask of a cable: planning_tension_fraction of its rating (the optimizer's
+  // tension bounds)
+  double planning_tension_max(int cable) const {
+    return std::max(tension_min, planning_tension_fraction * tension_max(cable));
   }
   // above this mean tension over a control period a cable is overloaded (the judge's rule)
   double overload_limit(int cable) const { return kOverloadFactor * tension_max(cable); }

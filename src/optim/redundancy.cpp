@@ -95,7 +95,7 @@ bool regular_tensions4(const RobotParams& robot, const Vec3& platform, const Vec
     const Vec3 anchor = c < na ? aerial[c] : robot.ground_anchors[c - na];
     W.col(c) = (anchor - platform).normalized();
     lo[c] = robot.tension_min;
-    hi[c] = robot.tension_max(c);
+    hi[c] = robot.planning_tension_max(c);
     mid[c] = robot.tension_mid(c);
     out.d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
     w[c] = 1.0 / out.d[c];
@@ -132,8 +132,8 @@ bool derivative_data(const RobotParams& robot, Regular4& r) {
   double nearest = std::numeric_limits<double>::infinity();
   for (int c = 0; c < 4; ++c) {
     if (std::abs(r.n[c]) < 1e-12) continue;
-    const double gap =
-        std::min(std::abs(r.t[c] - robot.tension_min), std::abs(r.t[c] - robot.tension_max(c)));
+    const double gap = std::min(std::abs(r.t[c] - robot.tension_min),
+                                std::abs(r.t[c] - robot.planning_tension_max(c)));
     if (gap < nearest) {
       nearest = gap;
       r.active = c;
@@ -201,7 +201,7 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
     mid[c] = robot.tension_mid(c);
     d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
     lo[c] = robot.tension_min;
-    hi[c] = robot.tension_max(c);
+    hi[c] = robot.planning_tension_max(c);
   }
   const Matrix3X W = cable_directions(robot, platform, aerial);
   const TensionSolution ts = solve_tensions(W, robot.weight(), lo, hi);
@@ -318,7 +318,7 @@ void RedundancyProblem::tension_residuals(const Vec3& p, const Vec3* u, double* 
   for (int c = 0; c < m_; ++c) {
     r[c] = tension_scale_[c] * (t[c] - mid_[c]);
     r[m_ + c] = tension_penalty_ * (std::max(0.0, robot_.tension_min - t[c]) +
-                                    std::max(0.0, t[c] - robot_.tension_max(c)));
+                                    std::max(0.0, t[c] - robot_.planning_tension_max(c)));
   }
 }
 
@@ -379,7 +379,7 @@ bool RedundancyProblem::analytic_tensions3(const State& s, int k,
   Vec3 t;
   if (!tensions3(robot_, s.p[k], a.data(), W, t)) return false;
   for (int c = 0; c < 3; ++c)
-    if (t[c] < robot_.tension_min || t[c] > robot_.tension_max(c)) return false;
+    if (t[c] < robot_.tension_min || t[c] > robot_.planning_tension_max(c)) return false;
   // the regularity residuals (those of the bounds are zero within them); W t = f gives
   // dt = -W^-1 dW t
   const Eigen::Matrix3d Winv = W.inverse();
@@ -586,7 +586,7 @@ void RedundancyProblem::write(const State& s, Eigen::VectorXd& x) const {
     bool feasible = false;
     Eigen::VectorXd t = regular_tensions(robot_, s.p[k], a, &feasible);
     for (int c = 0; c < m_; ++c)
-      x[L.t(c, k)] = std::clamp(t[c], robot_.tension_min, robot_.tension_max(c));
+      x[L.t(c, k)] = std::clamp(t[c], robot_.tension_min, robot_.planning_tension_max(c));
   }
   x[L.time()] = std::min(need, T_max_);
 }

@@ -19,8 +19,10 @@
 
 namespace ctap::optim {
 
-// The tensions that minimise the tension-regularity cost, mean ((t - mid) / half-range)^2, among
-// those in equilibrium with the platform's weight and within the bounds: exact for four cables
+// The tensions that minimise the tension-regularity cost, mean ((t - mid) / half-range)^2 (mid and
+// half-range of each rating, as the transcription's cost), among those in equilibrium with the
+// platform's weight and within the bounds [tension_min, planning_tension_max] (the transcription's
+// variable bounds, not the ratings: what is written must satisfy them): exact for four cables
 // (a segment), otherwise the unconstrained minimiser when it is within the bounds and the
 // statics' choice when not. `feasible` is false when no tensions within the bounds exist; then
 // the tensions returned are in equilibrium but out of bounds: for four cables those of least

@@ -72,8 +72,7 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
       nlp_.x_lo[L.t(c, k)] = robot.tension_min;
       // within the planning margin of each rating: executed tensions wander around the planned
       // ones, and the judge fails a cable over 1.1 x its rating
-      nlp_.x_hi[L.t(c, k)] =
-          std::max(robot.tension_min, robot.planning_tension_fraction * robot.tension_max(c));
+      nlp_.x_hi[L.t(c, k)] = robot.planning_tension_max(c);
     }
   }
   for (int c = 0; c < 3; ++c) {

@@ -30,36 +30,44 @@ double tension_cost(const RobotParams& robot, const Eigen::VectorXd& t) {
 }
 
 // At configurations along a paper case's straight line: the regular tensions are in equilibrium,
-// within the bounds, and no feasible tension distribution (the segment of four cables, sampled
+// within the planning bounds (the transcription's: a fraction of each rating, down to one that
+// binds at most knots), and no feasible tension distribution (the segment of four cables, sampled
 // densely) has a lower regularity cost.
 TEST(Redundancy, RegularTensionsMinimiseTheCostAmongFeasibleTensions) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
-  const RobotParams& robot = s.robot;
-  ASSERT_EQ(robot.n_cables(), 4);
-  int checked = 0;
-  for (double u = 0.0; u <= 1.0; u += 0.125) {
-    const Vec3 p = s.start + u * (s.target - s.start);
-    std::vector<Vec3> a;
-    for (const Vec3& a0 : s.start_aerial) a.push_back(p + (a0 - s.start));
-    bool feasible = false;
-    const Eigen::VectorXd t = regular_tensions(robot, p, a, &feasible);
-    const TensionSolution ts = solve_tensions(robot, p, a);
-    EXPECT_EQ(feasible, ts.feasible);
-    if (!feasible) continue;
-    ++checked;
-    const Matrix3X W = cable_directions(robot, p, a);
-    EXPECT_LT((W * t - Vec3(0, 0, robot.weight())).norm(), 1e-9);
-    for (int c = 0; c < 4; ++c) {
-      EXPECT_GE(t[c], robot.tension_min - 1e-12);
-      EXPECT_LE(t[c], robot.tension_max(c) + 1e-12);
+  ASSERT_EQ(s.robot.n_cables(), 4);
+  for (double fraction : {1.0, 0.9, 0.6}) {
+    RobotParams robot = s.robot;
+    robot.planning_tension_fraction = fraction;
+    int checked = 0, binding = 0;
+    for (double u = 0.0; u <= 1.0; u += 0.125) {
+      const Vec3 p = s.start + u * (s.target - s.start);
+      std::vector<Vec3> a;
+      for (const Vec3& a0 : s.start_aerial) a.push_back(p + (a0 - s.start));
+      bool feasible = false;
+      const Eigen::VectorXd t = regular_tensions(robot, p, a, &feasible);
+      const TensionSolution ts = solve_tensions_within(robot, p, a, fraction);
+      EXPECT_EQ(feasible, ts.feasible) << fraction;
+      if (!feasible) continue;
+      ++checked;
+      const Matrix3X W = cable_directions(robot, p, a);
+      EXPECT_LT((W * t - Vec3(0, 0, robot.weight())).norm(), 1e-9);
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_GE(t[c], robot.tension_min - 1e-12);
+        EXPECT_LE(t[c], robot.planning_tension_max(c) + 1e-12) << fraction;
+        binding += t[c] > robot.planning_tension_max(c) - 1e-9;
+      }
+      const double f = tension_cost(robot, t);
+      for (int j = 0; j <= 200; ++j) {
+        const double lambda = ts.lambda_lo + (ts.lambda_hi - ts.lambda_lo) * j / 200.0;
+        EXPECT_GE(tension_cost(robot, ts.t0 + lambda * ts.null_vector), f - 1e-12);
+      }
     }
-    const double f = tension_cost(robot, t);
-    for (int j = 0; j <= 200; ++j) {
-      const double lambda = ts.lambda_lo + (ts.lambda_hi - ts.lambda_lo) * j / 200.0;
-      EXPECT_GE(tension_cost(robot, ts.t0 + lambda * ts.null_vector), f - 1e-12);
+    EXPECT_GT(checked, 5) << fraction;
+    if (fraction < 0.7) {
+      EXPECT_GT(binding, 0);  // the planning bound, not the rating, holds them
     }
   }
-  EXPECT_GT(checked, 5);
 }
 
 // Where no tensions within the bounds exist (UAVs tilted far from the platform's vertical), the
@@ -69,7 +77,7 @@ TEST(Redundancy, RegularTensionsOfInfeasiblePlacementsViolateTheBoundsLeast) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const RobotParams& robot = s.robot;
   Eigen::VectorXd lo = Eigen::VectorXd::Constant(4, robot.tension_min), hi(4);
-  for (int c = 0; c < 4; ++c) hi[c] = robot.tension_max(c);
+  for (int c = 0; c < 4; ++c) hi[c] = robot.planning_tension_max(c);
   auto violation = [&](const Eigen::VectorXd& t) {
     return ((lo - t).cwiseMax(0.0) + (t - hi).cwiseMax(0.0)).squaredNorm();
   };
@@ -84,7 +92,7 @@ TEST(Redundancy, RegularTensionsOfInfeasiblePlacementsViolateTheBoundsLeast) {
     }
     bool feasible = true;
     const Eigen::VectorXd t = regular_tensions(robot, p, a, &feasible);
-    const TensionSolution ts = solve_tensions(robot, p, a);
+    const TensionSolution ts = solve_tensions_within(robot, p, a, robot.planning_tension_fraction);
     if (feasible || !ts.closed_form) continue;
     ++checked;
     EXPECT_LT((cable_directions(robot, p, a) * t - Vec3(0, 0, robot.weight())).norm(), 1e-9);
@@ -191,7 +199,7 @@ KnotCases check_tension_gradient(const Scenario& s) {
         bool bound = false;
         for (int c = 0; c < t.size(); ++c)
           bound = bound || std::abs(t[c] - s.robot.tension_min) < 1e-9 ||
-                  std::abs(t[c] - s.robot.tension_max(c)) < 1e-9;
+                  std::abs(t[c] - s.robot.planning_tension_max(c)) < 1e-9;
         (feasible ? (bound ? cases.at_end : cases.inside) : cases.infeasible) += 1;
       }
       Eigen::VectorXd g;
