@@ -79,7 +79,10 @@ MultiplierEstimate estimate_multipliers(const Nlp& nlp, const Eigen::VectorXd& x
     // min |r_free + B^T y|^2, regularised: (B B^T + eps I) y = -B r_free
     Eigen::SparseMatrix<double> M = B * B.transpose();
     for (int a = 0; a < k; ++a) M.coeffRef(a, a) += 1e-10;
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(M);
+    // natural order: the active rows are in knot order, so M = B B^T is nearly banded and an
+    // ordering (AMD) cost more than the fill it saves
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+        ldlt(M);
     if (ldlt.info() != Eigen::Success) break;
     const Eigen::VectorXd y = ldlt.solve(-(B * r_free));
     int dropped = 0;
