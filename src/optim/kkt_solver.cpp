@@ -4,7 +4,7 @@
 //   IW (ints, written by the factorizations, read by the solves): header | perm | Lp | Li |
 //     Cp | Ci | map | irn | icn | Rp | Rj | dest | three n-workspaces. The first factorization
 //     after an analysis builds C's pattern, the map from each entry to its place in C, L's
-//     pattern (Li) and the schedule of the numeric factorization (Schedule below), and copies of
+//     pattern (Li) and the schedule of the numeric factorization (schedule() below), and copies of
 //     perm, irn and icn; later ones reuse them while those copies match (MA27 requires the same
 //     pattern between analysis and factorization; Ipopt keeps IW between factorizations).
 //   A (doubles): the caller's nz values | C's values | Lx | D | workspace | pivot thresholds
@@ -79,14 +79,14 @@ void permuted_upper(int n, int nz, const int* irn, const int* icn, const int* pi
 // once per pattern: row k of L's pattern, in the order ldl_numeric visits it (its elimination-tree
 // walk: rj[rp[k], rp[k + 1])), each entry's place in L's columns (dest) and so L's row indices
 // (li). numeric() then does ldl_numeric's arithmetic in its order without the walk: the same
-// factors to the bit, in about two thirds of the time.
+// factors to the bit, in about three quarters of the time.
 void schedule(int n, const int* cp, const int* ci, const int* parent, const int* lp, int* rp,
               int* rj, int* dest, int* li, int* count, int* pattern, int* flag) {
   std::fill(count, count + n, 0);
   rp[0] = 0;
   for (int k = 0; k < n; ++k) {
     int top = n;
-    flag[k] = k;
+    flag[k] = k;  // row k marks itself before any later row looks: stale marks never match
     for (int p = cp[k]; p < cp[k + 1]; ++p) {
       int i = ci[p];
       if (i > k) continue;

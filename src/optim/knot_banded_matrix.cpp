@@ -189,14 +189,13 @@ void KnotBandedMatrix::solve_banded(double* x) const {
 
 Eigen::VectorXd KnotBandedMatrix::solve(const Eigen::VectorXd& rhs) const {
   const int g = dimension_ - 1;
-  work_ = rhs.head(g);
-  solve_banded(work_.data());
+  Eigen::VectorXd w = rhs.head(g);
+  solve_banded(w.data());
   double hw = 0.0;
-  for (const Block& b : blocks_) hw += b.h.dot(work_.segment(b.start, b.size));
+  for (const Block& b : blocks_) hw += b.h.dot(w.segment(b.start, b.size));
   const double xg = (rhs[g] - hw) / schur_;
   Eigen::VectorXd x(dimension_);
-  for (const Block& b : blocks_)
-    x.segment(b.start, b.size) = work_.segment(b.start, b.size) - xg * b.z;
+  for (const Block& b : blocks_) x.segment(b.start, b.size) = w.segment(b.start, b.size) - xg * b.z;
   x[g] = xg;
   return x;
 }

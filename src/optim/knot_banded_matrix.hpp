@@ -95,10 +95,10 @@ class KnotBandedMatrix {
 
   int dimension_;
   std::vector<Block> blocks_;
-  std::vector<int> block_of_;     // per coordinate but the last
-  double c_ = 0.0;                // the global coordinate's diagonal entry
-  double schur_ = 0.0;            // its Schur complement in the factorization
-  mutable Eigen::VectorXd work_;  // the banded part's right-hand side, in factorize and solve
+  std::vector<int> block_of_;  // per coordinate but the last
+  double c_ = 0.0;             // the global coordinate's diagonal entry
+  double schur_ = 0.0;         // its Schur complement in the factorization
+  Eigen::VectorXd work_;       // factorize's scratch
 };
 
 }  // namespace ctap::optim
