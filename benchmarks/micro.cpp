@@ -202,10 +202,8 @@ struct KktFixture {
         diag[j] += std::abs(v);
       }
     }
-    for (size_t k = 0; k < hess.size(); ++k)
-      add(hess.rows()[k], hess.cols()[k],
-          hess.values()[k] + (hess.rows()[k] == hess.cols()[k] ? diag[hess.rows()[k]] : 0.0));
-    for (int j = 0; j < nx; ++j) add(j, j, diag[j]);
+    for (size_t k = 0; k < hess.size(); ++k) add(hess.rows()[k], hess.cols()[k], hess.values()[k]);
+    for (int j = 0; j < nx; ++j) add(j, j, diag[j]);  // diagonally dominant: positive definite
     for (int s = 0; s < ns; ++s) add(nx + s, nx + s, 1.0);
     for (size_t k = 0; k < jac.size(); ++k) add(row[jac.rows()[k]], jac.cols()[k], jac.values()[k]);
     for (int r = 0; r < m; ++r) {

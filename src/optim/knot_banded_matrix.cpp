@@ -147,12 +147,12 @@ bool KnotBandedMatrix::factorize(const Eigen::VectorXd& shift) {
     if (!cholesky(b.L.data(), n, b.inv.data())) return false;
   }
   // the global coordinate by bordering: z = H^-1 h, its Schur complement c - h^T z
-  work_.resize(dimension_ - 1);
-  for (const Block& b : blocks_) work_.segment(b.start, b.size) = b.h;
-  solve_banded(work_.data());
+  Eigen::VectorXd z(dimension_ - 1);
+  for (const Block& b : blocks_) z.segment(b.start, b.size) = b.h;
+  solve_banded(z.data());
   double hz = 0.0;
   for (Block& b : blocks_) {
-    b.z = work_.segment(b.start, b.size);
+    b.z = z.segment(b.start, b.size);
     hz += b.h.dot(b.z);
   }
   schur_ = c_ + shift[dimension_ - 1] - hz;

@@ -20,30 +20,9 @@ class KnotBandedMatrix {
   int dimension() const { return dimension_; }
 
   void set_zero();
-  // Adds v to entry (row, col). The matrix is symmetric: give both triangles' entries; those of
-  // the blocks above the diagonal are not stored. Throws std::logic_error for an entry outside
-  // the shape (coordinates of blocks that are not neighbours).
-  void add(int row, int col, double v) {
-    const int g = dimension_ - 1;
-    if (row < 0 || col < 0 || row > g || col > g) out_of_shape(row, col);
-    if (row == g) {
-      if (col == g) c_ += v;  // else: the last row, stored as the column
-    } else if (col == g) {
-      Block& b = blocks_[block_of_[row]];
-      b.h[row - b.start] += v;
-    } else {
-      const int br = block_of_[row], bc = block_of_[col];
-      Block& b = blocks_[br];
-      if (br == bc)
-        b.D(row - b.start, col - b.start) += v;
-      else if (br == bc + 1)
-        b.E(row - b.start, col - blocks_[bc].start) += v;
-      else if (bc != br + 1)
-        out_of_shape(row, col);
-    }
-  }
-  // Adds v to entries (row, col) and (col, row) (once where they are the same): add(row, col, v)
-  // and add(col, row, v) in one lookup.
+  // Adds v to entries (row, col) and (col, row) of the symmetric matrix (once where they are the
+  // same; only the lower triangle of the blocks is stored). Throws std::logic_error for an entry
+  // outside the shape (coordinates of blocks that are not neighbours).
   void add_symmetric(int row, int col, double v) {
     const int g = dimension_ - 1;
     if (row < col) std::swap(row, col);
@@ -98,7 +77,6 @@ class KnotBandedMatrix {
   std::vector<int> block_of_;  // per coordinate but the last
   double c_ = 0.0;             // the global coordinate's diagonal entry
   double schur_ = 0.0;         // its Schur complement in the factorization
-  Eigen::VectorXd work_;       // factorize's scratch
 };
 
 }  // namespace ctap::optim

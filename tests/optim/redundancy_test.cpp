@@ -395,15 +395,10 @@ TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
     J(r, n - 1) = normal(rng);
   }
   const Eigen::MatrixXd M = J.transpose() * J;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if (M(i, j) != 0.0) H.add(i, j, M(i, j));
-  EXPECT_LT((H.dense() - M).norm(), 1e-12 * M.norm());
-  KnotBandedMatrix Hs(starts, n);  // the same from one triangle, by add_symmetric
-  for (int i = 0; i < n; ++i)
+  for (int i = 0; i < n; ++i)  // one triangle, the upper's entries given as (row < col)
     for (int j = 0; j <= i; ++j)
-      if (M(i, j) != 0.0) Hs.add_symmetric(j, i, M(i, j));
-  EXPECT_LT((Hs.dense() - M).norm(), 1e-12 * M.norm());
+      if (M(i, j) != 0.0) H.add_symmetric(j, i, M(i, j));
+  EXPECT_LT((H.dense() - M).norm(), 1e-12 * M.norm());
   Eigen::VectorXd shift(n);
   for (int i = 0; i < n; ++i) shift[i] = 1e-3 * (1.0 + H.diagonal(i));
   ASSERT_TRUE(H.factorize(shift));
@@ -422,8 +417,7 @@ TEST(KnotBandedMatrix, SolvesLikeADenseFactorization) {
   minus.setZero();
   minus[14] = -2.0 * M(14, 14);
   EXPECT_FALSE(H.factorize(minus));
-  EXPECT_THROW(H.add(0, 20, 1.0), std::logic_error);  // blocks 0 and 3
-  EXPECT_THROW(H.add(n, 0, 1.0), std::logic_error);
+  EXPECT_THROW(H.add_symmetric(0, 20, 1.0), std::logic_error);  // blocks 0 and 3
   EXPECT_THROW(H.add_symmetric(20, 0, 1.0), std::logic_error);
   EXPECT_THROW(H.add_symmetric(0, n, 1.0), std::logic_error);
 }
