@@ -26,6 +26,10 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   const RobotParams& robot = scenario.robot;
   Clearance worst;
   const int sub = 8;
+  // each equilibrium started from the previous one moved as the plan moves (near the answer:
+  // the stiff cables' kinks make Newton backtrack from farther)
+  Vec3 planned_before = r.plan.platform.empty() ? Vec3::Zero() : r.plan.platform.front();
+  Vec3 settled_before = planned_before;
   for (int k = 0; k + 1 < r.plan.size(); ++k)
     for (int s = 0; s <= sub; ++s) {
       const double t = r.plan.t[k] + (r.plan.t[k + 1] - r.plan.t[k]) * s / sub;
@@ -33,8 +37,12 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
       const std::vector<double> tension = r.plan.tensions_at(t);
       std::vector<double> ff(robot.n_ground(), robot.tension_min);
       if (!tension.empty()) ff.assign(tension.begin() + robot.n_aerial(), tension.end());
-      q.platform =
-          winch_statics(robot, q.aerial, r.plan.winch_lengths_at(t), ff, q.platform).platform;
+      const Vec3 planned = q.platform;
+      q.platform = winch_statics(robot, q.aerial, r.plan.winch_lengths_at(t), ff,
+                                 settled_before + (planned - planned_before))
+                       .platform;
+      planned_before = planned;
+      settled_before = q.platform;
       const Clearance c = clearance(robot, scenario.obstacles, q, robot.physical);
       if (c.value < worst.value) worst = c;
     }

@@ -1,6 +1,7 @@
 // Planners, their outcomes, and the judged result of a run (interface.md "Result of one run").
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "model/scenario.hpp"
+#include "model/stopwatch.hpp"
 #include "model/trajectory.hpp"
 #include "sim/simulator.hpp"
 
@@ -168,13 +170,18 @@ class Planner {
   virtual PlanResult solve(const Scenario& scenario, const SimOptions& sim) = 0;
 };
 
-// A planner that computes a whole trajectory first; execution and judging are shared.
+// A planner that computes a whole trajectory first; execution and judging are shared. Its
+// planning time is the wall time of plan(), whatever the planner counted: the user waits for all
+// of it (the optimizer's exact re-check of its plan and the acceleration limit too).
 class OfflinePlanner : public Planner {
  public:
   virtual PlanOutcome plan(const Scenario& scenario) = 0;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
     if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
-    return judge(scenario, plan(scenario), name(), sim);
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanOutcome outcome = plan(scenario);
+    outcome.planning_time_s = seconds_since(t0);
+    return judge(scenario, outcome, name(), sim);
   }
 };
 

@@ -7,6 +7,8 @@
 #include "sim/result.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 
 namespace ctap {
 namespace {
@@ -134,6 +136,35 @@ TEST(Execution, ReachedWhenThePlanArrives) {
   EXPECT_LT(r.final_error_m, 0.02);
   EXPECT_NEAR(r.path_length_m, 0.316, 0.03);
   EXPECT_LT(r.tracking.platform_rms, 0.02);
+}
+
+// A planner that reports less planning time than its plan() takes (work after its own clock
+// stopped): the result's planning time is the whole call.
+class UndercountingPlanner : public OfflinePlanner {
+ public:
+  explicit UndercountingPlanner(Trajectory plan) : plan_(std::move(plan)) {}
+  std::string name() const override { return "undercounting"; }
+  PlanOutcome plan(const Scenario&) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    PlanOutcome o;
+    o.ok = true;
+    o.plan = plan_;
+    o.planning_time_s = 1e-6;
+    return o;
+  }
+
+ private:
+  Trajectory plan_;
+};
+
+TEST(Execution, PlanningTimeIsTheWholePlanCall) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  s.target = s.start + Vec3(0.3, 0, 0.1);
+  UndercountingPlanner planner(hold_plan(s, 6.0, s.target - s.start));
+  const PlanResult r = planner.solve(s, SimOptions{});
+  EXPECT_TRUE(r.success);
+  EXPECT_GE(r.planning_time_s, 0.03);
 }
 
 TEST(Execution, TimeoutWhenThePlanStopsShort) {
