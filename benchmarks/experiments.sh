@@ -85,6 +85,8 @@ PY
     done
   done
 fi
+# the paper run on one core, then on both, back to back (the machine's speed drifts over minutes)
+run jobs/1 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 1
 run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2
 # the reward ablation: each policy without execution margins, as trained
 for p in shipped full no_goal no_collision no_coordination; do
