@@ -93,12 +93,22 @@ std::vector<Setting> settings() {
     o.estimated_mu = 1e-6;
   });
   add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
-          ", residual switch " + short_number(kHybridResolvedMaxResidual),
+          ", residual switch " + short_number(kHybridResolvedMaxResidual) + " to the primal start",
+      [](auto& o) {
+        o.resolve_redundancy = true;
+        o.estimate_multipliers = true;
+        o.estimated_mu = kHybridResolvedMu;
+        o.estimate_max_residual = kHybridResolvedMaxResidual;
+      });
+  add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
+          ", residual switch " + short_number(kHybridResolvedMaxResidual) + " to mu0 " +
+          short_number(kHybridResolvedFallbackMu),
       [](auto& o) {  // the hybrid's
         o.resolve_redundancy = true;
         o.estimate_multipliers = true;
         o.estimated_mu = kHybridResolvedMu;
         o.estimate_max_residual = kHybridResolvedMaxResidual;
+        o.estimate_fallback_mu = kHybridResolvedFallbackMu;
       });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),

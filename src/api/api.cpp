@@ -187,7 +187,10 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
     warm.estimate_multipliers = true;
     warm.resolve_redundancy = options.hybrid_start == "resolved";
     warm.estimated_mu = warm.resolve_redundancy ? kHybridResolvedMu : kHybridEstimatedMu;
-    if (warm.resolve_redundancy) warm.estimate_max_residual = kHybridResolvedMaxResidual;
+    if (warm.resolve_redundancy) {
+      warm.estimate_max_residual = kHybridResolvedMaxResidual;
+      warm.estimate_fallback_mu = kHybridResolvedFallbackMu;
+    }
   }
   return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,
                                          options.marl_inflation_top, warm, options.optimizer,

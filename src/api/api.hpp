@@ -20,6 +20,7 @@ inline constexpr const char* kDefaultHybridStart = "resolved";
 inline constexpr double kHybridEstimatedMu = 1e-4;
 inline constexpr double kHybridResolvedMu = 1e-6;
 inline constexpr double kHybridResolvedMaxResidual = 0.05;
+inline constexpr double kHybridResolvedFallbackMu = 1e-3;
 
 // The values of PlanOptions::hybrid_start.
 std::vector<std::string> hybrid_start_names();
@@ -36,8 +37,9 @@ struct PlanOptions {
   // point at Ipopt's defaults), "estimated" (with centred certificates and multipliers estimated
   // at barrier kHybridEstimatedMu) or "resolved", the default (its positions, tensions and T
   // first re-chosen for the optimizer's cost, optim/redundancy.hpp, then estimated at
-  // kHybridResolvedMu, or the primal start where the estimate's KKT residual exceeds
-  // kHybridResolvedMaxResidual); the sampling fallback always takes the primal start;
+  // kHybridResolvedMu, re-estimated at kHybridResolvedFallbackMu where that estimate's KKT
+  // residual exceeds kHybridResolvedMaxResidual); the sampling fallback always takes the primal
+  // start;
   // benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
   // [s] of wall time (<= 0 or infinite: none, the default). Offline planners (opt, opt-ompl,

@@ -312,21 +312,38 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                         multipliers->constraints.size() == tr.nlp().rows();
   MultiplierEstimate estimate;
   bool estimated = options.estimate_multipliers && !use_mult;
+  double start_mu = options.estimated_mu;  // Ipopt's barrier at an estimated start
   if (estimated) {
     if (!(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
       throw InputError(
           "optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
           std::to_string(options.estimated_mu));
+    if (options.estimate_fallback_mu != 0.0 &&
+        !(options.estimate_fallback_mu > 0.0 && options.estimate_fallback_mu < 1.0))
+      throw InputError(
+          "optimizer option estimate_fallback_mu: expected 0 or a barrier parameter in (0, 1), "
+          "got " +
+          std::to_string(options.estimate_fallback_mu));
     Eigen::VectorXd centred = x0;
     tr.center_certificates(centred);
     estimate = estimate_multipliers(tr.nlp(), centred, options.estimated_mu);
     if (options.estimate_max_residual > 0.0 && estimate.residual > options.estimate_max_residual) {
-      // far from a KKT point: the estimate would mislead Ipopt; its defaults from the guess's
-      // own point (the resolve's point starts them no better: benchmarks/README.md)
-      estimated = false;
-      if (unresolved.size() > 0) x0 = unresolved;
+      // far from a KKT point: an estimate this near the barrier's end would mislead Ipopt
       std::ostringstream note;
-      note << " (estimate's KKT residual " << estimate.residual << ": primal start)";
+      note << " (estimate's KKT residual " << estimate.residual;
+      if (options.estimate_fallback_mu > 0.0) {
+        // re-estimated for a start further up the barrier path, from the same point
+        start_mu = options.estimate_fallback_mu;
+        estimate = estimate_multipliers(tr.nlp(), centred, start_mu);
+        x0 = std::move(centred);
+        note << ": re-estimated at barrier " << start_mu << ")";
+      } else {
+        // Ipopt's defaults from the guess's own point (the resolve's point starts them no
+        // better: benchmarks/README.md)
+        estimated = false;
+        if (unresolved.size() > 0) x0 = unresolved;
+        note << ": primal start)";
+      }
       result.initial_guess += note.str();
     } else {
       x0 = std::move(centred);
@@ -373,12 +390,12 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   if (use_mult || estimated) {
     app->Options()->SetStringValue("warm_start_init_point", "yes");
     // a previous solve's point stays where it is; an estimate is pushed as far as its barrier
-    const double push = use_mult ? 1e-9 : options.estimated_mu;
+    const double push = use_mult ? 1e-9 : start_mu;
     for (const char* o :
          {"warm_start_bound_push", "warm_start_bound_frac", "warm_start_slack_bound_push",
           "warm_start_slack_bound_frac", "warm_start_mult_bound_push"})
       app->Options()->SetNumericValue(o, push);
-    if (estimated) app->Options()->SetNumericValue("mu_init", options.estimated_mu);
+    if (estimated) app->Options()->SetNumericValue("mu_init", start_mu);
   }
   if (options.linear_solver == "ldl") {
     kkt::register_ldl_with_ipopt();

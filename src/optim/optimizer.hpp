@@ -39,8 +39,11 @@ struct OptimizerOptions {
   bool estimate_multipliers = false;
   double estimated_mu = 1e-5;
   // > 0: a guess whose estimate leaves a KKT residual (max |grad L|) above this starts at Ipopt's
-  // defaults instead (the estimate pays only near an optimum; benchmarks/README.md)
+  // defaults instead (the estimate pays only near an optimum; benchmarks/README.md) ...
   double estimate_max_residual = 0.0;
+  // ... or, > 0, from multipliers re-estimated at this barrier there (further from the barrier
+  // path's end than estimated_mu)
+  double estimate_fallback_mu = 0.0;
   // A guess's UAV placements, tensions, T and (redundancy.move_platform) platform path re-chosen
   // for the transcription's cost (optim/redundancy.hpp) before the start; not applied to a whole
   // initial point x0.

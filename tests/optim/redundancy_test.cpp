@@ -353,7 +353,8 @@ TEST(Redundancy, ResolvedStartTakesFewerIterations) {
 
 // The residual switch: where the estimate at the resolved point leaves a KKT residual above the
 // threshold, the solve starts at Ipopt's defaults from the guess's own point (the same solve as
-// without the warm start, and the result says so); below it, the warm start is used.
+// without the warm start, and the result says so), or with a fallback barrier from multipliers
+// re-estimated there; below it, the warm start is used.
 TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const Trajectory guess = Transcription(s, {}).straight_line_guess();
@@ -368,6 +369,16 @@ TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
   EXPECT_NE(skipped.initial_guess.find("primal start"), std::string::npos) << skipped.initial_guess;
   EXPECT_EQ(skipped.iterations, plain.iterations);
   EXPECT_NEAR(skipped.objective, plain.objective, 1e-9);
+  resolved.estimate_fallback_mu = 1e-3;
+  const OptimizerResult again = optimize(s, resolved, guess, "line");
+  ASSERT_TRUE(again.ok());
+  EXPECT_NE(again.initial_guess.find("re-estimated at barrier 0.001"), std::string::npos)
+      << again.initial_guess;
+  EXPECT_NE(again.iterations, plain.iterations);
+  EXPECT_NEAR(again.objective, plain.objective, 1e-4 * std::abs(plain.objective));
+  resolved.estimate_fallback_mu = 1.5;
+  EXPECT_THROW(optimize(s, resolved, guess, "line"), InputError);
+  resolved.estimate_fallback_mu = 0.0;
   resolved.estimate_max_residual = 1e9;
   const OptimizerResult warm = optimize(s, resolved, guess, "line");
   ASSERT_TRUE(warm.ok());
