@@ -39,8 +39,7 @@ struct PlanOptions {
   // first re-chosen for the optimizer's cost, optim/redundancy.hpp, then estimated at
   // kHybridResolvedMu, re-estimated at kHybridResolvedFallbackMu where that estimate's KKT
   // residual exceeds kHybridResolvedMaxResidual); the sampling fallback always takes the primal
-  // start;
-  // benchmarks/README.md
+  // start; benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
   // [s] of wall time (<= 0 or infinite: none, the default). Offline planners (opt, opt-ompl,
   // ompl, hybrid) stop planning by then with status time_limit and the best they have as the
