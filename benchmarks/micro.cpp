@@ -173,9 +173,7 @@ struct KktFixture {
     NlpFixture f;
     const optim::Nlp& nlp = f.tr.nlp();
     optim::Triplets jac, hess;
-    nlp.jacobian(f.x.data(), jac);
-    nlp.jacobian(f.x.data(), jac);
-    nlp.hessian(f.x.data(), 1.0, f.y.data(), hess);
+    nlp.jacobian(f.x.data(), jac);  // the structure (with values), once
     nlp.hessian(f.x.data(), 1.0, f.y.data(), hess);
     Eigen::VectorXd g_lo, g_hi;
     nlp.bounds(g_lo, g_hi);

@@ -79,7 +79,7 @@ void permuted_upper(int n, int nz, const int* irn, const int* icn, const int* pi
 // once per pattern: row k of L's pattern, in the order ldl_numeric visits it (its elimination-tree
 // walk: rj[rp[k], rp[k + 1])), each entry's place in L's columns (dest) and so L's row indices
 // (li). numeric() then does ldl_numeric's arithmetic in its order without the walk: the same
-// factors to the bit, in about three quarters of the time.
+// factors to the bit, in about two thirds of the time.
 void schedule(int n, const int* cp, const int* ci, const int* parent, const int* lp, int* rp,
               int* rj, int* dest, int* li, int* count, int* pattern, int* flag) {
   std::fill(count, count + n, 0);
