@@ -14,6 +14,7 @@
 #include "optim/planner.hpp"
 #include "rl/marl_planner.hpp"
 #include "sampling/planner.hpp"
+#include "sampling/route.hpp"
 
 namespace ctap {
 
@@ -176,6 +177,15 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
     mo.obstacle_inflation = options.marl_inflation;
     mo.obstacle_inflation_top = options.marl_inflation_top;
     mo.wall_time_limit_s = limit;
+    const std::vector<std::string> routes = marl_route_names();
+    if (std::find(routes.begin(), routes.end(), options.marl_route) == routes.end())
+      throw InputError("--marl-route: expected ompl or none, got '" + options.marl_route + "'");
+    if (options.marl_route == "ompl")
+      mo.route = [sampler](const Scenario& s, const Deadline& deadline, double& seconds) {
+        sampling::SamplerOptions o = sampler;
+        o.deadline = deadline;
+        return sampling::platform_route(s, o, &seconds);
+      };
     return std::make_unique<rl::MarlPlanner>(std::move(*policy), mo);
   }
   const std::vector<std::string> starts = hybrid_start_names();
@@ -213,6 +223,10 @@ std::vector<std::string> shipped_policy_paths() {
     if (std::filesystem::exists(p, ec)) paths.push_back(p.string());
   }
   return paths;
+}
+
+std::vector<std::string> marl_route_names() {
+  return {"ompl", "none"};
 }
 
 std::vector<std::string> hybrid_start_names() {

@@ -17,6 +17,9 @@
 namespace ctap {
 
 inline constexpr const char* kDefaultHybridStart = "resolved";
+// The values of PlanOptions::marl_route: "ompl" (the default) or "none".
+std::vector<std::string> marl_route_names();
+inline constexpr const char* kDefaultMarlRoute = "ompl";
 inline constexpr double kHybridEstimatedMu = 1e-4;
 inline constexpr double kHybridResolvedMu = 1e-6;
 inline constexpr double kHybridResolvedMaxResidual = 0.05;
@@ -33,6 +36,11 @@ struct PlanOptions {
   // (EnvConfig)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
+  // marl: the platform route its agents follow (rl::EnvConfig::route): "ompl", the straight line
+  // where the platform and the winch cables pass clear, else the sampling planner's platform path
+  // string-pulled (sampling/route.hpp; its time counts as planning time); "none": the agents head
+  // for the target
+  std::string marl_route = kDefaultMarlRoute;
   // hybrid: how Ipopt starts from the learned guess (one of hybrid_start_names()): "primal" (its
   // point at Ipopt's defaults), "estimated" (with centred certificates and multipliers estimated
   // at barrier kHybridEstimatedMu) or "resolved", the default (its positions, tensions and T

@@ -111,6 +111,9 @@ void add_bench(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)
       ->capture_default_str();
+  cmd->add_option("--marl-route", a->spec.marl_route, kMarlRouteHelp)
+      ->check(CLI::IsMember(marl_route_names()))
+      ->capture_default_str();
   cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();

@@ -26,6 +26,10 @@ inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
 inline const char* kInflationHelp =
     "Learned planners: the agents see obstacles this many metres larger on every side";
 inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";
+inline const char* kMarlRouteHelp =
+    "marl: the platform route its agents follow: ompl (the straight line where the platform and "
+    "the winch cables pass clear, else the sampling planner's platform path, string-pulled) or "
+    "none (they head for the target)";
 inline const char* kHybridStartHelp =
     "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
     "duration and platform path first re-chosen for the optimizer's cost, then multipliers "

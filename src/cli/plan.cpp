@@ -94,6 +94,7 @@ void add_plan(CLI::App& app) {
     std::string linear_solver = optim::OptimizerOptions().linear_solver;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
+    std::string marl_route = kDefaultMarlRoute;
     double time_limit = 0.0;
     double ompl_time = sampling::SamplerOptions().time_limit;
   };
@@ -113,6 +114,9 @@ void add_plan(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
+      ->capture_default_str();
+  cmd->add_option("--marl-route", a->marl_route, kMarlRouteHelp)
+      ->check(CLI::IsMember(marl_route_names()))
       ->capture_default_str();
   cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
@@ -149,6 +153,7 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
+    opt.marl_route = a->marl_route;
     // the limit counts from the command's start: loading the libraries and the scenario too
     opt.sampler.time_limit = a->ompl_time;
     if (a->time_limit > 0) opt.time_limit_s = std::max(1e-6, a->time_limit - process_age_s());

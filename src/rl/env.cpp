@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -90,11 +91,45 @@ std::vector<Eigen::VectorXf> MultiAgentEnv::reset(const Scenario& scenario, std:
     tensions_.assign(ws.tensions.data(), ws.tensions.data() + ws.tensions.size());
   }
   distance_ = (platform_ - scenario.target).norm();
+  route_arc_.assign(config_.route.size(), 0.0);
+  for (size_t q = 1; q < config_.route.size(); ++q)
+    route_arc_[q] = route_arc_[q - 1] + (config_.route[q] - config_.route[q - 1]).norm();
+  route_progress_ = 0.0;
+  update_goal();
   std::vector<Eigen::VectorXf> obs;
   rank_obstacles();
   for (int a = 0; a < num_agents(); ++a) obs.push_back(observe(rng_.get()));
   seen_ = obs;
   return obs;
+}
+
+void MultiAgentEnv::update_goal() {
+  const std::vector<Vec3>& route = config_.route;
+  goal_ = scenario_.target;
+  if (route.size() < 2) return;
+  const double total = route_arc_.back();
+  // the nearest point of the route within two lookaheads beyond the progress so far
+  const double window = route_progress_ + 2.0 * config_.route_lookahead;
+  double best = std::numeric_limits<double>::infinity(), at = route_progress_;
+  for (size_t q = 0; q + 1 < route.size() && route_arc_[q] <= window; ++q) {
+    if (route_arc_[q + 1] < route_progress_) continue;
+    const Vec3 d = route[q + 1] - route[q];
+    const double len2 = d.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((platform_ - route[q]).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (route[q] + u * d - platform_).norm();
+    if (dist < best) {
+      best = dist;
+      at = route_arc_[q] + u * (route_arc_[q + 1] - route_arc_[q]);
+    }
+  }
+  route_progress_ = std::max(route_progress_, at);
+  const double ahead = route_progress_ + config_.route_lookahead;
+  if (ahead >= total) return;
+  const size_t q =
+      std::upper_bound(route_arc_.begin(), route_arc_.end(), ahead) - route_arc_.begin();
+  const double span = route_arc_[q] - route_arc_[q - 1];
+  const double u = span > 0.0 ? (ahead - route_arc_[q - 1]) / span : 0.0;
+  goal_ = route[q - 1] + u * (route[q] - route[q - 1]);
 }
 
 void MultiAgentEnv::rank_obstacles() {
@@ -184,8 +219,8 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
         o[k++] = static_cast<float>(std::clamp(nearest_clearance_[slot * nc + c], -1.0, 1.0));
     }
   }
-  put(scenario_.target, 2.5);
-  put(scenario_.target - platform_, 2.5);
+  put(goal_, 2.5);
+  put(goal_ - platform_, 2.5);
   // derived from the above, given explicitly: each cable's direction and each winch's slack
   for (int i = 0; i < r.n_aerial(); ++i) put(aerial_[i] - platform_, r.aerial_cable_lengths[i]);
   for (int j = 0; j < r.n_ground(); ++j)
@@ -376,6 +411,7 @@ EnvStep MultiAgentEnv::step(const std::vector<Eigen::VectorXf>& actions) {
   done_ = terminated || truncated;
   out.terminated.assign(n, terminated);
   out.truncated.assign(n, truncated);
+  update_goal();
   rank_obstacles();
   for (int a = 0; a < n; ++a) out.observations.push_back(observe(rng_.get()));
   seen_ = out.observations;

@@ -54,6 +54,11 @@ struct RewardConfig {
 // its guide keeps its own distance (data/policy/README.md)
 constexpr double kDefaultObstacleInflation = 0.0, kDefaultObstacleInflationTop = 0.0;
 
+// [m] how far ahead along a route the agents' observed target is (EnvConfig::route): chosen for
+// the shipped policy among 0.35, 0.5, 0.7, 1.0 and 1.5 on the validation generator's seeds 2 and 3
+// and the paper generator's seed 2 (data/policy/README.md)
+constexpr double kDefaultRouteLookahead = 0.5;
+
 // What the agents observe of the obstacles and cables (a policy file records its layout).
 // Version 2: the `obstacles` nearest boxes to the platform, nearest first, each as (present,
 // bottom centre relative to the platform / 2.5, size, velocity / v_a), empty slots zero; and every
@@ -89,6 +94,13 @@ struct EnvConfig {
   // (guide.hpp), which the environment computes from the observation it handed that agent
   bool guided = false;
   GuideConfig guide;
+  // A route for the platform, start to target (for example a sampling planner's path): the agents
+  // observe as their target the point `route_lookahead` ahead along it of the platform's
+  // progress (its nearest point on the route, which only moves forward), and the target itself
+  // over the route's last stretch. Empty: the target throughout. Reaching, the reward and the
+  // judge stay with the scenario's target.
+  std::vector<Vec3> route;
+  double route_lookahead = kDefaultRouteLookahead;
 };
 
 struct EnvInfo {
@@ -147,6 +159,11 @@ class MultiAgentEnv {
   Eigen::VectorXf observe(class Rng* noise) const;
   // which boxes the observation shows (layouts 2, 3), once per reset and step
   void rank_obstacles();
+  // the target the agents observe: the point ahead on the route (EnvConfig::route), else the target
+  void update_goal();
+  Vec3 goal_ = Vec3::Zero();
+  std::vector<double> route_arc_;  // [m] the route's length up to each of its points
+  double route_progress_ = 0.0;    // [m] along the route
   std::vector<int> nearest_;
   std::vector<Eigen::VectorXf> seen_;      // what each agent was handed last (the guide's input)
   std::vector<double> nearest_clearance_;  // [slot][cable], layout 3

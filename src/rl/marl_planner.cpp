@@ -100,8 +100,11 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   env.time_limit = options_.time_limit;
   env.obstacle_inflation = options_.obstacle_inflation;
   env.obstacle_inflation_top = options_.obstacle_inflation_top;
-  const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed,
-                             Deadline::after(options_.wall_time_limit_s));
+  const Deadline deadline = Deadline::after(options_.wall_time_limit_s);
+  double route_s = 0.0;
+  if (options_.route) env.route = options_.route(scenario, deadline, route_s);
+  const bool no_route = options_.route && env.route.empty();
+  const Rollout ro = rollout(policy_, scenario, env, options_.threaded, sim.seed, deadline);
 
   PlanResult r;
   r.planner = name();
@@ -115,7 +118,7 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
       worst = std::max(worst, l);
       ++count;
     }
-  r.planning_time_s = sum;  // all decisions of all agents
+  r.planning_time_s = route_s + sum;  // the route and all decisions of all agents
   r.decision_time_s = std::make_pair(count ? sum / count : 0.0, worst);
   const RobotParams& robot = scenario.robot;
   const TrajectoryMetrics m = measure(robot, scenario.obstacles, scenario.obstacle_velocity,
@@ -142,6 +145,10 @@ PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
     if (ro.last.out_of_bounds) r.note = "the platform left the workspace";
   }
   r.success = r.status == PlanStatus::kReached;
+  if (no_route) {
+    const std::string why = "no platform route found: the agents headed for the target";
+    r.note = r.note.empty() ? why : r.note + "; " + why;
+  }
   return r;
 }
 

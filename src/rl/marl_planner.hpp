@@ -1,6 +1,7 @@
 // The learned planner: the agents run closed-loop in the MuJoCo simulation, each deciding alone.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,10 @@ struct MarlOptions {
   double wall_time_limit_s = 0.0;  // [s] of wall time for the episode (<= 0: none; PlanOptions)
   double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
   double obstacle_inflation_top = kDefaultObstacleInflationTop;
+  // A platform route for the agents to follow (EnvConfig::route), made before the episode from
+  // the scenario by the given deadline, with the seconds it took; empty when it finds none (the
+  // agents then head for the target). Unset: no route.
+  std::function<std::vector<Vec3>(const Scenario&, const Deadline&, double& seconds)> route;
 };
 
 // Roll the agents out in an environment until the episode ends; the trajectory of what happened.

@@ -205,6 +205,25 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
   EXPECT_THROW(make_planner(opt), InputError);
 }
 
+// marl follows a platform route by default (sampling/route.hpp): on a validation case where its
+// agents, heading straight for the target, let a winch cable hit the box in the way, the routed
+// run reaches the target, judged in simulation; a bad route name is bad input.
+TEST(Planners, MarlFollowsAPlatformRoute) {
+  const Scenario s = generate_validation_suite(29, 1).scenarios.at(28);
+  PlanOptions o;
+  o.planner = "marl";
+  const PlanResult routed = solve(s, o);
+  expect_judged_success(routed, s);
+  EXPECT_EQ(routed.note.find("no platform route"), std::string::npos) << routed.note;
+  o.marl_route = "none";
+  const PlanResult direct = solve(s, o);
+  EXPECT_EQ(direct.status, PlanStatus::kCollision) << to_string(direct.status);
+  // the route's planning counts: more than the agents' decisions alone
+  EXPECT_GT(routed.planning_time_s, direct.planning_time_s);
+  o.marl_route = "rrt";
+  EXPECT_THROW(make_planner(o), InputError);
+}
+
 TEST(Planners, BadObstacleInflationIsBadInput) {
   for (const char* planner : {"marl", "hybrid", "replan"}) {
     PlanOptions opt;

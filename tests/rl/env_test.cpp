@@ -197,6 +197,42 @@ TEST(Env, ObstacleInflationChangesOnlyWhatTheAgentsSee) {
   }
 }
 
+// A route moves the target the agents observe to the point kDefaultRouteLookahead ahead of the
+// platform's progress along it, and to the target itself over its last stretch; what happens
+// (rewards, reaching, the judge's figures) stays with the scenario's target.
+TEST(Env, ARouteMovesOnlyTheObservedTarget) {
+  const Scenario s = realworld_scenario();
+  const Vec3 p = s.start;
+  EnvConfig plain, routed;
+  routed.route = {p, p + Vec3(1.0, 0.0, 0.0), p + Vec3(1.0, 1.0, 0.0), s.target};
+  MultiAgentEnv a(s.robot, plain), b(s.robot, routed);
+  const std::vector<Eigen::VectorXf> oa = a.reset(s, 1), ob = b.reset(s, 1);
+  const RobotParams& r = s.robot;
+  const int target = 6 + 6 * r.n_aerial() + 2 * r.n_ground() + 4 * 10;  // after the boxes
+  // the platform settles a little off the start: its progress along the first leg is its x
+  const Vec3 at = b.configuration().platform;
+  const Vec3 ahead = p + Vec3(at.x() - p.x() + kDefaultRouteLookahead, 0.0, 0.0);
+  for (int i = 0; i < b.num_agents(); ++i)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(oa[i][target + c], s.target[c] / 2.5, 1e-6);
+      EXPECT_NEAR(ob[i][target + c], ahead[c] / 2.5, 1e-6) << "agent " << i;
+      EXPECT_NEAR(ob[i][target + 3 + c], (ahead[c] - at[c]) / 2.5, 1e-6);
+    }
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<Eigen::VectorXf> act = constant_actions(a, 0.2f);
+    const EnvStep sa = a.step(act), sb = b.step(act);
+    EXPECT_EQ(sa.rewards, sb.rewards);
+    EXPECT_EQ(sa.info.distance, sb.info.distance);
+    EXPECT_EQ(sa.info.clearance.value, sb.info.clearance.value);
+  }
+  // a route shorter than the lookahead shows the target at once
+  EnvConfig short_route;
+  short_route.route = {p, p + Vec3(0.1, 0.0, 0.0)};
+  MultiAgentEnv c(s.robot, short_route);
+  const std::vector<Eigen::VectorXf> oc = c.reset(s, 1);
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(oc[0][target + j], oa[0][target + j]);
+}
+
 TEST(Env, EachRewardGroupSwitchesOff) {
   const Scenario s = realworld_scenario();
   for (int g = 0; g < 3; ++g) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "model/random.hpp"
+#include "sampling/route.hpp"
 
 namespace ctap::sampling {
 namespace {
@@ -100,6 +101,66 @@ TEST(Repair, MovesAUavOutOfTheBuilding) {
   const RepairResult r = repair_configuration(s.robot, s.obstacles, q, true);
   EXPECT_TRUE(r.valid)
       << check_configuration(s.robot, s.obstacles, r.q, s.robot.planning).reason(s.robot);
+}
+
+// A scene with one low box between the platform's path and winch 0's anchor at (1.5, 0, 0).
+Scenario box_beside_the_way(double height) {
+  Scenario s;
+  s.obstacles = {Obstacle::cuboid({1.0, 0.0, 0.0}, {0.2, 0.2, height})};
+  return s;
+}
+
+TEST(Route, AMotionIsClearOnlyWhereThePlatformAndEveryWinchCableSweepPass) {
+  // at 0.8 m the platform passes 1 m from the box; winch 0's cable, from (1.5, 0, 0), crosses
+  // x = 1 at a third of the platform's height as the platform passes y = 0
+  const Vec3 a(0.0, -0.5, 0.8), b(0.0, 0.5, 0.8);
+  EXPECT_FALSE(route_motion_clear(box_beside_the_way(0.4), a, b));  // the cable's sweep hits it
+  EXPECT_TRUE(route_motion_clear(box_beside_the_way(0.1), a, b));   // it passes over
+  // farther along y the cable passes beside the box
+  EXPECT_TRUE(route_motion_clear(box_beside_the_way(0.4), Vec3(0.0, 0.6, 0.8), Vec3(0, 1, 0.8)));
+  // the platform itself through the box
+  Scenario through;
+  through.obstacles = {Obstacle::cuboid({0.0, 0.0, 0.0}, {0.4, 0.4, 0.5})};
+  EXPECT_FALSE(route_motion_clear(through, Vec3(-1.0, 0.0, 0.3), Vec3(1.0, 0.0, 0.3)));
+  EXPECT_TRUE(route_motion_clear(through, Vec3(-1.0, 0.0, 1.5), Vec3(1.0, 0.0, 1.5)));
+  // over a taller box the far winch's cable still hits its top edge
+  through.obstacles = {Obstacle::cuboid({0.0, 0.0, 0.0}, {0.4, 0.4, 1.0})};
+  EXPECT_FALSE(route_motion_clear(through, Vec3(-1.0, 0.0, 1.5), Vec3(1.0, 0.0, 1.5)));
+}
+
+TEST(Route, StringPullingKeepsTheEndsAndLeavesOnlyClearLegs) {
+  Scenario open;
+  open.obstacles.clear();
+  const std::vector<Vec3> zigzag{
+      {0, 0, 0.5}, {0.2, 0.3, 0.6}, {0.4, -0.3, 0.7}, {0.6, 0.3, 0.6}, {0.8, 0, 0.5}};
+  const std::vector<Vec3> straight = shorten_route(open, zigzag);
+  ASSERT_EQ(straight.size(), 2u);
+  EXPECT_EQ(straight.front(), zigzag.front());
+  EXPECT_EQ(straight.back(), zigzag.back());
+
+  // the real-world case: its box stands in the way, so the route comes from the sampling planner
+  const Scenario s = realworld_scenario();
+  ASSERT_FALSE(route_motion_clear(s, s.start, s.target));
+  double seconds = -1.0;
+  const std::vector<Vec3> route = platform_route(s, SamplerOptions{}, &seconds);
+  ASSERT_GE(route.size(), 3u);
+  EXPECT_GE(seconds, 0.0);
+  EXPECT_EQ(route.front(), s.start);
+  EXPECT_EQ(route.back(), s.target);
+  double length = 0.0;
+  for (size_t k = 0; k + 1 < route.size(); ++k) {
+    EXPECT_TRUE(route_motion_clear(s, route[k], route[k + 1])) << "leg " << k;
+    length += (route[k + 1] - route[k]).norm();
+  }
+  // no longer than the sampling planner's own platform path
+  const SamplerResult r = sample_path(s, SamplerOptions{});
+  ASSERT_TRUE(r.solved);
+  double sampled = 0.0;
+  for (size_t k = 0; k + 1 < r.trajectory.platform.size(); ++k)
+    sampled += (r.trajectory.platform[k + 1] - r.trajectory.platform[k]).norm();
+  EXPECT_LE(length, sampled + 1e-9);
+  // a clear straight line is the route
+  EXPECT_EQ(platform_route(open, SamplerOptions{}), (std::vector<Vec3>{open.start, open.target}));
 }
 
 }  // namespace
