@@ -88,10 +88,21 @@ fi
 # the paper run on one core, then on both, back to back (the machine's speed drifts over minutes)
 run jobs/1 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 1
 run jobs/2 --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid --jobs 2
-# the reward ablation: each policy without execution margins, as trained
-for p in shipped full no_goal no_collision no_coordination; do
+# the reward ablation: each policy without execution margins, following its route (the default)
+# and heading straight for the target (--marl-route none, as trained); the shipped policy's guide
+# alone too (its network's share zero)
+guide_only=out/ablation/guide-only.ctp
+if [ "$only" = all ] || [ "$only" = ablation ]; then
+  mkdir -p out/ablation
+  python3 scripts/policy_guide.py data/policy/policy.ctp "$guide_only" '{"residual_scale": 0}' \
+    >/dev/null
+fi
+for p in shipped full no_goal no_collision no_coordination guide_only; do
   policy=data/ablation/retrain/$p/policy.ctp
   [ "$p" = shipped ] && policy=data/policy/policy.ctp
-  CTAP_POLICY=$policy run "ablation/$p" --count 100 --seed 1 --planners marl \
-    --marl-inflation 0 --marl-inflation-top 0
+  [ "$p" = guide_only ] && policy=$guide_only
+  for route in ompl none; do
+    CTAP_POLICY=$policy run "ablation/$route/$p" --count 100 --seed 1 --planners marl \
+      --marl-inflation 0 --marl-inflation-top 0 --marl-route "$route"
+  done
 done

@@ -55,7 +55,7 @@ struct RewardConfig {
 constexpr double kDefaultObstacleInflation = 0.0, kDefaultObstacleInflationTop = 0.0;
 
 // [m] how far ahead along a route the agents' observed target is (EnvConfig::route): chosen for
-// the shipped policy among 0.35, 0.5, 0.7, 1.0 and 1.5 on the validation generator's seeds 2 and 3
+// the shipped policy among 0.35, 0.5 and 0.7 on the validation generator's seeds 2 and 3
 // and the paper generator's seed 2 (data/policy/README.md)
 constexpr double kDefaultRouteLookahead = 0.5;
 
