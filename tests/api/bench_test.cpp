@@ -76,6 +76,7 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
   EXPECT_LE(in_ipopt, s["runs"][0]["planning_time_s"].get<double>());
   EXPECT_EQ(e["solver_time_s"]["median"], in_ipopt);
   EXPECT_EQ(s["hybrid_start"], "resolved");  // the run's settings are recorded
+  EXPECT_EQ(s["marl_route"], "ompl");
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
 
@@ -91,6 +92,9 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   sb["hybrid_start"] = "estimated";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   sb = sa;
+  sb["marl_route"] = "none";
+  EXPECT_THROW(merge_summaries({sa, sb}), InputError);
+  sb = sa;
   sb["ipopt"]["mu_init"] = "0.01";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   EXPECT_NO_THROW(merge_summaries({sa, sa}));
@@ -98,6 +102,9 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   nlohmann::json old = sa;
   old.erase("hybrid_start");
   EXPECT_EQ(merge_summaries({old})["hybrid_start"], "primal");
+  // ... and marl without a route
+  old.erase("marl_route");
+  EXPECT_EQ(merge_summaries({old})["marl_route"], "none");
 }
 
 }  // namespace
