@@ -100,8 +100,10 @@ struct Result {
 
 PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double time_limit,
                          const std::string& policy, const std::string& linear_solver,
-                         double ompl_time, const std::map<std::string, std::string>& ipopt) {
+                         double ompl_time, const std::map<std::string, std::string>& ipopt,
+                         const std::string& marl_route = kDefaultMarlRoute) {
   PlanOptions o;
+  o.marl_route = marl_route;
   o.planner = planner;
   o.seed = seed;
   o.time_limit_s = time_limit;
@@ -324,11 +326,12 @@ PYBIND11_MODULE(_ctap, m) {
       "solve",
       [](const py::object& scenario, const std::string& planner, std::uint64_t seed,
          double time_limit, const std::string& policy, const std::string& linear_solver,
-         double ompl_time, const std::map<std::string, std::string>& ipopt) {
+         double ompl_time, const std::map<std::string, std::string>& ipopt,
+         const std::string& marl_route) {
         auto out = std::make_unique<Result>();
         out->scenario = scenario_from(scenario);
-        const PlanOptions o =
-            plan_options(planner, seed, time_limit, policy, linear_solver, ompl_time, ipopt);
+        const PlanOptions o = plan_options(planner, seed, time_limit, policy, linear_solver,
+                                           ompl_time, ipopt, marl_route);
         py::gil_scoped_release release;
         out->r = solve(out->scenario, o);
         return out;
@@ -337,8 +340,10 @@ PYBIND11_MODULE(_ctap, m) {
       py::arg("time_limit") = 0.0, py::arg("policy") = "", py::arg("linear_solver") = "ldl",
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
       py::arg("ipopt") = std::map<std::string, std::string>{},
+      py::arg("marl_route") = kDefaultMarlRoute,
       "Plan, execute in the simulation and judge (ctap plan). `scenario`: a Scenario, a dict or "
-      "a file path.");
+      "a file path. `marl_route`: the platform route marl's agents follow, \"ompl\" or "
+      "\"none\" (ctap plan --marl-route).");
 
   m.def(
       "bench",

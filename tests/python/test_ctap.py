@@ -53,6 +53,17 @@ def test_same_plans_as_the_command_line(tmp_path):
         assert np.array_equal(py.trajectory.platform, np.array(cli["trajectory"]["platform"])), s.name
 
 
+def test_marl_follows_its_platform_route_unless_told_not_to():
+    routed = ctap.solve(ctap.realworld(), planner="marl")
+    direct = ctap.solve(ctap.realworld(), planner="marl", marl_route="none")
+    assert routed.success and direct.success
+    # the route (the sampling planner's, the box being in the way) is planning time too
+    assert routed.planning_time_s > direct.planning_time_s
+    assert not np.array_equal(routed.trajectory.platform[-1], direct.trajectory.platform[-1])
+    with pytest.raises(ValueError, match="--marl-route"):
+        ctap.solve(ctap.realworld(), planner="marl", marl_route="rrt")
+
+
 def test_bad_input_raises_value_error_with_the_command_line_message(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text('{"start": [0, 0, 0.5], "target": [9, 0, 0.8]}')

@@ -126,6 +126,7 @@ def solve(
     linear_solver: str = "ldl",
     ompl_time: float = 2.0,
     ipopt: Mapping[str, str] = ...,
+    marl_route: str = "ompl",
 ) -> Result: ...
 def bench(
     suite: Union[str, Sequence[ScenarioLike]] = "paper",
