@@ -19,7 +19,7 @@ run() {  # name, then the bench arguments
 }
 run paper --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid
 run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
-run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan
+run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan,marl
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
 run validation --suite validation --count 100 --seed 1 --planners opt,hybrid,marl

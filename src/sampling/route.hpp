@@ -21,7 +21,8 @@ bool route_motion_clear(const Scenario& scenario, const Vec3& a, const Vec3& b);
 std::vector<Vec3> shorten_route(const Scenario& scenario, const std::vector<Vec3>& path);
 
 // The straight line when it is clear; else sample_path's platform positions, shortened; empty when
-// sample_path finds no path. `seconds`: the wall time it took.
+// sample_path finds no path. `seconds`: the wall time it took. Moving obstacles count where they
+// stand at the start (the agents following the route see them move).
 std::vector<Vec3> platform_route(const Scenario& scenario, const SamplerOptions& options,
                                  double* seconds = nullptr);
 
