@@ -5,7 +5,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,7 +39,6 @@ class HybridPlanner : public OfflinePlanner {
         time_limit_s_(time_limit_s) {}
   std::string name() const override { return "hybrid"; }
   PlanOutcome plan(const Scenario& scenario) override {
-    const auto t0 = std::chrono::steady_clock::now();
     const Deadline deadline = Deadline::after(time_limit_s_);
     // a policy trained for another team: no rollout, the sampling seed instead
     const std::string other_team = rl::team_mismatch(policy_, scenario.robot);
@@ -48,12 +46,10 @@ class HybridPlanner : public OfflinePlanner {
                                ? rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
                                                       inflation_top_, deadline)
                                : rl::Rollout{};
-    const double rollout_s = seconds_since(t0);
     if (ro.out_of_time) {
       PlanOutcome o;
       o.failure = PlanStatus::kTimeLimit;
       o.plan = ro.trajectory;  // as far as it got
-      o.planning_time_s = rollout_s;
       o.initial_guess = "marl rollout";
       o.note = "the learned rollout stopped at the time limit";
       return o;
@@ -64,14 +60,12 @@ class HybridPlanner : public OfflinePlanner {
     warm.deadline = cold.deadline = deadline;
     std::optional<Trajectory> guess;
     std::string guess_name = "marl rollout", note;
-    double guess_s = rollout_s;
     if (ro.last.reached && warm.resolve_redundancy) {
       guess = ro.trajectory;  // the resolve straightens it for the optimizer's own cost
     } else if (ro.last.reached) {
       // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
       // at Ipopt's defaults (the warm-start study in benchmarks/README.md)
       const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler);
-      guess_s += sc.time_s;
       if (sc.solved) {
         guess = sc.trajectory;
         guess_name = "marl rollout, shortcut";
@@ -84,14 +78,12 @@ class HybridPlanner : public OfflinePlanner {
                  : "the policy is for another team (" + other_team +
                        "); fell back to the sampling seed";
       const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler);
-      guess_s += sr.time_s;
       guess_name = "ompl";
       if (sr.solved) guess = sr.trajectory;
     }
     const optim::OptimizerResult r =
         optim::optimize_with_restart(scenario, ro.last.reached ? warm : cold, guess, guess_name);
     PlanOutcome o = optim::to_outcome(scenario, r);
-    o.planning_time_s += guess_s;
     if (r.deadline_passed) {
       // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
       if (ro.last.reached) o.plan = ro.trajectory;
@@ -101,7 +93,6 @@ class HybridPlanner : public OfflinePlanner {
       o = PlanOutcome{};
       o.ok = true;
       o.plan = ro.trajectory;
-      o.planning_time_s = r.solve_time_s + guess_s;
       o.iterations = r.iterations;
       o.solver_time_s = r.ipopt_time_s;
       o.solver_status = r.ipopt_status;
@@ -247,13 +238,11 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     return std::make_unique<optim::OptimizationPlanner>(options.optimizer, nullptr, "opt", limit);
   if (options.planner == "opt-ompl") {
     // the optimizer warm-started from the sampling planner's path
-    auto guess = [sampler](const Scenario& s, const Deadline& deadline, std::string& name,
-                           double& seconds) {
+    auto guess = [sampler](const Scenario& s, const Deadline& deadline, std::string& name) {
       name = "ompl";
       sampling::SamplerOptions o = sampler;
       o.deadline = deadline;
       const sampling::SamplerResult r = sampling::sample_path(s, o);
-      seconds = r.time_s;
       return r.solved ? std::optional<Trajectory>(r.trajectory) : std::nullopt;
     };
     return std::make_unique<optim::OptimizationPlanner>(options.optimizer, guess, "opt-ompl",

@@ -10,7 +10,6 @@ namespace ctap::optim {
 PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   PlanOutcome o;
   o.plan = r.plan;
-  o.planning_time_s = r.solve_time_s;
   o.iterations = r.iterations;
   o.solver_time_s = r.ipopt_time_s;
   o.solver_status = r.ipopt_status;
@@ -79,10 +78,9 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   options.deadline = Deadline::after(time_limit_s_);
   std::optional<Trajectory> guess;
   std::string guess_name = "straight line";
-  double guess_time = 0.0;
   std::string note;
   if (guess_) {
-    guess = guess_(scenario, options.deadline, guess_name, guess_time);
+    guess = guess_(scenario, options.deadline, guess_name);
     if (!guess) {
       note = guess_name + " gave no initial guess; fell back to the straight line";
       guess_name = "straight line";
@@ -93,7 +91,6 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   // the transcription's knots fix the path and its speeds, not how velocities change at them:
   // start and stop at rest, and turn no faster than the actuators can
   if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);
-  o.planning_time_s += guess_time;
   if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
   return o;
 }

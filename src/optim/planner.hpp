@@ -11,8 +11,8 @@ namespace ctap::optim {
 
 // Produces an initial guess for a scenario (e.g. the sampling planner) by the deadline, or nullopt
 // when it cannot; the string names it in the result.
-using GuessProvider = std::function<std::optional<Trajectory>(const Scenario&, const Deadline&,
-                                                              std::string& name, double& seconds)>;
+using GuessProvider =
+    std::function<std::optional<Trajectory>(const Scenario&, const Deadline&, std::string& name)>;
 
 class OptimizationPlanner : public OfflinePlanner {
  public:
@@ -24,8 +24,7 @@ class OptimizationPlanner : public OfflinePlanner {
         name_(std::move(name)),
         time_limit_s_(time_limit_s) {}
   std::string name() const override { return name_; }
-  // The guess's own compute time counts as planning time. A failed guess falls back to the
-  // straight line (noted in the result).
+  // A failed guess falls back to the straight line (noted in the result).
   PlanOutcome plan(const Scenario& scenario) override;
 
  private:

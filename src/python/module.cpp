@@ -101,7 +101,7 @@ struct Result {
 PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double time_limit,
                          const std::string& policy, const std::string& linear_solver,
                          double ompl_time, const std::map<std::string, std::string>& ipopt,
-                         const std::string& marl_route = kDefaultMarlRoute) {
+                         const std::string& marl_route) {
   PlanOptions o;
   o.marl_route = marl_route;
   o.planner = planner;

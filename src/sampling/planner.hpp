@@ -20,7 +20,6 @@ class SamplingPlanner : public OfflinePlanner {
     o.ok = r.solved;
     o.failure = r.out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kInfeasible;
     o.plan = r.trajectory;
-    o.planning_time_s = r.time_s;
     o.solver_status = r.status;
     if (!r.shortened) o.note = "shortcutting stopped at the time limit";
     return o;

@@ -36,9 +36,9 @@ struct PlanOutcome {
   bool ok = false;                                 // a plan exists
   PlanStatus failure = PlanStatus::kSolverFailed;  // why not, when !ok
   Trajectory plan;
-  double planning_time_s = 0.0;
-  int iterations = -1;          // optimizer iterations (-1: not an optimizer)
-  double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
+  double planning_time_s = 0.0;  // set by OfflinePlanner::solve: the wall time of plan()
+  int iterations = -1;           // optimizer iterations (-1: not an optimizer)
+  double solver_time_s = -1.0;   // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   std::string initial_guess;
   std::string note;  // fallbacks taken, etc.
