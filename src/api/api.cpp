@@ -191,6 +191,8 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
     if (warm.resolve_redundancy) {
       warm.estimate_max_residual = kHybridResolvedMaxResidual;
       warm.estimate_fallback_mu = kHybridResolvedFallbackMu;
+      warm.mu_strategy = kHybridResolvedMuStrategy;
+      warm.fast_step_computation = true;
     }
   }
   return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,

@@ -24,6 +24,10 @@ inline constexpr double kHybridEstimatedMu = 1e-4;
 inline constexpr double kHybridResolvedMu = 1e-6;
 inline constexpr double kHybridResolvedMaxResidual = 0.05;
 inline constexpr double kHybridResolvedFallbackMu = 1e-3;
+// The resolved start's solve: Ipopt's monotone barrier update (from the estimate's barrier) and
+// fast steps (no residual check or iterative refinement), cheaper per iteration than the adaptive
+// update's quality-function search near an optimum (benchmarks/README.md, "Warm starts")
+inline constexpr const char* kHybridResolvedMuStrategy = "monotone";
 
 // The values of PlanOptions::hybrid_start.
 std::vector<std::string> hybrid_start_names();
@@ -46,8 +50,9 @@ struct PlanOptions {
   // at barrier kHybridEstimatedMu) or "resolved", the default (its positions, tensions and T
   // first re-chosen for the optimizer's cost, optim/redundancy.hpp, then estimated at
   // kHybridResolvedMu, re-estimated at kHybridResolvedFallbackMu where that estimate's KKT
-  // residual exceeds kHybridResolvedMaxResidual); the sampling fallback always takes the primal
-  // start; benchmarks/README.md
+  // residual exceeds kHybridResolvedMaxResidual, and solved with kHybridResolvedMuStrategy and
+  // fast steps); the sampling fallback always takes the primal start at Ipopt's defaults;
+  // benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
   // [s] of wall time (<= 0 or infinite: none, the default). Offline planners (opt, opt-ompl,
   // ompl, hybrid) stop planning by then with status time_limit and the best they have as the

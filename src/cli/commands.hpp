@@ -33,7 +33,8 @@ inline const char* kMarlRouteHelp =
 inline const char* kHybridStartHelp =
     "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
     "duration and platform path first re-chosen for the optimizer's cost, then multipliers "
-    "estimated at barrier 1e-6, or at 1e-3 where that estimate's KKT residual exceeds 0.05), "
+    "estimated at barrier 1e-6, or at 1e-3 where that estimate's KKT residual exceeds 0.05, "
+    "and solved with Ipopt's monotone barrier update and fast steps), "
     "primal (the guess's point at Ipopt's defaults) or estimated (the point with multipliers "
     "estimated at barrier 1e-4)";
 inline const char* kIpoptHelp =

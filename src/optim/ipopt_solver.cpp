@@ -385,6 +385,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
                                  options.mu_based_bound_multipliers ? "mu-based" : "constant");
   app->Options()->SetStringValue("mu_strategy", options.mu_strategy);
   app->Options()->SetStringValue("mu_oracle", options.mu_oracle);
+  app->Options()->SetStringValue("fast_step_computation",
+                                 options.fast_step_computation ? "yes" : "no");
   app->Options()->SetStringValue("hessian_approximation",
                                  options.exact_hessian ? "exact" : "limited-memory");
   if (use_mult || estimated) {

@@ -33,7 +33,11 @@ struct OptimizerOptions {
   bool mu_based_bound_multipliers = false;     // true: z = mu / slack instead of 1
   std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
   std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
-  bool warm_start_multipliers = false;         // use `Multipliers` given to optimize()
+  // Ipopt's fast_step_computation: no residual check or iterative refinement after each KKT
+  // solve. Off by default: from cold starts it can run to the iteration limit where the careful
+  // steps report infeasibility (benchmarks/README.md, "The KKT solver inside Ipopt").
+  bool fast_step_computation = false;
+  bool warm_start_multipliers = false;  // use `Multipliers` given to optimize()
   // A guess without multipliers started warm: its certificates centred, multipliers estimated
   // (optim/multipliers.hpp) and Ipopt started at barrier `estimated_mu` from them.
   bool estimate_multipliers = false;

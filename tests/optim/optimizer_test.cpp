@@ -188,6 +188,20 @@ TEST(Optimizer, LdlAndMumpsReachTheSameOptimum) {
   EXPECT_NEAR(l.plan.duration(), m.plan.duration(), 1e-4 * m.plan.duration());
 }
 
+// Fast steps (no residual check or iterative refinement of the KKT solves) reach Ipopt: the
+// iterates differ in their last bits, the optimum does not.
+TEST(Optimizer, FastStepsReachTheSameOptimum) {
+  const Scenario s = realworld_scenario();
+  OptimizerOptions o;
+  const OptimizerResult careful = optimize(s, o);
+  o.fast_step_computation = true;
+  const OptimizerResult fast = optimize(s, o);
+  ASSERT_TRUE(careful.ok() && fast.ok()) << careful.ipopt_status << " " << fast.ipopt_status;
+  EXPECT_GT((fast.x - careful.x).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_NEAR(fast.objective, careful.objective, 1e-6 * std::abs(careful.objective));
+  EXPECT_NEAR(fast.plan.duration(), careful.plan.duration(), 1e-4 * careful.plan.duration());
+}
+
 // Ipopt reads its profiling clocks through ctap's replacements (a monotonic clock, not
 // getrusage: ipopt_solver.cpp), several times per iteration; ctap itself never calls them.
 TEST(Optimizer, IpoptReadsCtapsClocks) {
