@@ -103,13 +103,16 @@ std::vector<Setting> settings() {
   add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
           ", residual switch " + short_number(kHybridResolvedMaxResidual) + " to mu0 " +
           short_number(kHybridResolvedFallbackMu),
-      [](auto& o) {  // the hybrid's
+      [](auto& o) {
         o.resolve_redundancy = true;
         o.estimate_multipliers = true;
         o.estimated_mu = kHybridResolvedMu;
         o.estimate_max_residual = kHybridResolvedMaxResidual;
         o.estimate_fallback_mu = kHybridResolvedFallbackMu;
       });
+  add("resolved redundancy, the same switch, " + std::string(kHybridResolvedMuStrategy) +
+          " update, fast steps (the hybrid's)",
+      [](auto& o) { o = hybrid_resolved_options(o); });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
         [mu](auto& o) {

@@ -184,16 +184,11 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
     throw InputError("--hybrid-start: expected primal, estimated or resolved, got '" +
                      options.hybrid_start + "'");
   optim::OptimizerOptions warm = options.optimizer;
-  if (options.hybrid_start != "primal") {
+  if (options.hybrid_start == "resolved") {
+    warm = hybrid_resolved_options(options.optimizer);
+  } else if (options.hybrid_start == "estimated") {
     warm.estimate_multipliers = true;
-    warm.resolve_redundancy = options.hybrid_start == "resolved";
-    warm.estimated_mu = warm.resolve_redundancy ? kHybridResolvedMu : kHybridEstimatedMu;
-    if (warm.resolve_redundancy) {
-      warm.estimate_max_residual = kHybridResolvedMaxResidual;
-      warm.estimate_fallback_mu = kHybridResolvedFallbackMu;
-      warm.mu_strategy = kHybridResolvedMuStrategy;
-      warm.fast_step_computation = true;
-    }
+    warm.estimated_mu = kHybridEstimatedMu;
   }
   return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,
                                          options.marl_inflation_top, warm, options.optimizer,
@@ -220,6 +215,17 @@ std::vector<std::string> shipped_policy_paths() {
 
 std::vector<std::string> marl_route_names() {
   return {"ompl", "none"};
+}
+
+optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base) {
+  base.resolve_redundancy = true;
+  base.estimate_multipliers = true;
+  base.estimated_mu = kHybridResolvedMu;
+  base.estimate_max_residual = kHybridResolvedMaxResidual;
+  base.estimate_fallback_mu = kHybridResolvedFallbackMu;
+  base.mu_strategy = kHybridResolvedMuStrategy;
+  base.fast_step_computation = true;
+  return base;
 }
 
 std::vector<std::string> hybrid_start_names() {

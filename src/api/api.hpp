@@ -29,6 +29,10 @@ inline constexpr double kHybridResolvedFallbackMu = 1e-3;
 // update's quality-function search near an optimum (benchmarks/README.md, "Warm starts")
 inline constexpr const char* kHybridResolvedMuStrategy = "monotone";
 
+// The optimizer options of the hybrid's resolved start from `base` (the constants above: the
+// guess resolved, multipliers estimated, the monotone update and fast steps).
+optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base);
+
 // The values of PlanOptions::hybrid_start.
 std::vector<std::string> hybrid_start_names();
 
