@@ -182,6 +182,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
       opt.marl_route = spec.marl_route;
+      opt.certificate_screening = spec.certificate_screening;
       opt.time_limit_s = spec.time_limit_s;
       opt.sampler.time_limit = spec.ompl_time_s;
       try {
@@ -257,6 +258,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["marl_inflation_top"] = spec.marl_inflation_top;
   s["hybrid_start"] = spec.hybrid_start;
   s["marl_route"] = spec.marl_route;
+  s["certificate_screening"] = spec.certificate_screening;
   s["linear_solver"] = spec.linear_solver;
   s["time_limit_s"] = spec.time_limit_s;
   s["ompl_time_s"] = spec.ompl_time_s;
@@ -491,6 +493,8 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
   // shards written before the key existed ran marl without a route
   spec.marl_route = shards.front().value("marl_route", std::string("none"));
+  // shards written before the key existed certified every body
+  spec.certificate_screening = shards.front().value("certificate_screening", 0.0);
   // shards written before the key existed ran MUMPS
   spec.linear_solver = shards.front().value("linear_solver", std::string("mumps"));
   // shards written before the key existed had no time limit
@@ -503,8 +507,9 @@ json merge_summaries(const std::vector<json>& shards) {
     if (s.at("suite") != first.at("suite") || s.at("seed") != first.at("seed") ||
         s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
-    for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start",
-                            "marl_route", "linear_solver", "time_limit_s", "ompl_time_s"})
+    for (const char* key :
+         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "marl_route",
+          "certificate_screening", "linear_solver", "time_limit_s", "ompl_time_s"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

@@ -117,6 +117,9 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
+  cmd->add_option("--certificate-screening", a->spec.certificate_screening,
+                  kCertificateScreeningHelp)
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--time-limit", a->spec.time_limit_s,
                   "Wall-clock seconds per run (0: none); a run that reaches it ends with status "
                   "time_limit")

@@ -30,6 +30,11 @@ inline const char* kMarlRouteHelp =
     "marl: the platform route its agents follow: ompl (the straight line where the platform and "
     "the winch cables pass clear, else the sampling planner's platform path, string-pulled) or "
     "none (they head for the target)";
+inline const char* kCertificateScreeningHelp =
+    "[m] Every optimizer solve certifies only the swept bodies (platform, UAV or cable over an "
+    "interval, against an obstacle) this near their obstacle along its guess, solving again when "
+    "one left out comes too near (0: all). Default: all, except the hybrid's learned start "
+    "(0.15)";
 inline const char* kHybridStartHelp =
     "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
     "duration and platform path first re-chosen for the optimizer's cost, then multipliers "

@@ -1,4 +1,5 @@
 // The Ipopt adapter: the only file that includes Ipopt.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <ctime>
@@ -13,6 +14,7 @@
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
 #include "optim/redundancy.hpp"
+#include "optim/screening.hpp"
 
 namespace ctap::optim {
 
@@ -288,11 +290,15 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> new_application(const OptimizerOptions&
 
 }  // namespace
 
-OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
-                         const std::optional<Trajectory>& guess, const std::string& guess_name,
-                         const Multipliers* multipliers, const Eigen::VectorXd* x_start) {
+namespace {
+
+// One solve, of the transcription certifying the bodies `certified` (empty: all).
+OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& options,
+                           const std::optional<Trajectory>& guess, const std::string& guess_name,
+                           const Multipliers* multipliers, const Eigen::VectorXd* x_start,
+                           const std::vector<char>& certified = {}) {
   const auto t_start = std::chrono::steady_clock::now();
-  const Transcription tr(scenario, options.transcription);
+  const Transcription tr(scenario, options.transcription, certified);
   OptimizerResult result;
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
@@ -485,6 +491,60 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     result.multipliers = adapter->result_mult_;
   }
   return result;
+}
+
+// The whole transcription's bodies that a solution brings nearer their obstacle than their
+// margin although the NLP did not certify them.
+int uncertified_violations(const Transcription& whole, const std::vector<char>& certified,
+                           const Eigen::VectorXd& x) {
+  const std::vector<char> near = bodies_near(whole, x, 0.0);
+  int count = 0;
+  for (size_t b = 0; b < near.size(); ++b) count += near[b] && !certified[b];
+  return count;
+}
+
+}  // namespace
+
+OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
+                         const std::optional<Trajectory>& guess, const std::string& guess_name,
+                         const Multipliers* multipliers, const Eigen::VectorXd* x_start) {
+  if (!(options.certificate_screening > 0.0) || x_start || multipliers ||
+      scenario.obstacles.empty())
+    return solve_once(scenario, options, guess, guess_name, multipliers, x_start);
+  const auto t_start = std::chrono::steady_clock::now();
+  const Transcription whole(scenario, options.transcription);
+  std::vector<char> certified =
+      bodies_near(whole, whole.initial_point(guess ? *guess : whole.straight_line_guess()),
+                  options.certificate_screening);
+  std::optional<Trajectory> from = guess;
+  OptimizerResult sum;
+  for (int round = 1;; ++round) {
+    const long count = std::count(certified.begin(), certified.end(), 1);
+    OptimizerResult r =
+        solve_once(scenario, options, from, guess_name, nullptr, nullptr, certified);
+    r.iterations += sum.iterations;
+    r.ipopt_time_s += sum.ipopt_time_s;
+    r.ipopt_clock_reads += sum.ipopt_clock_reads;
+    r.solve_time_s = seconds_since(t_start);
+    const int violations = r.x.size() > 0 ? uncertified_violations(whole, certified, r.x) : 0;
+    if (violations == 0 || !r.ok() || r.deadline_passed) {
+      std::ostringstream note;
+      note << " (certified " << count << " of " << certified.size() << " swept bodies"
+           << (round > 1 ? ", " + std::to_string(round) + " solves)" : ")");
+      r.initial_guess += note.str();
+      return r;
+    }
+    // a body left out comes too near: solve again from this solution with the bodies near it
+    // certified too, the third time with all
+    sum = r;
+    from = r.plan;
+    if (round >= 2) {
+      certified.assign(certified.size(), 1);
+    } else {
+      const std::vector<char> near = bodies_near(whole, r.x, options.certificate_screening);
+      for (size_t b = 0; b < certified.size(); ++b) certified[b] = certified[b] || near[b];
+    }
+  }
 }
 
 }  // namespace ctap::optim

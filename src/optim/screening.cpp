@@ -1,10 +1,12 @@
 #include "optim/screening.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "model/geometry.hpp"
 #include "model/stopwatch.hpp"
 #include "optim/transcription.hpp"
 
@@ -34,6 +36,22 @@ std::vector<int> obstacles_near(const Scenario& scenario, const Trajectory& path
   for (size_t i = 0; i < among.size(); ++i)
     if (near[i]) out.push_back(among[i]);
   return out;
+}
+
+std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd& x,
+                              double distance) {
+  const std::vector<SweptBody>& bodies = whole.swept_bodies();
+  std::vector<char> near(bodies.size(), 1);
+  std::array<Vec3, 4> pts;
+  for (size_t b = 0; b < bodies.size(); ++b) {
+    const SweptBody& body = bodies[b];
+    const Obstacle& obstacle = whole.scenario().obstacles[body.obstacle];
+    if (!obstacle.is_cuboid() || body.points.size() > pts.size()) continue;
+    const int count = static_cast<int>(body.points.size());
+    for (int i = 0; i < count; ++i) pts[i] = body.points[i].eval(x.data());
+    near[b] = hull_box_distance(pts.data(), count, obstacle.bounds()) - body.margin < distance;
+  }
+  return near;
 }
 
 OptimizerResult optimize_screened(const Scenario& scenario, const OptimizerOptions& options,

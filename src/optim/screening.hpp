@@ -9,6 +9,7 @@
 
 #include "model/scenario.hpp"
 #include "optim/optimizer.hpp"
+#include "optim/transcription.hpp"
 
 namespace ctap::optim {
 
@@ -25,6 +26,12 @@ struct ScreeningOptions {
 // The obstacles (indices) that some body along `path` comes within `distance` of, planning radii.
 std::vector<int> obstacles_near(const Scenario& scenario, const Trajectory& path, double distance,
                                 const std::vector<int>& among);
+
+// The swept bodies of `whole` (a transcription certifying every body) whose clearance from their
+// obstacle at x's points, beyond their margin, is below `distance`: a mask for
+// TranscriptionOptions::certified_bodies. Bodies against obstacles other than boxes always.
+std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd& x,
+                              double distance);
 
 // optimize() with screening: on a scene of more than `solve_whole_up_to` obstacles, solved first
 // with the obstacles near the guess (the straight line when none), then re-solved from each

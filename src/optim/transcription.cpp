@@ -21,7 +21,8 @@ int interval_count(const Scenario& scenario, const TranscriptionOptions& options
                     options.min_intervals, options.max_intervals);
 }
 
-Transcription::Transcription(const Scenario& scenario, const TranscriptionOptions& options)
+Transcription::Transcription(const Scenario& scenario, const TranscriptionOptions& options,
+                             const std::vector<char>& certified)
     : scenario_(scenario), options_(options) {
   const RobotParams& robot = scenario.robot;
   layout_.n_aerial = robot.n_aerial();
@@ -30,14 +31,18 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   const Layout& L = layout_;
   const int N = L.intervals;
 
-  // swept bodies: every body over every interval against every obstacle
+  // swept bodies: every body over every interval against every obstacle (those certified)
   int dual = L.duals_begin();
+  size_t whole = 0;  // index among all
   for (int o = 0; o < static_cast<int>(scenario.obstacles.size()); ++o) {
     const int F = static_cast<int>(scenario.obstacles[o].halfspaces().A.rows());
     for (int k = 0; k < N; ++k) {
       auto add = [&](int kind, int index, double margin, std::vector<PointRef> pts) {
-        bodies_.push_back({o, k, kind, index, margin, std::move(pts), dual});
-        dual += F;
+        if (certified.empty() || (whole < certified.size() && certified[whole])) {
+          bodies_.push_back({o, k, kind, index, margin, std::move(pts), dual});
+          dual += F;
+        }
+        ++whole;
       };
       const PointRef p0{L.p(k)}, p1{L.p(k + 1)};
       add(0, 0, robot.planning.platform, {p0, p1});

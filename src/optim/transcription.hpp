@@ -31,7 +31,11 @@ int interval_count(const Scenario& scenario, const TranscriptionOptions& options
 
 class Transcription {
  public:
-  Transcription(const Scenario& scenario, const TranscriptionOptions& options);
+  // `certified`: the swept bodies (obstacle, interval, body) that get a certificate, by their
+  // index in swept_bodies() of the transcription that certifies all (the default, empty); a body
+  // left out is not kept clear of its obstacle (OptimizerOptions::certificate_screening).
+  Transcription(const Scenario& scenario, const TranscriptionOptions& options,
+                const std::vector<char>& certified = {});
 
   const Nlp& nlp() const { return nlp_; }
   const Scenario& scenario() const { return scenario_; }

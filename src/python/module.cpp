@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "api/api.hpp"
@@ -101,9 +102,16 @@ struct Result {
 PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double time_limit,
                          const std::string& policy, const std::string& linear_solver,
                          double ompl_time, const std::map<std::string, std::string>& ipopt,
-                         const std::string& marl_route) {
+                         const std::string& marl_route,
+                         std::optional<double> certificate_screening = std::nullopt) {
   PlanOptions o;
   o.marl_route = marl_route;
+  if (certificate_screening) {
+    if (!(*certificate_screening >= 0.0))
+      throw InputError("certificate_screening: expected a distance >= 0 m or None, got " +
+                       std::to_string(*certificate_screening));
+    o.certificate_screening = *certificate_screening;
+  }
   o.planner = planner;
   o.seed = seed;
   o.time_limit_s = time_limit;
@@ -327,11 +335,11 @@ PYBIND11_MODULE(_ctap, m) {
       [](const py::object& scenario, const std::string& planner, std::uint64_t seed,
          double time_limit, const std::string& policy, const std::string& linear_solver,
          double ompl_time, const std::map<std::string, std::string>& ipopt,
-         const std::string& marl_route) {
+         const std::string& marl_route, std::optional<double> certificate_screening) {
         auto out = std::make_unique<Result>();
         out->scenario = scenario_from(scenario);
         const PlanOptions o = plan_options(planner, seed, time_limit, policy, linear_solver,
-                                           ompl_time, ipopt, marl_route);
+                                           ompl_time, ipopt, marl_route, certificate_screening);
         py::gil_scoped_release release;
         out->r = solve(out->scenario, o);
         return out;
@@ -340,10 +348,12 @@ PYBIND11_MODULE(_ctap, m) {
       py::arg("time_limit") = 0.0, py::arg("policy") = "", py::arg("linear_solver") = "ldl",
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
       py::arg("ipopt") = std::map<std::string, std::string>{},
-      py::arg("marl_route") = kDefaultMarlRoute,
+      py::arg("marl_route") = kDefaultMarlRoute, py::arg("certificate_screening") = py::none(),
       "Plan, execute in the simulation and judge (ctap plan). `scenario`: a Scenario, a dict or "
       "a file path. `marl_route`: the platform route marl's agents follow, \"ompl\" or "
-      "\"none\" (ctap plan --marl-route).");
+      "\"none\" (ctap plan --marl-route). `certificate_screening`: [m] the optimizer solves "
+      "certify only the swept bodies this near their obstacles along their guess (None: each "
+      "planner's default; ctap plan --certificate-screening).");
 
   m.def(
       "bench",

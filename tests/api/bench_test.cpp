@@ -77,6 +77,7 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
   EXPECT_EQ(e["solver_time_s"]["median"], in_ipopt);
   EXPECT_EQ(s["hybrid_start"], "resolved");  // the run's settings are recorded
   EXPECT_EQ(s["marl_route"], "ompl");
+  EXPECT_EQ(s["certificate_screening"], -1.0);  // each planner's default
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
 
@@ -95,6 +96,9 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   sb["marl_route"] = "none";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   sb = sa;
+  sb["certificate_screening"] = 0.3;
+  EXPECT_THROW(merge_summaries({sa, sb}), InputError);
+  sb = sa;
   sb["ipopt"]["mu_init"] = "0.01";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   EXPECT_NO_THROW(merge_summaries({sa, sa}));
@@ -105,6 +109,9 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   // ... and marl without a route
   old.erase("marl_route");
   EXPECT_EQ(merge_summaries({old})["marl_route"], "none");
+  // ... and certified every body
+  old.erase("certificate_screening");
+  EXPECT_EQ(merge_summaries({old})["certificate_screening"], 0.0);
 }
 
 }  // namespace

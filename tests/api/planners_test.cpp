@@ -185,9 +185,13 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
     opt.hybrid_start = start;
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);
-    // the resolve straightens the rollout itself; the other starts take it shortcut
-    EXPECT_EQ(r.initial_guess, start == "resolved" ? "marl rollout" : "marl rollout, shortcut")
-        << start;
+    // the resolve straightens the rollout itself, and its solve certifies the bodies near the
+    // box alone; the other starts take it shortcut
+    if (start == "resolved") {
+      EXPECT_EQ(r.initial_guess.rfind("marl rollout (certified ", 0), 0u) << r.initial_guess;
+    } else {
+      EXPECT_EQ(r.initial_guess, "marl rollout, shortcut") << start;
+    }
     EXPECT_EQ(r.solver_status, "Solve_Succeeded") << start;
     std::cerr << start << ": " << r.iterations << " iterations\n";
     // no start is further from the optimum than the one before it, and the resolved one is
@@ -203,6 +207,24 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
   }
   opt.hybrid_start = "dual";
   EXPECT_THROW(make_planner(opt), InputError);
+}
+
+// The hybrid's resolved start certifies only the swept bodies near its guess, on validation
+// scenes whose learned rollout reaches (one of them solved twice: a body left out came near),
+// judged in simulation.
+TEST(Planners, HybridCertifiesTheBodiesNearItsGuessOnValidationScenes) {
+  const Suite suite = generate_validation_suite(8, 1);
+  PlanOptions opt;
+  opt.planner = "hybrid";
+  int twice = 0;
+  for (int i : {0, 2, 5, 7}) {
+    const Scenario& s = suite.scenarios[i];
+    const PlanResult r = solve(s, opt);
+    expect_judged_success(r, s);
+    EXPECT_NE(r.initial_guess.find("swept bodies"), std::string::npos) << r.initial_guess;
+    twice += r.initial_guess.find("2 solves") != std::string::npos;
+  }
+  EXPECT_GE(twice, 1);
 }
 
 // marl follows a platform route by default (sampling/route.hpp): on a validation case where its

@@ -48,7 +48,8 @@ TEST(TimeLimit, DeadlineCountsDown) {
 TEST(TimeLimit, OptimizerPlannersStopWithTheBestTheyHave) {
   const Scenario s = clutter64();
   for (const char* planner : {"opt", "opt-ompl", "hybrid"}) {
-    const PlanResult r = solve_within(s, planner, 0.05);
+    // the hybrid plans this scene in about 0.03 s, the others in 0.5 s
+    const PlanResult r = solve_within(s, planner, std::string(planner) == "hybrid" ? 0.01 : 0.05);
     EXPECT_EQ(r.status, PlanStatus::kTimeLimit) << planner << ": " << r.note;
     EXPECT_FALSE(r.success) << planner;
     EXPECT_LT(r.planning_time_s, 3.0) << planner;

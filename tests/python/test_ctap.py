@@ -64,6 +64,18 @@ def test_marl_follows_its_platform_route_unless_told_not_to():
         ctap.solve(ctap.realworld(), planner="marl", marl_route="rrt")
 
 
+def test_the_hybrid_certifies_bodies_near_its_guess_unless_told_otherwise():
+    s = ctap.paper_suite(1, seed=1)[0]
+    screened = ctap.solve(s, planner="hybrid")
+    whole = ctap.solve(s, planner="hybrid", certificate_screening=0.0)
+    assert screened.success and whole.success
+    assert "certified" in screened.initial_guess
+    assert "certified" not in whole.initial_guess
+    assert ctap.solve(s, planner="opt", certificate_screening=0.15).success
+    with pytest.raises(ValueError, match="certificate_screening"):
+        ctap.solve(s, planner="hybrid", certificate_screening=-1.0)
+
+
 def test_bad_input_raises_value_error_with_the_command_line_message(tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text('{"start": [0, 0, 0.5], "target": [9, 0, 0.8]}')

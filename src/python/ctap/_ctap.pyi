@@ -127,6 +127,7 @@ def solve(
     ompl_time: float = 2.0,
     ipopt: Mapping[str, str] = ...,
     marl_route: str = "ompl",
+    certificate_screening: Optional[float] = None,
 ) -> Result: ...
 def bench(
     suite: Union[str, Sequence[ScenarioLike]] = "paper",
