@@ -516,29 +516,28 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   std::vector<char> certified =
       bodies_near(whole, whole.initial_point(guess ? *guess : whole.straight_line_guess()),
                   options.certificate_screening);
-  std::optional<Trajectory> from = guess;
   OptimizerResult sum;
   for (int round = 1;; ++round) {
     const long count = std::count(certified.begin(), certified.end(), 1);
+    const bool all = count == static_cast<long>(certified.size());
     OptimizerResult r =
-        solve_once(scenario, options, from, guess_name, nullptr, nullptr, certified);
+        solve_once(scenario, options, guess, guess_name, nullptr, nullptr, certified);
     r.iterations += sum.iterations;
     r.ipopt_time_s += sum.ipopt_time_s;
     r.ipopt_clock_reads += sum.ipopt_clock_reads;
     r.solve_time_s = seconds_since(t_start);
     const int violations = r.x.size() > 0 ? uncertified_violations(whole, certified, r.x) : 0;
-    if (violations == 0 || !r.ok() || r.deadline_passed) {
+    if ((violations == 0 && r.ok()) || all || r.deadline_passed) {
       std::ostringstream note;
       note << " (certified " << count << " of " << certified.size() << " swept bodies"
            << (round > 1 ? ", " + std::to_string(round) + " solves)" : ")");
       r.initial_guess += note.str();
       return r;
     }
-    // a body left out comes too near: solve again from this solution with the bodies near it
-    // certified too, the third time with all
+    // a body left out comes too near (or the solve failed): solve again from the guess with the
+    // bodies near this solution certified too, the third time (or after a failure) with all
     sum = r;
-    from = r.plan;
-    if (round >= 2) {
+    if (round >= 2 || !r.ok() || r.x.size() == 0) {
       certified.assign(certified.size(), 1);
     } else {
       const std::vector<char> near = bodies_near(whole, r.x, options.certificate_screening);

@@ -54,9 +54,10 @@ struct OptimizerOptions {
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
   // > 0 [m]: certify only the swept bodies within this clearance (beyond their margins) of their
-  // obstacle at the guess's knots; a solution that brings a body left out nearer than its margin
-  // is solved again from there with those near it certified too, and a third time with all. A
-  // start near the solution (the hybrid's) needs few certificates; 0: every body.
+  // obstacle at the guess's knots; when a solution brings a body left out nearer than its margin,
+  // the guess is solved again with the bodies near that solution certified too, and a third time
+  // (or after a failed solve) with all. A start near the solution (the hybrid's) needs few
+  // certificates; 0: every body.
   double certificate_screening = 0.0;
   // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp;
   // about 4 × faster here, and safe in threads) or "mumps" (Debian's sequential MUMPS, whose

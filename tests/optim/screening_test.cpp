@@ -111,8 +111,8 @@ TEST(CertificateScreening, BodiesNearAreThoseThatPassTheBoxAndTheNlpCertifiesOnl
 
 // A guess that detours 0.8 m to the side of a paper case's box certifies few of its bodies: the
 // first solve's optimum cuts through the box, so the bodies near that solution are certified and
-// it is solved again, to the unscreened solve's optimum with fewer variables; the plan clears
-// the box.
+// the guess is solved again, to the unscreened solve's optimum with fewer variables; the plan
+// clears the box.
 TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain) {
   const Scenario s = generate_paper_suite(1, 1).scenarios.front();
   const Vec3 d = s.target - s.start, side = Vec3(-d.y(), d.x(), 0.0).normalized();
