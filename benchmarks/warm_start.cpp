@@ -208,8 +208,11 @@ int run(int argc, char** argv) {
     }
     guesses.emplace_back("marl shortcut", shortcut);
     guess_time.push_back(shortcut_s);
-    // the best a primal guess can be: the cold start's own solution (a diagnostic bound)
-    const optim::OptimizerResult cold = optim::optimize(sc, optim::OptimizerOptions{});
+    // the best a primal guess can be: the cold start's own solution (a diagnostic bound), of the
+    // transcription that certifies every body (its point starts the diagnostics below)
+    optim::OptimizerOptions whole;
+    whole.certificate_screening = 0.0;
+    const optim::OptimizerResult cold = optim::optimize(sc, whole);
     guesses.emplace_back("optimum",
                          cold.ok() ? std::optional<Trajectory>(cold.plan) : std::nullopt);
     guess_time.push_back(cold.solve_time_s);

@@ -5,7 +5,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -187,8 +186,6 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
   optim::OptimizerOptions warm = options.optimizer;
   if (options.hybrid_start == "resolved") {
     warm = hybrid_resolved_options(options.optimizer);
-    if (options.certificate_screening >= 0.0)
-      warm.certificate_screening = options.certificate_screening;
   } else if (options.hybrid_start == "estimated") {
     warm.estimate_multipliers = true;
     warm.estimated_mu = kHybridEstimatedMu;
@@ -228,7 +225,6 @@ optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base) {
   base.estimate_fallback_mu = kHybridResolvedFallbackMu;
   base.mu_strategy = kHybridResolvedMuStrategy;
   base.fast_step_computation = true;
-  base.certificate_screening = kHybridCertificateScreening;
   return base;
 }
 
@@ -240,12 +236,10 @@ std::vector<std::string> planner_names() {
   return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
 }
 
-std::unique_ptr<Planner> make_planner(const PlanOptions& given) {
-  if (std::isnan(given.certificate_screening))
-    throw InputError("--certificate-screening: expected a distance >= 0 m, got nan");
-  PlanOptions options = given;
-  if (options.certificate_screening >= 0.0)
-    options.optimizer.certificate_screening = options.certificate_screening;
+std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
+  if (!(options.optimizer.certificate_screening >= 0.0))  // NaN too
+    throw InputError("--certificate-screening: expected a distance >= 0 m (0: every body), got " +
+                     std::to_string(options.optimizer.certificate_screening));
   sampling::SamplerOptions sampler = options.sampler;
   sampler.seed = options.seed;
   const double limit = options.time_limit_s;

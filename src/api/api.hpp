@@ -28,13 +28,9 @@ inline constexpr double kHybridResolvedFallbackMu = 1e-3;
 // fast steps (no residual check or iterative refinement), cheaper per iteration than the adaptive
 // update's quality-function search near an optimum (benchmarks/README.md, "Warm starts")
 inline constexpr const char* kHybridResolvedMuStrategy = "monotone";
-// [m] The resolved start certifies only the swept bodies this near their obstacles along the
-// guess (OptimizerOptions::certificate_screening): a learned guess is near the solution
-inline constexpr double kHybridCertificateScreening = 0.15;
 
 // The optimizer options of the hybrid's resolved start from `base` (the constants above: the
-// guess resolved, multipliers estimated, the monotone update and fast steps, certificates
-// screened).
+// guess resolved, multipliers estimated, the monotone update and fast steps).
 optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base);
 
 // The values of PlanOptions::hybrid_start.
@@ -66,11 +62,6 @@ struct PlanOptions {
   // ompl, hybrid) stop planning by then with status time_limit and the best they have as the
   // plan, not executed; online ones (marl, replan) end their episode, simulation included.
   double time_limit_s = 0.0;
-  // [m] >= 0: every optimizer solve (opt, opt-ompl, replan, hybrid) certifies only the swept
-  // bodies this near their obstacles along its guess (OptimizerOptions::certificate_screening;
-  // 0: all). < 0, the default: all, except the hybrid's resolved start at
-  // kHybridCertificateScreening.
-  double certificate_screening = -1.0;
   optim::OptimizerOptions optimizer;
   sampling::SamplerOptions sampler;
   SimOptions sim;

@@ -182,7 +182,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
       opt.marl_route = spec.marl_route;
-      opt.certificate_screening = spec.certificate_screening;
+      opt.optimizer.certificate_screening = spec.certificate_screening;
       opt.time_limit_s = spec.time_limit_s;
       opt.sampler.time_limit = spec.ompl_time_s;
       try {

@@ -119,7 +119,8 @@ void add_bench(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--certificate-screening", a->spec.certificate_screening,
                   kCertificateScreeningHelp)
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--time-limit", a->spec.time_limit_s,
                   "Wall-clock seconds per run (0: none); a run that reaches it ends with status "
                   "time_limit")

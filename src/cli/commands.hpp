@@ -33,8 +33,7 @@ inline const char* kMarlRouteHelp =
 inline const char* kCertificateScreeningHelp =
     "[m] Every optimizer solve certifies only the swept bodies (platform, UAV or cable over an "
     "interval, against an obstacle) this near their obstacle along its guess, solving again when "
-    "one left out comes too near (0: all). Default: all, except the hybrid's learned start "
-    "(0.15)";
+    "one left out comes too near (0: every body)";
 inline const char* kHybridStartHelp =
     "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
     "duration and platform path first re-chosen for the optimizer's cost, then multipliers "

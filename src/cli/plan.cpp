@@ -95,7 +95,7 @@ void add_plan(CLI::App& app) {
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
     std::string marl_route = kDefaultMarlRoute;
-    double certificate_screening = -1.0;  // each planner's default
+    double certificate_screening = optim::OptimizerOptions().certificate_screening;
     double time_limit = 0.0;
     double ompl_time = sampling::SamplerOptions().time_limit;
   };
@@ -123,7 +123,8 @@ void add_plan(CLI::App& app) {
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
   cmd->add_option("--certificate-screening", a->certificate_screening, kCertificateScreeningHelp)
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->add_option("--time-limit", a->time_limit,
                   "Wall-clock seconds from the command's start (0: none, the default): the "
                   "planner stops by then with status time_limit and the best it has (not "
@@ -157,7 +158,7 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
     opt.marl_route = a->marl_route;
-    opt.certificate_screening = a->certificate_screening;
+    opt.optimizer.certificate_screening = a->certificate_screening;
     // the limit counts from the command's start: loading the libraries and the scenario too
     opt.sampler.time_limit = a->ompl_time;
     if (a->time_limit > 0) opt.time_limit_s = std::max(1e-6, a->time_limit - process_age_s());

@@ -53,12 +53,13 @@ struct OptimizerOptions {
   // initial point x0.
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
-  // > 0 [m]: certify only the swept bodies within this clearance (beyond their margins) of their
-  // obstacle at the guess's knots; when a solution brings a body left out nearer than its margin,
-  // the guess is solved again with the bodies near that solution certified too, and a third time
-  // (or after a failed solve) with all. A start near the solution (the hybrid's) needs few
-  // certificates; 0: every body.
-  double certificate_screening = 0.0;
+  // [m] > 0: certify only the swept bodies within this clearance (beyond their margins) of their
+  // obstacle at the guess's knots (TrajOpt's collision checking distance, for certificates);
+  // when a solution brings a body left out nearer than its margin, the guess is solved again
+  // with the bodies near that solution certified too, and a third time (or after a failed solve)
+  // with all. 0: every body. The default was chosen on the selection seeds (benchmarks/README.md,
+  // "Certificate screening").
+  double certificate_screening = 0.15;
   // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp;
   // about 4 × faster here, and safe in threads) or "mumps" (Debian's sequential MUMPS, whose
   // solves in different threads take turns). Both succeed on the same cases of every suite
@@ -105,7 +106,8 @@ struct OptimizerResult {
 
 // Solve one scenario. `guess` is any trajectory (nullopt: the straight line). `x0`, when given
 // with the transcription's size, is the whole initial point instead (tensions and certificates
-// included, e.g. a previous solution); `multipliers` go with it (warm_start_multipliers).
+// included, e.g. a previous solution of a solve with certificate_screening 0: a start x0 or
+// `multipliers` certifies every body); `multipliers` go with it (warm_start_multipliers).
 OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
                          const std::optional<Trajectory>& guess = std::nullopt,
                          const std::string& guess_name = "straight line",

@@ -8,7 +8,6 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <optional>
 #include <sstream>
 
 #include "api/api.hpp"
@@ -102,16 +101,10 @@ struct Result {
 PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double time_limit,
                          const std::string& policy, const std::string& linear_solver,
                          double ompl_time, const std::map<std::string, std::string>& ipopt,
-                         const std::string& marl_route,
-                         std::optional<double> certificate_screening = std::nullopt) {
+                         const std::string& marl_route, double certificate_screening) {
   PlanOptions o;
   o.marl_route = marl_route;
-  if (certificate_screening) {
-    if (!(*certificate_screening >= 0.0))
-      throw InputError("certificate_screening: expected a distance >= 0 m or None, got " +
-                       std::to_string(*certificate_screening));
-    o.certificate_screening = *certificate_screening;
-  }
+  o.optimizer.certificate_screening = certificate_screening;
   o.planner = planner;
   o.seed = seed;
   o.time_limit_s = time_limit;
@@ -335,7 +328,7 @@ PYBIND11_MODULE(_ctap, m) {
       [](const py::object& scenario, const std::string& planner, std::uint64_t seed,
          double time_limit, const std::string& policy, const std::string& linear_solver,
          double ompl_time, const std::map<std::string, std::string>& ipopt,
-         const std::string& marl_route, std::optional<double> certificate_screening) {
+         const std::string& marl_route, double certificate_screening) {
         auto out = std::make_unique<Result>();
         out->scenario = scenario_from(scenario);
         const PlanOptions o = plan_options(planner, seed, time_limit, policy, linear_solver,
@@ -348,12 +341,13 @@ PYBIND11_MODULE(_ctap, m) {
       py::arg("time_limit") = 0.0, py::arg("policy") = "", py::arg("linear_solver") = "ldl",
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
       py::arg("ipopt") = std::map<std::string, std::string>{},
-      py::arg("marl_route") = kDefaultMarlRoute, py::arg("certificate_screening") = py::none(),
+      py::arg("marl_route") = kDefaultMarlRoute,
+      py::arg("certificate_screening") = optim::OptimizerOptions().certificate_screening,
       "Plan, execute in the simulation and judge (ctap plan). `scenario`: a Scenario, a dict or "
       "a file path. `marl_route`: the platform route marl's agents follow, \"ompl\" or "
       "\"none\" (ctap plan --marl-route). `certificate_screening`: [m] the optimizer solves "
-      "certify only the swept bodies this near their obstacles along their guess (None: each "
-      "planner's default; ctap plan --certificate-screening).");
+      "certify only the swept bodies this near their obstacles along their guess (0: every body; "
+      "ctap plan --certificate-screening).");
 
   m.def(
       "bench",

@@ -77,7 +77,7 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
   EXPECT_EQ(e["solver_time_s"]["median"], in_ipopt);
   EXPECT_EQ(s["hybrid_start"], "resolved");  // the run's settings are recorded
   EXPECT_EQ(s["marl_route"], "ompl");
-  EXPECT_EQ(s["certificate_screening"], -1.0);  // each planner's default
+  EXPECT_EQ(s["certificate_screening"], optim::OptimizerOptions().certificate_screening);
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
 

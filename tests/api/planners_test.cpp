@@ -98,7 +98,7 @@ TEST(Planners, OptimizerSeededBySamplingSolvesTheRealWorldCase) {
   opt.planner = "opt-ompl";
   const PlanResult r = solve(s, opt);
   expect_judged_success(r, s);
-  EXPECT_EQ(r.initial_guess, "ompl");
+  EXPECT_EQ(r.initial_guess.rfind("ompl (certified ", 0), 0u) << r.initial_guess;
 }
 
 // The building drifts 3 cm/s across the real-world path: the one-shot plan, made around where it
@@ -149,7 +149,7 @@ TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
   opt.planner = "hybrid";
   const PlanResult h = solve(s, opt);
   expect_judged_success(h, s);
-  EXPECT_EQ(h.initial_guess, "ompl");
+  EXPECT_EQ(h.initial_guess.rfind("ompl (certified ", 0), 0u) << h.initial_guess;
   EXPECT_NE(h.note.find("fell back to the sampling seed"), std::string::npos) << h.note;
 }
 
@@ -185,13 +185,10 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
     opt.hybrid_start = start;
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);
-    // the resolve straightens the rollout itself, and its solve certifies the bodies near the
-    // box alone; the other starts take it shortcut
-    if (start == "resolved") {
-      EXPECT_EQ(r.initial_guess.rfind("marl rollout (certified ", 0), 0u) << r.initial_guess;
-    } else {
-      EXPECT_EQ(r.initial_guess, "marl rollout, shortcut") << start;
-    }
+    // the resolve straightens the rollout itself; the other starts take it shortcut (each solve
+    // certifies the bodies near the box alone)
+    const std::string guess = start == "resolved" ? "marl rollout" : "marl rollout, shortcut";
+    EXPECT_EQ(r.initial_guess.rfind(guess + " (certified ", 0), 0u) << r.initial_guess;
     EXPECT_EQ(r.solver_status, "Solve_Succeeded") << start;
     std::cerr << start << ": " << r.iterations << " iterations\n";
     // no start is further from the optimum than the one before it, and the resolved one is

@@ -48,8 +48,9 @@ TEST(TimeLimit, DeadlineCountsDown) {
 TEST(TimeLimit, OptimizerPlannersStopWithTheBestTheyHave) {
   const Scenario s = clutter64();
   for (const char* planner : {"opt", "opt-ompl", "hybrid"}) {
-    // the hybrid plans this scene in about 0.03 s, the others in 0.5 s
-    const PlanResult r = solve_within(s, planner, std::string(planner) == "hybrid" ? 0.01 : 0.05);
+    // opt and the hybrid plan this scene in about 0.03 s, opt-ompl in 0.1 s (OMPL's part)
+    const PlanResult r =
+        solve_within(s, planner, std::string(planner) == "opt-ompl" ? 0.05 : 0.005);
     EXPECT_EQ(r.status, PlanStatus::kTimeLimit) << planner << ": " << r.note;
     EXPECT_FALSE(r.success) << planner;
     EXPECT_LT(r.planning_time_s, 3.0) << planner;

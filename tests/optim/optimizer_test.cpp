@@ -69,10 +69,12 @@ TEST(Optimizer, GeometricCertificatesAreValidAndBeatTheBestFace) {
 // multipliers (what replanning does) takes far fewer iterations than a cold start.
 TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
   Scenario s = realworld_scenario();
-  const OptimizerResult before = optimize(s, OptimizerOptions{});
+  OptimizerOptions whole;  // a point of the transcription that certifies every body
+  whole.certificate_screening = 0.0;
+  const OptimizerResult before = optimize(s, whole);
   ASSERT_TRUE(before.ok());
   s.target += Vec3(0.0, 0.02, 0.01);
-  OptimizerOptions same_knots;  // the previous transcription's size
+  OptimizerOptions same_knots = whole;  // the previous transcription's size
   same_knots.transcription.intervals = before.intervals;
   const OptimizerResult cold = optimize(s, same_knots);
   ASSERT_TRUE(cold.ok());
@@ -95,7 +97,9 @@ TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
 // a fraction of the cold start's iterations.
 TEST(Optimizer, EstimatedMultipliersAtAnOptimumAreKktMultipliers) {
   const Scenario s = realworld_scenario();
-  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  OptimizerOptions whole;  // the point of the transcription that certifies every body
+  whole.certificate_screening = 0.0;
+  const OptimizerResult cold = optimize(s, whole);
   ASSERT_TRUE(cold.ok());
   const Transcription tr(s, {});
   const MultiplierEstimate e = estimate_multipliers(tr.nlp(), cold.x, 1e-9);

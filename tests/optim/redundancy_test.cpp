@@ -248,7 +248,9 @@ TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
 // placements; the UAVs stay on their cable spheres and the tensions in equilibrium.
 TEST(Redundancy, ResolvingMovesTheUavsTowardsTheOptimum) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
-  const OptimizerResult cold = optimize(s, OptimizerOptions{});
+  OptimizerOptions whole;  // the point of the transcription that certifies every body
+  whole.certificate_screening = 0.0;
+  const OptimizerResult cold = optimize(s, whole);
   ASSERT_TRUE(cold.ok());
   const Transcription tr(s, {});
   const Layout& L = tr.layout();
@@ -382,7 +384,7 @@ TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
   resolved.estimate_max_residual = 1e9;
   const OptimizerResult warm = optimize(s, resolved, guess, "line");
   ASSERT_TRUE(warm.ok());
-  EXPECT_EQ(warm.initial_guess, "line");
+  EXPECT_EQ(warm.initial_guess.rfind("line (certified ", 0), 0u) << warm.initial_guess;
   EXPECT_NE(warm.iterations, plain.iterations);
 }
 

@@ -132,7 +132,8 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
     EXPECT_GE(clearance(s.robot, s.obstacles, r.plan.configuration(k), s.robot.planning).value,
               -1e-3)
         << "knot " << k;
-  const OptimizerResult whole = optimize(s, OptimizerOptions{}, detour, "detour");
+  o.certificate_screening = 0.0;
+  const OptimizerResult whole = optimize(s, o, detour, "detour");
   ASSERT_TRUE(whole.ok());
   EXPECT_LT(r.variables, whole.variables);
   EXPECT_NEAR(r.objective, whole.objective, 1e-4 * std::abs(whole.objective));
@@ -142,7 +143,9 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
 TEST(CertificateScreening, AllBodiesNearIsTheWholeSolve) {
   const Scenario s = realworld_scenario();
   OptimizerOptions o;
+  o.certificate_screening = 0.0;
   const OptimizerResult a = optimize(s, o);
+  EXPECT_EQ(a.initial_guess, "straight line");
   o.certificate_screening = 100.0;
   const OptimizerResult b = optimize(s, o);
   EXPECT_EQ(a.iterations, b.iterations);

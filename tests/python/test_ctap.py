@@ -64,15 +64,15 @@ def test_marl_follows_its_platform_route_unless_told_not_to():
         ctap.solve(ctap.realworld(), planner="marl", marl_route="rrt")
 
 
-def test_the_hybrid_certifies_bodies_near_its_guess_unless_told_otherwise():
+def test_optimizer_solves_certify_bodies_near_their_guess_unless_told_otherwise():
     s = ctap.paper_suite(1, seed=1)[0]
-    screened = ctap.solve(s, planner="hybrid")
-    whole = ctap.solve(s, planner="hybrid", certificate_screening=0.0)
-    assert screened.success and whole.success
-    assert "certified" in screened.initial_guess
-    assert "certified" not in whole.initial_guess
-    assert ctap.solve(s, planner="opt", certificate_screening=0.15).success
-    with pytest.raises(ValueError, match="certificate_screening"):
+    for planner in ("opt", "hybrid"):
+        screened = ctap.solve(s, planner=planner)
+        whole = ctap.solve(s, planner=planner, certificate_screening=0.0)
+        assert screened.success and whole.success, planner
+        assert "certified" in screened.initial_guess, planner
+        assert "certified" not in whole.initial_guess, planner
+    with pytest.raises(ValueError, match="--certificate-screening"):
         ctap.solve(s, planner="hybrid", certificate_screening=-1.0)
 
 

@@ -127,7 +127,7 @@ def solve(
     ompl_time: float = 2.0,
     ipopt: Mapping[str, str] = ...,
     marl_route: str = "ompl",
-    certificate_screening: Optional[float] = None,
+    certificate_screening: float = 0.15,
 ) -> Result: ...
 def bench(
     suite: Union[str, Sequence[ScenarioLike]] = "paper",
