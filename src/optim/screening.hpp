@@ -28,8 +28,8 @@ std::vector<int> obstacles_near(const Scenario& scenario, const Trajectory& path
                                 const std::vector<int>& among);
 
 // The swept bodies of `whole` (a transcription certifying every body) whose clearance from their
-// obstacle at x's points, beyond their margin, is below `distance`: a mask for
-// TranscriptionOptions::certified_bodies. Bodies against obstacles other than boxes always.
+// obstacle at x's points, beyond their margin, is below `distance`: a mask of the bodies to
+// certify, for Transcription's constructor. Bodies against obstacles other than boxes always.
 std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd& x,
                               double distance);
 
