@@ -139,6 +139,23 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
   EXPECT_NEAR(r.objective, whole.objective, 1e-4 * std::abs(whole.objective));
 }
 
+// A screened solve that fails (here: out of iterations) is followed by the solve that certifies
+// every body, whose status stands; the iterations of both are counted.
+TEST(CertificateScreening, AFailedScreenedSolveIsFollowedByTheWholeOne) {
+  const Scenario s = generate_paper_suite(1, 1).scenarios.front();
+  OptimizerOptions o;
+  o.max_iterations = 2;
+  const OptimizerResult r = optimize(s, o);
+  EXPECT_EQ(r.status, SolveStatus::kIterationLimit);
+  const Transcription whole(s, TranscriptionOptions{});
+  const std::string all = std::to_string(whole.swept_bodies().size());
+  EXPECT_NE(r.initial_guess.find("certified " + all + " of " + all + " swept bodies, 2 solves"),
+            std::string::npos)
+      << r.initial_guess;
+  EXPECT_EQ(r.iterations, 2 * o.max_iterations);
+  EXPECT_EQ(r.variables, whole.nlp().n);
+}
+
 // Screening that certifies every body is the unscreened solve, to the bit.
 TEST(CertificateScreening, AllBodiesNearIsTheWholeSolve) {
   const Scenario s = realworld_scenario();
