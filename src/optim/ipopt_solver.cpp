@@ -513,8 +513,12 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     return solve_once(scenario, options, guess, guess_name, multipliers, x_start);
   const auto t_start = std::chrono::steady_clock::now();
   const Transcription whole(scenario, options.transcription);
+  // the guess's positions from a transcription certifying no body (bodies_near reads positions
+  // alone, and the whole one's initial point would work out every body's certificate)
+  const Transcription positions(scenario, options.transcription,
+                                std::vector<char>(whole.swept_bodies().size(), 0));
   std::vector<char> certified =
-      bodies_near(whole, whole.initial_point(guess ? *guess : whole.straight_line_guess()),
+      bodies_near(whole, positions.initial_point(guess ? *guess : positions.straight_line_guess()),
                   options.certificate_screening);
   OptimizerResult sum;
   for (int round = 1;; ++round) {

@@ -30,6 +30,7 @@ std::vector<int> obstacles_near(const Scenario& scenario, const Trajectory& path
 // The swept bodies of `whole` (a transcription certifying every body) whose clearance from their
 // obstacle at x's points, beyond their margin, is below `distance`: a mask of the bodies to
 // certify, for Transcription's constructor. Bodies against obstacles other than boxes always.
+// Reads x's positions alone: a point of any transcription of the same scenario and options.
 std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd& x,
                               double distance);
 
