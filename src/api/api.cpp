@@ -225,6 +225,7 @@ optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base) {
   base.estimate_fallback_mu = kHybridResolvedFallbackMu;
   base.mu_strategy = kHybridResolvedMuStrategy;
   base.fast_step_computation = true;
+  base.redundancy.plane_rounds = kHybridResolvedPlaneRounds;
   return base;
 }
 
