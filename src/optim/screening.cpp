@@ -48,8 +48,21 @@ std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd&
     const Obstacle& obstacle = whole.scenario().obstacles[body.obstacle];
     if (!obstacle.is_cuboid() || body.points.size() > pts.size()) continue;
     const int count = static_cast<int>(body.points.size());
-    for (int i = 0; i < count; ++i) pts[i] = body.points[i].eval(x.data());
-    near[b] = hull_box_distance(pts.data(), count, obstacle.bounds()) - body.margin < distance;
+    Aabb hull{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
+    for (int i = 0; i < count; ++i) {
+      pts[i] = body.points[i].eval(x.data());
+      hull.lo = hull.lo.cwiseMin(pts[i]);
+      hull.hi = hull.hi.cwiseMax(pts[i]);
+    }
+    // the gap between the points' bounding box and the box bounds the hull's distance from below:
+    // most bodies are that far (with a little slack, so that rounding decides nothing)
+    const Aabb& box = obstacle.bounds();
+    const Vec3 gap = (box.lo - hull.hi).cwiseMax(hull.lo - box.hi).cwiseMax(0.0);
+    if (gap.norm() - body.margin >= distance + 1e-9) {
+      near[b] = 0;
+      continue;
+    }
+    near[b] = hull_box_distance(pts.data(), count, box) - body.margin < distance;
   }
   return near;
 }

@@ -109,6 +109,32 @@ TEST(CertificateScreening, BodiesNearAreThoseThatPassTheBoxAndTheNlpCertifiesOnl
   EXPECT_EQ(std::count(all.begin(), all.end(), 1), static_cast<long>(all.size()));
 }
 
+// The mask is the hull distance's rule for every body (bodies_near skips that distance where the
+// points' bounding box is already far enough): validation scenes of 1-4 boxes, their straight
+// lines, at distances from touching to well beyond the boxes.
+TEST(CertificateScreening, BodiesNearIsTheHullDistanceRuleForEveryBody) {
+  int near_count = 0, far_count = 0;
+  for (const Scenario& s : generate_validation_suite(6, 4).scenarios) {
+    const Transcription whole(s, TranscriptionOptions{});
+    const Eigen::VectorXd x = whole.initial_point(whole.straight_line_guess());
+    for (double distance : {0.0, 0.05, 0.15, 0.4, 1.0}) {
+      const std::vector<char> near = bodies_near(whole, x, distance);
+      for (size_t b = 0; b < near.size(); ++b) {
+        const SweptBody& body = whole.swept_bodies()[b];
+        std::vector<Vec3> pts;
+        for (const PointRef& e : body.points) pts.push_back(e.eval(x.data()));
+        const double d = hull_box_distance(pts.data(), static_cast<int>(pts.size()),
+                                           s.obstacles[body.obstacle].bounds());
+        ASSERT_EQ(near[b] != 0, d - body.margin < distance)
+            << s.name << " body " << b << " at " << distance << " m: hull distance " << d;
+        (near[b] ? near_count : far_count) += 1;
+      }
+    }
+  }
+  EXPECT_GT(near_count, 0);
+  EXPECT_GT(far_count, near_count);
+}
+
 // A guess that detours 0.8 m to the side of a paper case's box certifies few of its bodies: the
 // first solve's optimum cuts through the box, so the bodies near that solution are certified and
 // the guess is solved again, to the unscreened solve's optimum with fewer variables; the plan
