@@ -110,7 +110,9 @@ std::vector<Setting> settings() {
         o.estimate_max_residual = kHybridResolvedMaxResidual;
         o.estimate_fallback_mu = kHybridResolvedFallbackMu;
       });
-  add("resolved redundancy, the same switch, " + std::string(kHybridResolvedMuStrategy) +
+  add("resolved redundancy (" + std::to_string(kHybridResolvedPlaneRounds) +
+          (kHybridResolvedPlaneRounds == 1 ? " round" : " rounds") +
+          " of planes), the same switch, " + std::string(kHybridResolvedMuStrategy) +
           " update, fast steps (the hybrid's)",
       [](auto& o) { o = hybrid_resolved_options(o); });
   for (double mu : {1e-4, 1e-5})
