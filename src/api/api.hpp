@@ -28,9 +28,9 @@ inline constexpr double kHybridResolvedFallbackMu = 1e-3;
 // fast steps (no residual check or iterative refinement), cheaper per iteration than the adaptive
 // update's quality-function search near an optimum (benchmarks/README.md, "Warm starts")
 inline constexpr const char* kHybridResolvedMuStrategy = "monotone";
-// The resolve's rounds of separating planes: one. With certificate screening Ipopt's iterations
-// cost less than the further rounds, which bring the start nearer the optimum but pay for fewer
-// iterations than they take (benchmarks/README.md, "Warm starts")
+// The resolve's rounds of separating planes: one. Further rounds bring the start nearer the
+// optimum, but with certificate screening the Ipopt iterations they save cost less than they do
+// (benchmarks/README.md, "Warm starts")
 inline constexpr int kHybridResolvedPlaneRounds = 1;
 
 // The optimizer options of the hybrid's resolved start from `base` (the constants above: the
