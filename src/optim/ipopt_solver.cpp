@@ -303,6 +303,9 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
   const bool whole_point = x_start && x_start->size() == tr.nlp().n;
+  if (x_start && !whole_point)  // said, not silent: the plan then starts from the guess
+    result.initial_guess += " (start point of " + std::to_string(x_start->size()) +
+                            " variables ignored: this NLP has " + std::to_string(tr.nlp().n) + ")";
   Eigen::VectorXd x0 =
       whole_point ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
                   : tr.initial_point(guess ? *guess : tr.straight_line_guess());
@@ -316,6 +319,8 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   const bool use_mult = options.warm_start_multipliers && multipliers && whole_point &&
                         multipliers->z_lower.size() == tr.nlp().n &&
                         multipliers->constraints.size() == tr.nlp().rows();
+  if (options.warm_start_multipliers && multipliers && !use_mult)
+    result.initial_guess += " (multipliers ignored: not of this NLP's start point)";
   MultiplierEstimate estimate;
   bool estimated = options.estimate_multipliers && !use_mult;
   double start_mu = options.estimated_mu;  // Ipopt's barrier at an estimated start

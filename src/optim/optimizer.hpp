@@ -107,7 +107,8 @@ struct OptimizerResult {
 // Solve one scenario. `guess` is any trajectory (nullopt: the straight line). `x0`, when given
 // with the transcription's size, is the whole initial point instead (tensions and certificates
 // included, e.g. a previous solution of a solve with certificate_screening 0: a start x0 or
-// `multipliers` certifies every body); `multipliers` go with it (warm_start_multipliers).
+// `multipliers` certifies every body); `multipliers` go with it (warm_start_multipliers). A start
+// point or multipliers of another size are ignored, and initial_guess says so.
 OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& options,
                          const std::optional<Trajectory>& guess = std::nullopt,
                          const std::string& guess_name = "straight line",

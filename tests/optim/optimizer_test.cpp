@@ -92,6 +92,37 @@ TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
   EXPECT_GE(r.objective, cold.objective - 1e-2 * std::abs(cold.objective));
 }
 
+// A start point and multipliers of another transcription (here a screened solve's, fewer
+// certificates) are ignored, and the result says so: the solve starts from the straight line, as
+// it does given nothing, and ends where that solve ends.
+TEST(Optimizer, AStartPointOfAnotherSizeIsIgnoredAndSaidSo) {
+  const Scenario s = realworld_scenario();
+  const OptimizerResult screened = optimize(s, OptimizerOptions{});
+  ASSERT_TRUE(screened.ok());
+  OptimizerOptions whole;
+  whole.certificate_screening = 0.0;
+  whole.warm_start_multipliers = true;
+  const OptimizerResult plain = optimize(s, whole);
+  ASSERT_TRUE(plain.ok());
+  ASSERT_NE(screened.x.size(), plain.x.size());
+  const OptimizerResult r =
+      optimize(s, whole, std::nullopt, "previous", &screened.multipliers, &screened.x);
+  ASSERT_TRUE(r.ok()) << r.ipopt_status;
+  EXPECT_NE(
+      r.initial_guess.find("start point of " + std::to_string(screened.x.size()) +
+                           " variables ignored: this NLP has " + std::to_string(plain.x.size())),
+      std::string::npos)
+      << r.initial_guess;
+  EXPECT_NE(r.initial_guess.find("multipliers ignored"), std::string::npos) << r.initial_guess;
+  EXPECT_EQ(r.iterations, plain.iterations);
+  EXPECT_EQ(r.objective, plain.objective);
+  // a point of this size is taken, and nothing is said
+  const OptimizerResult same =
+      optimize(s, whole, std::nullopt, "previous", &plain.multipliers, &plain.x);
+  EXPECT_EQ(same.initial_guess.find("ignored"), std::string::npos) << same.initial_guess;
+  EXPECT_LT(same.iterations, plain.iterations);
+}
+
 // At a solve's own point the estimated multipliers satisfy the KKT conditions with the right
 // signs, and a warm start from the point and the estimate (no multipliers from the solve) needs
 // a fraction of the cold start's iterations.
