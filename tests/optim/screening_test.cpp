@@ -12,6 +12,14 @@
 namespace ctap::optim {
 namespace {
 
+// Every obstacle of `s`, screened out or not, cleared by `plan` with the planning radii at its
+// knots.
+void expect_clear_at_knots(const Scenario& s, const Trajectory& plan) {
+  for (int k = 0; k < plan.size(); ++k)
+    EXPECT_GE(clearance(s.robot, s.obstacles, plan.configuration(k), s.robot.planning).value, -1e-3)
+        << "knot " << k;
+}
+
 TEST(Screening, ObstaclesNearAPathAreTheOnesItPasses) {
   Scenario s = realworld_scenario();
   s.obstacles.clear();
@@ -38,11 +46,7 @@ TEST(Screening, ClutterIsSolvedWithFewerObstaclesAndThePlanClearsThemAll) {
   const OptimizerResult r = optimize_screened(s, o, std::nullopt, "straight line");
   ASSERT_TRUE(r.ok()) << r.ipopt_status;
   EXPECT_NE(r.initial_guess.find("of 64 obstacles"), std::string::npos) << r.initial_guess;
-  // every obstacle, the unscreened ones too, cleared with the planning radii at the knots
-  for (int k = 0; k < r.plan.size(); ++k)
-    EXPECT_GE(clearance(s.robot, s.obstacles, r.plan.configuration(k), s.robot.planning).value,
-              -1e-3)
-        << "knot " << k;
+  expect_clear_at_knots(s, r.plan);
   // and judged in simulation through the planner
   PlanOptions po;
   po.planner = "opt";
@@ -154,10 +158,7 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
   const OptimizerResult r = optimize(s, o, detour, "detour");
   ASSERT_TRUE(r.ok()) << r.ipopt_status;
   EXPECT_NE(r.initial_guess.find("2 solves)"), std::string::npos) << r.initial_guess;
-  for (int k = 0; k < r.plan.size(); ++k)
-    EXPECT_GE(clearance(s.robot, s.obstacles, r.plan.configuration(k), s.robot.planning).value,
-              -1e-3)
-        << "knot " << k;
+  expect_clear_at_knots(s, r.plan);
   o.certificate_screening = 0.0;
   const OptimizerResult whole = optimize(s, o, detour, "detour");
   ASSERT_TRUE(whole.ok());
