@@ -517,20 +517,23 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
       scenario.obstacles.empty())
     return solve_once(scenario, options, guess, guess_name, multipliers, x_start);
   const auto t_start = std::chrono::steady_clock::now();
-  const Transcription whole(scenario, options.transcription);
+  // the knots once for the transcriptions below (their count comes from the path-length lower
+  // bound, whose visibility graph costs more than building a transcription)
+  OptimizerOptions opt = options;
+  opt.transcription.intervals = interval_count(scenario, options.transcription);
+  const Transcription whole(scenario, opt.transcription);
   // the guess's positions from a transcription certifying no body (bodies_near reads positions
   // alone, and the whole one's initial point would work out every body's certificate)
-  const Transcription positions(scenario, options.transcription,
+  const Transcription positions(scenario, opt.transcription,
                                 std::vector<char>(whole.swept_bodies().size(), 0));
   std::vector<char> certified =
       bodies_near(whole, positions.initial_point(guess ? *guess : positions.straight_line_guess()),
-                  options.certificate_screening);
+                  opt.certificate_screening);
   OptimizerResult sum;
   for (int round = 1;; ++round) {
     const long count = std::count(certified.begin(), certified.end(), 1);
     const bool all = count == static_cast<long>(certified.size());
-    OptimizerResult r =
-        solve_once(scenario, options, guess, guess_name, nullptr, nullptr, certified);
+    OptimizerResult r = solve_once(scenario, opt, guess, guess_name, nullptr, nullptr, certified);
     r.iterations += sum.iterations;
     r.ipopt_time_s += sum.ipopt_time_s;
     r.ipopt_clock_reads += sum.ipopt_clock_reads;
@@ -549,7 +552,7 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     if (round >= 2 || !r.ok() || r.x.size() == 0) {
       certified.assign(certified.size(), 1);
     } else {
-      const std::vector<char> near = bodies_near(whole, r.x, options.certificate_screening);
+      const std::vector<char> near = bodies_near(whole, r.x, opt.certificate_screening);
       for (size_t b = 0; b < certified.size(); ++b) certified[b] = certified[b] || near[b];
     }
   }
