@@ -195,15 +195,18 @@ int run(int argc, char** argv) {
                          sr.solved ? std::optional<Trajectory>(sr.trajectory) : std::nullopt);
     guess_time.push_back(sr.time_s);
     const auto t0 = std::chrono::steady_clock::now();
-    const rl::Rollout ro = rl::planning_rollout(policy, sc, seed);
+    // as the hybrid rolls out: handed over where the rest of the way is a clear straight line
+    const rl::Rollout ro =
+        rl::planning_rollout(policy, sc, seed, kDefaultObstacleInflation,
+                             kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
     guess_time.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     guesses.emplace_back("marl",
-                         ro.last.reached ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
+                         ro.reached() ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
     // the hybrid's guess for its primal and estimated starts: the rollout shortcut
     std::optional<Trajectory> shortcut;
     double shortcut_s = guess_time.back();
-    if (ro.last.reached) {
+    if (ro.reached()) {
       const sampling::SamplerResult sh = sampling::shortcut_path(sc, ro.trajectory, so);
       shortcut_s += sh.time_s;
       if (sh.solved) shortcut = sh.trajectory;

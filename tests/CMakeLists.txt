@@ -20,6 +20,7 @@ add_executable(ctap_tests
   rl/env_test.cpp
   rl/guide_test.cpp
   rl/policy_test.cpp
+  rl/handover_test.cpp
   rl/trainer_test.cpp
   fuzz/corpus_test.cpp
   fuzz/targets.cpp

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 
 #include "model/stopwatch.hpp"
 #include "optim/planner.hpp"
@@ -27,12 +29,13 @@ class HybridPlanner : public OfflinePlanner {
  public:
   // `warm` starts from the learned guess, `cold` from the sampling seed (the warm-start study:
   // estimated multipliers do not pay from OMPL's paths)
-  HybridPlanner(rl::Policy policy, double inflation, double inflation_top,
+  HybridPlanner(rl::Policy policy, double inflation, double inflation_top, double handover,
                 optim::OptimizerOptions warm, optim::OptimizerOptions cold,
                 sampling::SamplerOptions sampler, double time_limit_s)
       : policy_(std::move(policy)),
         inflation_(inflation),
         inflation_top_(inflation_top),
+        handover_(handover),
         warm_(std::move(warm)),
         cold_(std::move(cold)),
         sampler_(std::move(sampler)),
@@ -44,7 +47,7 @@ class HybridPlanner : public OfflinePlanner {
     const std::string other_team = rl::team_mismatch(policy_, scenario.robot);
     const rl::Rollout ro = other_team.empty()
                                ? rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
-                                                      inflation_top_, deadline)
+                                                      inflation_top_, deadline, handover_)
                                : rl::Rollout{};
     if (ro.out_of_time) {
       PlanOutcome o;
@@ -60,9 +63,15 @@ class HybridPlanner : public OfflinePlanner {
     warm.deadline = cold.deadline = deadline;
     std::optional<Trajectory> guess;
     std::string guess_name = "marl rollout", note;
-    if (ro.last.reached && warm.resolve_redundancy) {
+    if (ro.handed_over) {
+      std::ostringstream name;
+      name << "marl rollout, straight on from " << std::fixed << std::setprecision(1)
+           << ro.handover_time_s << " s";
+      guess_name = name.str();
+    }
+    if (ro.reached() && warm.resolve_redundancy) {
       guess = ro.trajectory;  // the resolve straightens it for the optimizer's own cost
-    } else if (ro.last.reached) {
+    } else if (ro.reached()) {
       // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
       // at Ipopt's defaults (the warm-start study in benchmarks/README.md)
       const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler);
@@ -82,17 +91,27 @@ class HybridPlanner : public OfflinePlanner {
       if (sr.solved) guess = sr.trajectory;
     }
     const optim::OptimizerResult r =
-        optim::optimize_with_restart(scenario, ro.last.reached ? warm : cold, guess, guess_name);
+        optim::optimize_with_restart(scenario, ro.reached() ? warm : cold, guess, guess_name);
     PlanOutcome o = optim::to_outcome(scenario, r);
     if (r.deadline_passed) {
       // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
-      if (ro.last.reached) o.plan = ro.trajectory;
+      if (ro.reached()) o.plan = ro.trajectory;
       note = note.empty() ? "stopped at the time limit" : note + "; stopped at the time limit";
-    } else if (!o.ok && ro.last.reached) {
+    } else if (!o.ok && ro.reached()) {
+      // the agents' own plan, driven to the target: a handed-over rollout's straight tail is
+      // the optimizer's to make feasible, so the episode is rolled out again without it
+      const rl::Rollout driven = ro.handed_over
+                                     ? rl::planning_rollout(policy_, scenario, sampler_.seed,
+                                                            inflation_, inflation_top_, deadline)
+                                     : ro;
+      if (!driven.last.reached) {
+        if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+        return o;  // the optimizer's failure: the agents alone do not reach
+      }
       const std::string why = o.note.empty() ? o.solver_status : o.note;
       o = PlanOutcome{};
       o.ok = true;
-      o.plan = ro.trajectory;
+      o.plan = driven.trajectory;
       o.iterations = r.iterations;
       o.solver_time_s = r.ipopt_time_s;
       o.solver_status = r.ipopt_status;
@@ -106,7 +125,7 @@ class HybridPlanner : public OfflinePlanner {
 
  private:
   rl::Policy policy_;
-  double inflation_, inflation_top_;
+  double inflation_, inflation_top_, handover_;
   optim::OptimizerOptions warm_, cold_;
   sampling::SamplerOptions sampler_;
   double time_limit_s_;
@@ -191,8 +210,8 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
     warm.estimated_mu = kHybridEstimatedMu;
   }
   return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,
-                                         options.marl_inflation_top, warm, options.optimizer,
-                                         sampler, limit);
+                                         options.marl_inflation_top, options.hybrid_handover, warm,
+                                         options.optimizer, sampler, limit);
 }
 
 }  // namespace

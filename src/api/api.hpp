@@ -32,6 +32,11 @@ inline constexpr const char* kHybridResolvedMuStrategy = "monotone";
 // optimum, but with certificate screening the Ipopt iterations they save cost less than they do
 // (benchmarks/README.md, "Warm starts")
 inline constexpr int kHybridResolvedPlaneRounds = 1;
+// [m] The hybrid's rollout hands the rest of the way over to the optimizer once it is a straight
+// line this clear of every obstacle beyond the planning radii (rl::planning_rollout): the agents
+// need not drive the last stretch, nor approach the target within the reach tolerance
+// (benchmarks/README.md, "Warm starts")
+inline constexpr double kHybridHandoverClearance = 0.1;
 
 // The optimizer options of the hybrid's resolved start from `base` (the constants above: the
 // guess resolved in one round of planes, multipliers estimated, the monotone update and fast
@@ -63,6 +68,9 @@ struct PlanOptions {
   // fast steps); the sampling fallback always takes the primal start at Ipopt's defaults;
   // benchmarks/README.md
   std::string hybrid_start = kDefaultHybridStart;
+  // hybrid: [m] the rollout's handover clearance (kHybridHandoverClearance; negative: none, the
+  // agents drive all the way)
+  double hybrid_handover = kHybridHandoverClearance;
   // [s] of wall time (<= 0 or infinite: none, the default). Offline planners (opt, opt-ompl,
   // ompl, hybrid) stop planning by then with status time_limit and the best they have as the
   // plan, not executed; online ones (marl, replan) end their episode, simulation included.

@@ -181,6 +181,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       opt.marl_inflation = spec.marl_inflation;
       opt.marl_inflation_top = spec.marl_inflation_top;
       opt.hybrid_start = spec.hybrid_start;
+      opt.hybrid_handover = spec.hybrid_handover;
       opt.marl_route = spec.marl_route;
       opt.optimizer.certificate_screening = spec.certificate_screening;
       opt.time_limit_s = spec.time_limit_s;
@@ -257,6 +258,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["marl_inflation"] = spec.marl_inflation;
   s["marl_inflation_top"] = spec.marl_inflation_top;
   s["hybrid_start"] = spec.hybrid_start;
+  s["hybrid_handover"] = spec.hybrid_handover;
   s["marl_route"] = spec.marl_route;
   s["certificate_screening"] = spec.certificate_screening;
   s["linear_solver"] = spec.linear_solver;
@@ -491,6 +493,8 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
   // shards written before the key existed ran the primal start
   spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
+  // shards written before the key existed ran the rollout without a handover
+  spec.hybrid_handover = shards.front().value("hybrid_handover", -1.0);
   // shards written before the key existed ran marl without a route
   spec.marl_route = shards.front().value("marl_route", std::string("none"));
   // shards written before the key existed certified every body
@@ -508,8 +512,8 @@ json merge_summaries(const std::vector<json>& shards) {
         s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
     for (const char* key :
-         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "marl_route",
-          "certificate_screening", "linear_solver", "time_limit_s", "ompl_time_s"})
+         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "hybrid_handover",
+          "marl_route", "certificate_screening", "linear_solver", "time_limit_s", "ompl_time_s"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

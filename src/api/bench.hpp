@@ -30,8 +30,9 @@ struct BenchSpec {
   // learned planners' obstacle margins (PlanOptions)
   double marl_inflation = kDefaultObstacleInflation;
   double marl_inflation_top = kDefaultObstacleInflationTop;
-  std::string marl_route = kDefaultMarlRoute;      // PlanOptions
-  std::string hybrid_start = kDefaultHybridStart;  // PlanOptions
+  std::string marl_route = kDefaultMarlRoute;         // PlanOptions
+  std::string hybrid_start = kDefaultHybridStart;     // PlanOptions
+  double hybrid_handover = kHybridHandoverClearance;  // PlanOptions
   double certificate_screening = optim::OptimizerOptions().certificate_screening;
   std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
   int jobs = 1;  // runs at once, in threads; the results do not depend on it

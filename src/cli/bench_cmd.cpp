@@ -117,6 +117,8 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
       ->capture_default_str();
+  cmd->add_option("--hybrid-handover", a->spec.hybrid_handover, kHybridHandoverHelp)
+      ->capture_default_str();
   cmd->add_option("--certificate-screening", a->spec.certificate_screening,
                   kCertificateScreeningHelp)
       ->check(CLI::NonNegativeNumber)

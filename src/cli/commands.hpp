@@ -41,6 +41,10 @@ inline const char* kHybridStartHelp =
     "and solved with Ipopt's monotone barrier update and fast steps), "
     "primal (the guess's point at Ipopt's defaults) or estimated (the point with multipliers "
     "estimated at barrier 1e-4)";
+inline const char* kHybridHandoverHelp =
+    "[m] Hybrid: the learned rollout hands the rest of the way over to the optimizer once it is a "
+    "straight line this clear of every obstacle (beyond the planning radii), checked at the start "
+    "and every second; negative: the agents drive all the way";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

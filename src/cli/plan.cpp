@@ -94,6 +94,7 @@ void add_plan(CLI::App& app) {
     std::string linear_solver = optim::OptimizerOptions().linear_solver;
     double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
     std::string hybrid_start = kDefaultHybridStart;
+    double hybrid_handover = kHybridHandoverClearance;
     std::string marl_route = kDefaultMarlRoute;
     double certificate_screening = optim::OptimizerOptions().certificate_screening;
     double time_limit = 0.0;
@@ -121,6 +122,8 @@ void add_plan(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
       ->check(CLI::IsMember(hybrid_start_names()))
+      ->capture_default_str();
+  cmd->add_option("--hybrid-handover", a->hybrid_handover, kHybridHandoverHelp)
       ->capture_default_str();
   cmd->add_option("--certificate-screening", a->certificate_screening, kCertificateScreeningHelp)
       ->check(CLI::NonNegativeNumber)
@@ -157,6 +160,7 @@ void add_plan(CLI::App& app) {
     opt.marl_inflation = a->inflation;
     opt.marl_inflation_top = a->inflation_top;
     opt.hybrid_start = a->hybrid_start;
+    opt.hybrid_handover = a->hybrid_handover;
     opt.marl_route = a->marl_route;
     opt.optimizer.certificate_screening = a->certificate_screening;
     // the limit counts from the command's start: loading the libraries and the scenario too

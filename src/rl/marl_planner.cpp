@@ -1,8 +1,10 @@
 #include "rl/marl_planner.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
+#include "model/configuration.hpp"
 #include "model/lower_bound.hpp"
 #include "rl/team.hpp"
 
@@ -40,8 +42,45 @@ std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
   return team_mismatch(policy, MultiAgentEnv(robot, config));
 }
 
+std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
+                                            double t0, double clearance) {
+  const RobotParams& robot = scenario.robot;
+  if (clearance < 0.0 || scenario.obstacle_velocity.squaredNorm() > 0.0) return std::nullopt;
+  const Vec3 move = scenario.target - q.platform;
+  const double speed = kHandoverSpeed * (robot.n_ground() > 0 ? std::min(robot.max_speed_aerial,
+                                                                         robot.max_rate_winch)
+                                                              : robot.max_speed_aerial);
+  const double dt = robot.control_period;
+  const int steps = std::max(1, static_cast<int>(std::ceil(move.norm() / (speed * dt))));
+  const BodyRadii radii{robot.planning.platform + clearance, robot.planning.uav + clearance,
+                        robot.planning.cable + clearance};
+  // the bodies checked at least every 0.05 m and at the end (between samples they move under
+  // 0.02 m); the statics are the optimizer's to settle
+  const int check_every = std::max(1, static_cast<int>(0.05 / (speed * dt)));
+  Trajectory tail = Trajectory::for_robot(robot);
+  for (int j = 1; j <= steps; ++j) {
+    Configuration s = q;
+    const Vec3 d = move * (static_cast<double>(j) / steps);
+    s.platform += d;
+    for (Vec3& a : s.aerial) a += d;
+    if (j % check_every == 0 || j == steps) {
+      const ConfigurationCheck c = check_configuration(robot, scenario.obstacles, s, radii);
+      if (!(c.clearance.value >= 0.0 && c.heights_ok && c.separation_ok && c.in_workspace))
+        return std::nullopt;
+    }
+    // the statics' tensions, mid-range where there are none (as a transcription's initial point)
+    const TensionSolution ts = solve_tensions(robot, s.platform, s.aerial);
+    std::vector<double> t(robot.n_cables());
+    for (int c = 0; c < robot.n_cables(); ++c)
+      t[c] = ts.feasible ? ts.tensions[c] : robot.tension_mid(c);
+    tail.push_back(t0 + dt * j, s, winch_lengths(robot, s.platform), t);
+  }
+  return tail;
+}
+
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env_config,
-                bool threaded, std::uint64_t seed, const Deadline& deadline) {
+                bool threaded, std::uint64_t seed, const Deadline& deadline,
+                double handover_clearance) {
   EnvConfig config = env_config;
   configure_for(policy, config);
   config.guided = false;  // the agents compute their guides themselves (the team)
@@ -56,10 +95,24 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   };
   record(env.tensions());
   CableMonitor cables(scenario.robot);
-  for (;;) {
+  for (int step = 0;; ++step) {
     if (deadline.passed()) {  // no step begun after it
       r.out_of_time = true;
       break;
+    }
+    if (handover_clearance >= 0.0 && step % kHandoverPeriod == 0) {
+      if (std::optional<Trajectory> tail =
+              straight_handover(scenario, env.configuration(), env.time(), handover_clearance)) {
+        for (int k = 0; k < tail->size(); ++k) {
+          std::vector<double> winch, tensions;
+          for (const auto& l : tail->winch_lengths) winch.push_back(l[k]);
+          for (const auto& t : tail->tensions) tensions.push_back(t[k]);
+          r.trajectory.push_back(tail->t[k], tail->configuration(k), winch, tensions);
+        }
+        r.handed_over = true;
+        r.handover_time_s = env.time();
+        break;
+      }
     }
     const std::vector<Eigen::VectorXf> actions = team.act(obs);
     EnvStep st = env.step(actions);
@@ -81,14 +134,14 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
 
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
                          double obstacle_inflation, double obstacle_inflation_top,
-                         const Deadline& deadline) {
+                         const Deadline& deadline, double handover_clearance) {
   EnvConfig env;
   env.backend = EnvBackend::kQuasiStatic;
   env.time_limit = kTimeLimit;
   env.obstacle_inflation = obstacle_inflation;
   env.obstacle_inflation_top = obstacle_inflation_top;
   env.end_on_overload = false;
-  return rollout(policy, scenario, env, false, seed, deadline);
+  return rollout(policy, scenario, env, false, seed, deadline, handover_clearance);
 }
 
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {

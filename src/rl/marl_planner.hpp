@@ -33,6 +33,10 @@ struct Rollout {
   std::optional<Overload> overload;
   std::vector<std::vector<double>> latencies;  // [agent][decision] [s]
   bool out_of_time = false;                    // ended by the deadline
+  // ended by a handover (planning_rollout): the straight way to the target appended, not driven
+  bool handed_over = false;
+  double handover_time_s = 0.0;                                 // [s] where the straight way begins
+  bool reached() const { return last.reached || handed_over; }  // the trajectory ends there
 };
 // What the policy observes (its file's "observation" header; version 1 when absent).
 ObservationLayout observation_layout(const Policy& policy);
@@ -46,15 +50,30 @@ std::string team_mismatch(const Policy& policy, const RobotParams& robot);
 // (the environment observes in the policy's layout; throws InputError with team_mismatch's
 // reason when the policy does not fit)
 Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig& env, bool threaded,
-                std::uint64_t seed, const Deadline& deadline = {});
+                std::uint64_t seed, const Deadline& deadline = {},
+                double handover_clearance = -1.0);
 
 // The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
 // time limit, agents run sequentially; an overload does not end it (the optimizer re-chooses the
 // tensions).
+// handover_clearance >= 0 [m]: the agents hand the rest of the way over once it is a straight
+// line. At the start and every kHandoverPeriod steps, the robot as it stands is moved straight to
+// the target (every UAV with the platform, at kHandoverSpeed of its speed limits); when every body
+// stays this far beyond its planning radius from every obstacle, in the workspace, above its
+// minimum height and with feasible tensions all the way, the episode stops there and that line
+// ends the trajectory (Rollout::handed_over). Static obstacles only. Negative: never.
+inline constexpr int kHandoverPeriod = 10;
+inline constexpr double kHandoverSpeed = 0.9;
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
                          double obstacle_inflation = kDefaultObstacleInflation,
                          double obstacle_inflation_top = kDefaultObstacleInflationTop,
-                         const Deadline& deadline = {});
+                         const Deadline& deadline = {}, double handover_clearance = -1.0);
+
+// The straight way from q to the target as `planning_rollout` hands over (samples at the control
+// period after time t0, the target last), or nothing when it is not clear by `clearance` or
+// not statically feasible all the way.
+std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
+                                            double t0, double clearance);
 
 class MarlPlanner : public Planner {
  public:

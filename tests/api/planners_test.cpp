@@ -224,6 +224,24 @@ TEST(Planners, HybridCertifiesTheBodiesNearItsGuessOnValidationScenes) {
   EXPECT_GE(twice, 1);
 }
 
+// The hybrid's rollout hands over to the optimizer once the rest of the way is a clear straight
+// line (on this validation case after 6 s of the agents' driving); both plans are judged in
+// simulation, and without the handover the agents drive all the way.
+TEST(Planners, HybridHandsTheStraightRestOfTheWayToTheOptimizer) {
+  const Scenario s = generate_validation_suite(8, 1).scenarios[5];
+  PlanOptions opt;
+  opt.planner = "hybrid";
+  EXPECT_EQ(opt.hybrid_handover, kHybridHandoverClearance);
+  const PlanResult handed = solve(s, opt);
+  expect_judged_success(handed, s);
+  EXPECT_EQ(handed.initial_guess.rfind("marl rollout, straight on from 6.0 s (", 0), 0u)
+      << handed.initial_guess;
+  opt.hybrid_handover = -1.0;
+  const PlanResult driven = solve(s, opt);
+  expect_judged_success(driven, s);
+  EXPECT_EQ(driven.initial_guess.rfind("marl rollout (", 0), 0u) << driven.initial_guess;
+}
+
 // marl follows a platform route by default (sampling/route.hpp): on a validation case where its
 // agents, heading straight for the target, let a winch cable hit the box in the way, the routed
 // run reaches the target, judged in simulation; a bad route name is bad input.
