@@ -136,7 +136,11 @@ class RedundancyProblem {
   Eigen::VectorXd tension_scale_, mid_;
   double time_weight_;
   double uav_step_per_second_, winch_step_per_second_;  // per interval, per second of T
-  double speed_penalty_ = 30.0, plane_penalty_ = 100.0, tension_penalty_ = 30.0;  // [1/m], [1/N]
+  // [1/m], [1/N]. The tensions' is soft: at the optimum a cable or two sit at a bound, where a
+  // Gauss-Newton step (whose model has no row for a bound its tension is inside) runs them a
+  // little out; a stiff penalty rejects those steps, and the solve settles the bounds anyway
+  // (benchmarks/README.md, "Warm starts").
+  double speed_penalty_ = 30.0, plane_penalty_ = 100.0, tension_penalty_ = 3.0;
   double T_min_, T_max_;
   State start_;
 };
