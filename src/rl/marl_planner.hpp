@@ -60,8 +60,9 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
 // line. At the start and every kHandoverPeriod steps, the robot as it stands is moved straight to
 // the target (every UAV with the platform, at kHandoverSpeed of its speed limits); when every body
 // stays this far beyond its planning radius from every obstacle, in the workspace, above its
-// minimum height and with feasible tensions all the way, the episode stops there and that line
-// ends the trajectory (Rollout::handed_over). Static obstacles only. Negative: never.
+// minimum height and the UAVs apart all the way, the episode stops there and that line ends the
+// trajectory (Rollout::handed_over; its statics are the optimizer's to settle). Static obstacles
+// only. Negative: never.
 inline constexpr int kHandoverPeriod = 10;
 inline constexpr double kHandoverSpeed = 0.9;
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
@@ -70,8 +71,8 @@ Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::ui
                          const Deadline& deadline = {}, double handover_clearance = -1.0);
 
 // The straight way from q to the target as `planning_rollout` hands over (samples at the control
-// period after time t0, the target last), or nothing when it is not clear by `clearance` or
-// not statically feasible all the way.
+// period after time t0, the target last, with the statics' tensions where there are any, else
+// mid-range), or nothing when it does not pass as planning_rollout says.
 std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
                                             double t0, double clearance);
 
