@@ -63,13 +63,17 @@ std::optional<Trajectory> straight_handover(const Scenario& scenario, const Conf
     const Vec3 d = move * (static_cast<double>(j) / steps);
     s.platform += d;
     for (Vec3& a : s.aerial) a += d;
+    // the statics' tensions, mid-range where there are none (as a transcription's initial point);
+    // a checked sample's come with its check
+    TensionSolution ts;
     if (j % check_every == 0 || j == steps) {
-      const ConfigurationCheck c = check_configuration(robot, scenario.obstacles, s, radii);
+      ConfigurationCheck c = check_configuration(robot, scenario.obstacles, s, radii);
       if (!(c.clearance.value >= 0.0 && c.heights_ok && c.separation_ok && c.in_workspace))
         return std::nullopt;
+      ts = std::move(c.statics);
+    } else {
+      ts = solve_tensions(robot, s.platform, s.aerial);
     }
-    // the statics' tensions, mid-range where there are none (as a transcription's initial point)
-    const TensionSolution ts = solve_tensions(robot, s.platform, s.aerial);
     std::vector<double> t(robot.n_cables());
     for (int c = 0; c < robot.n_cables(); ++c)
       t[c] = ts.feasible ? ts.tensions[c] : robot.tension_mid(c);
