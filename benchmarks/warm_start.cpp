@@ -1,7 +1,7 @@
-// The warm-start study (issue 6): on a paper suite, every initial guess (straight line, OMPL,
-// learned rollout) under every Ipopt warm-start setting; success (solved and re-checked between
-// knots), iterations, solve time and path length. Prints a Markdown table and writes runs.csv and
-// table.md to --out.
+// The warm-start study (issue 6): on a generated suite (paper or validation), every initial guess
+// (straight line, OMPL, learned rollout) under every Ipopt warm-start setting; success (solved and
+// re-checked between knots), iterations, solve time and path length. Prints a Markdown table and
+// writes runs.csv and table.md to --out.
 //
 //   build/benchmarks/ctap_warmstart --count 100 --seed 1 --out out/warmstart
 #include <dlfcn.h>
@@ -149,11 +149,14 @@ void record(Row& r, const Scenario& sc, const optim::OptimizerResult& res) {
 }
 
 int run(int argc, char** argv) {
-  CLI::App app{"Warm-start study: initial guesses x Ipopt settings on the paper suite"};
+  CLI::App app{"Warm-start study: initial guesses x Ipopt settings on a generated suite"};
   int count = 100;
+  std::string suite_name = "paper";
   std::uint64_t seed = 1;
   std::string out = "out/warmstart", policy_path = default_policy_path();
-  app.add_option("--count", count, "Paper-suite cases (default 100)")->check(CLI::PositiveNumber);
+  app.add_option("--suite", suite_name, "The generator: paper or validation (default paper)")
+      ->check(CLI::IsMember({"paper", "validation"}));
+  app.add_option("--count", count, "Cases (default 100)")->check(CLI::PositiveNumber);
   app.add_option("--seed", seed, "Suite seed (default 1)");
   app.add_option("--policy", policy_path, "Policy for the learned rollouts");
   app.add_option("--out", out, "Output folder (runs.csv, table.md)");
@@ -165,7 +168,8 @@ int run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const auto extra = cli::ipopt_pairs(ipopt);
 
-  const Suite suite = generate_paper_suite(count, seed);
+  const Suite suite = suite_name == "validation" ? generate_validation_suite(count, seed)
+                                                 : generate_paper_suite(count, seed);
   const rl::Policy policy = rl::load_policy(policy_path);
   std::vector<std::string> wanted;
   for (size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
