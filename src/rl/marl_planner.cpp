@@ -104,9 +104,10 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
       r.out_of_time = true;
       break;
     }
-    if (handover_clearance >= 0.0 && step % kHandoverPeriod == 0) {
-      if (std::optional<Trajectory> tail =
-              straight_handover(scenario, env.configuration(), env.time(), handover_clearance)) {
+    const bool near = (env.configuration().platform - scenario.target).norm() < kHandoverNearRadius;
+    if (handover_clearance >= 0.0 && step % (near ? kHandoverNearPeriod : kHandoverPeriod) == 0) {
+      if (std::optional<Trajectory> tail = straight_handover(
+              scenario, env.configuration(), env.time(), near ? 0.0 : handover_clearance)) {
         for (int k = 0; k < tail->size(); ++k) {
           std::vector<double> winch, tensions;
           for (const auto& l : tail->winch_lengths) winch.push_back(l[k]);
@@ -145,7 +146,9 @@ Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::ui
   env.obstacle_inflation = obstacle_inflation;
   env.obstacle_inflation_top = obstacle_inflation_top;
   env.end_on_overload = false;
-  return rollout(policy, scenario, env, false, seed, deadline, handover_clearance);
+  Scenario coarse = scenario;
+  coarse.robot.control_period *= kPlanningControlStride;
+  return rollout(policy, coarse, env, false, seed, deadline, handover_clearance);
 }
 
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {

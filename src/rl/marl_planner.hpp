@@ -54,17 +54,23 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
                 double handover_clearance = -1.0);
 
 // The rollout planners use as an initial guess: the quasi-static model, no noise, the judge's
-// time limit, agents run sequentially; an overload does not end it (the optimizer re-chooses the
-// tensions).
+// time limit, agents run sequentially, deciding every kPlanningControlStride control periods (the
+// quasi-static model has no dynamics to resolve; a guess needs half the decisions); an overload
+// does not end it (the optimizer re-chooses the tensions).
 // handover_clearance >= 0 [m]: the agents hand the rest of the way over once it is a straight
 // line. At the start and every kHandoverPeriod steps, the robot as it stands is moved straight to
 // the target (every UAV with the platform, at kHandoverSpeed of its speed limits); when every body
 // stays this far beyond its planning radius from every obstacle, in the workspace, above its
 // minimum height and the UAVs apart all the way, the episode stops there and that line ends the
-// trajectory (Rollout::handed_over; its statics are the optimizer's to settle). Static obstacles
-// only. Negative: never.
+// trajectory (Rollout::handed_over; its statics are the optimizer's to settle). Within
+// kHandoverNearRadius of the target the line is short: it is tried every kHandoverNearPeriod
+// steps, with the planning radii alone (the agents' slow final approach is left out). Static
+// obstacles only. Negative: never.
+inline constexpr int kPlanningControlStride = 2;
 inline constexpr int kHandoverPeriod = 10;
 inline constexpr double kHandoverSpeed = 0.9;
+inline constexpr double kHandoverNearRadius = 0.5;  // [m]
+inline constexpr int kHandoverNearPeriod = 2;
 Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::uint64_t seed,
                          double obstacle_inflation = kDefaultObstacleInflation,
                          double obstacle_inflation_top = kDefaultObstacleInflationTop,

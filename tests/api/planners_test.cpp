@@ -185,14 +185,15 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
     opt.hybrid_start = start;
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);
-    // the resolve straightens the rollout itself; the other starts take it shortcut (each solve
-    // certifies the bodies near the box alone)
-    const std::string guess = start == "resolved" ? "marl rollout" : "marl rollout, shortcut";
+    // the resolve straightens the rollout itself (here handed over at the start); the other
+    // starts take it shortcut (each solve certifies the bodies near the box alone)
+    const std::string guess =
+        start == "resolved" ? "marl rollout, straight on from 0.0 s" : "marl rollout, shortcut";
     EXPECT_EQ(r.initial_guess.rfind(guess + " (certified ", 0), 0u) << r.initial_guess;
     EXPECT_EQ(r.solver_status, "Solve_Succeeded") << start;
     std::cerr << start << ": " << r.iterations << " iterations\n";
     // no start is further from the optimum than the one before it, and the resolved one is
-    // nearer than the guess's own point (10, 9, 2 iterations on this case)
+    // nearer than the guess's own point (10, 9, 3 iterations on this case)
     if (previous > 0) {
       EXPECT_LE(r.iterations, previous) << start;
     }
@@ -210,11 +211,11 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
 // scenes whose learned rollout reaches (one of them solved twice: a body left out came near),
 // judged in simulation.
 TEST(Planners, HybridCertifiesTheBodiesNearItsGuessOnValidationScenes) {
-  const Suite suite = generate_validation_suite(8, 1);
+  const Suite suite = generate_validation_suite(18, 1);
   PlanOptions opt;
   opt.planner = "hybrid";
   int twice = 0;
-  for (int i : {0, 2, 5, 7}) {
+  for (int i : {0, 2, 5, 17}) {
     const Scenario& s = suite.scenarios[i];
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);

@@ -11,12 +11,12 @@
 namespace ctap::rl {
 namespace {
 
-// the real-world robot at its start, the target 1.5 m off along x, a box beside that line whose
-// nearest body (the UAV nearer it) passes `gap` beyond its planning radius at the line's end
-Scenario beside_the_line(double gap) {
+// the real-world robot at its start, the target `distance` off along x, a box beside that line
+// whose nearest body (the UAV nearer it) passes `gap` beyond its planning radius at the line's end
+Scenario beside_the_line(double gap, double distance = 1.5) {
   Scenario s = realworld_scenario();
   s.obstacles.clear();
-  s.target = s.start + Vec3(1.5, 0.0, 0.0);
+  s.target = s.start + Vec3(distance, 0.0, 0.0);
   const Configuration q = s.start_configuration();
   double y_max = q.platform.y();
   for (const Vec3& a : q.aerial) y_max = std::max(y_max, a.y());
@@ -79,6 +79,25 @@ TEST(Handover, APlanningRolloutHandsOverWhereTheLineIsClear) {
   const Rollout driven = planning_rollout(p, s, 1, 0.0, 0.0, {}, -1.0);
   EXPECT_FALSE(driven.handed_over);
   EXPECT_FALSE(driven.reached());
+  // the agents decide every kPlanningControlStride control periods
+  ASSERT_GE(driven.trajectory.size(), 2);
+  EXPECT_NEAR(driven.trajectory.t[1] - driven.trajectory.t[0],
+              kPlanningControlStride * s.robot.control_period, 1e-12);
+}
+
+// Within kHandoverNearRadius of the target the line needs only the planning radii: a box 0.05 m
+// beyond them stops a handover at the start 1.5 m away, not 0.4 m away.
+TEST(Handover, NearTheTargetTheLineNeedsThePlanningRadiiAlone) {
+  const Policy p = random_policy(RobotParams{}, {32, 32}, 3);
+  const Scenario far = beside_the_line(0.05, 1.5), near = beside_the_line(0.05, 0.4);
+  ASSERT_LT(0.4, kHandoverNearRadius);
+  const Rollout from_far = planning_rollout(p, far, 1, 0.0, 0.0, {}, 0.1);
+  EXPECT_FALSE(from_far.handed_over && from_far.handover_time_s == 0.0);
+  const Rollout from_near = planning_rollout(p, near, 1, 0.0, 0.0, {}, 0.1);
+  EXPECT_TRUE(from_near.handed_over);
+  EXPECT_EQ(from_near.handover_time_s, 0.0);
+  EXPECT_NEAR((from_near.trajectory.platform.back() - near.target).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(straight_handover(near, near.start_configuration(), 0.0, 0.1));
 }
 
 }  // namespace
