@@ -5,6 +5,7 @@
 
 #include "api/api.hpp"
 #include "model/lower_bound.hpp"
+#include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
 
 namespace ctap {
@@ -241,6 +242,31 @@ TEST(Planners, HybridHandsTheStraightRestOfTheWayToTheOptimizer) {
   const PlanResult driven = solve(s, opt);
   expect_judged_success(driven, s);
   EXPECT_EQ(driven.initial_guess.rfind("marl rollout (", 0), 0u) << driven.initial_guess;
+}
+
+// Where the solve from a handed-over rollout fails (here Ipopt is allowed one iteration), the
+// unrefined plan is the agents' own, rolled out again all the way to the target: not the straight
+// tail that was the optimizer's to make feasible.
+TEST(Planners, HybridRollsOutAgainWithoutTheHandoverWhereTheSolveFails) {
+  const Scenario s = generate_validation_suite(8, 1).scenarios[5];
+  PlanOptions opt;
+  opt.planner = "hybrid";
+  opt.optimizer.max_iterations = 1;
+  const PlanResult r = solve(s, opt);
+  EXPECT_NE(r.note.find("unrefined: the optimizer failed"), std::string::npos) << r.note;
+  EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 6.0 s", 0), 0u)
+      << r.initial_guess;
+  const rl::Rollout driven =
+      rl::planning_rollout(rl::load_policy(default_policy_path()), s, opt.seed, opt.marl_inflation,
+                           opt.marl_inflation_top);
+  ASSERT_TRUE(driven.last.reached);
+  ASSERT_FALSE(driven.handed_over);
+  // the plan is the driven rollout (its start and stop brought to rest): it ends where the
+  // agents reached, after the 16 s they drove, not at the target 11 s in along the straight tail
+  ASSERT_GE(r.plan.size(), 2);
+  EXPECT_GE(r.plan.duration(), driven.trajectory.duration());
+  EXPECT_NEAR((r.plan.platform.back() - driven.trajectory.platform.back()).norm(), 0.0, 1e-9);
+  EXPECT_LE((r.plan.platform.back() - s.target).norm(), s.robot.reach_tolerance);
 }
 
 // marl follows a platform route by default (sampling/route.hpp): on a validation case where its
