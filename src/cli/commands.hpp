@@ -44,7 +44,8 @@ inline const char* kHybridStartHelp =
 inline const char* kHybridHandoverHelp =
     "[m] Hybrid: the learned rollout hands the rest of the way over to the optimizer once it is a "
     "straight line this clear of every obstacle (beyond the planning radii), checked at the start "
-    "and every second; negative: the agents drive all the way";
+    "and every 2 s (within 0.5 m of the target every 0.4 s, with the planning radii alone); "
+    "negative: the agents drive all the way";
 inline const char* kIpoptHelp =
     "Set an Ipopt option of the optimizer planners, NAME=VALUE (repeatable), e.g. mu_init=0.01";
 

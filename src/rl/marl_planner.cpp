@@ -104,7 +104,8 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
       r.out_of_time = true;
       break;
     }
-    const bool near = (env.configuration().platform - scenario.target).norm() < kHandoverNearRadius;
+    const bool near = handover_clearance >= 0.0 &&
+                      (env.configuration().platform - scenario.target).norm() < kHandoverNearRadius;
     if (handover_clearance >= 0.0 && step % (near ? kHandoverNearPeriod : kHandoverPeriod) == 0) {
       if (std::optional<Trajectory> tail = straight_handover(
               scenario, env.configuration(), env.time(), near ? 0.0 : handover_clearance)) {
