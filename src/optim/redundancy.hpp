@@ -46,7 +46,8 @@ struct RedundancyOptions {
 // and the duration T. Cost: the transcription's UAV-motion, tension-regularity (at
 // regular_tensions) and time terms, with a moving platform its path term; quadratic penalties on
 // UAV steps beyond the speed limit at T, on winch steps beyond theirs (moving platform), on
-// tensions out of bounds where none are feasible, and on points on the wrong side of the
+// tensions out of bounds where none are feasible, on UAVs nearer each other than the
+// transcription's separation, and on points on the wrong side of the
 // separating planes that x's certificates define (held fixed within the problem, re-derived by
 // resolve_redundancy between rounds: a smooth stand-in for obstacle avoidance that the solve then
 // makes exact).
@@ -141,6 +142,7 @@ class RedundancyProblem {
   // little out; a stiff penalty rejects those steps, and the solve settles the bounds anyway
   // (benchmarks/README.md, "Warm starts").
   double speed_penalty_ = 30.0, plane_penalty_ = 100.0, tension_penalty_ = 3.0;
+  double separation_penalty_ = plane_penalty_;  // [1/m]: as the planes', both keep bodies apart
   double T_min_, T_max_;
   State start_;
 };

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include "api/api.hpp"
 #include "model/scenario.hpp"
@@ -241,6 +243,70 @@ TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
     EXPECT_GT(cases.inside, 0) << winches << " winches";
     EXPECT_GT(cases.infeasible, 0) << winches << " winches";
   }
+}
+
+// A guess whose second UAV flies within a few centimetres of the first at every knot (a learned
+// rollout's UAVs can come that near): the reduced cost's gradient where the separation's penalty
+// acts matches central differences, and resolving puts every pair the transcription's separation
+// apart (without the penalty, the resolve ran such UAVs together).
+Eigen::VectorXd crowded_guess(const Transcription& tr) {
+  const Layout& L = tr.layout();
+  const RobotParams& robot = tr.scenario().robot;
+  Eigen::VectorXd x = tr.initial_point(tr.straight_line_guess());
+  for (int k = 1; k <= L.intervals; ++k) {
+    const Vec3 p = x.segment<3>(L.p(k));
+    const Vec3 u0 = (Vec3(x.segment<3>(L.a(0, k))) - p).normalized();
+    x.segment<3>(L.a(1, k)) =
+        p + robot.aerial_cable_lengths[1] * (u0 + 0.05 * u0.unitOrthogonal()).normalized();
+  }
+  return x;
+}
+double closest_uavs(const Transcription& tr, const Eigen::VectorXd& x) {
+  const Layout& L = tr.layout();
+  double closest = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= L.intervals; ++k)
+    for (int i = 0; i < L.n_aerial; ++i)
+      for (int l = i + 1; l < L.n_aerial; ++l)
+        closest = std::min(closest, (x.segment<3>(L.a(i, k)) - x.segment<3>(L.a(l, k))).norm());
+  return closest;
+}
+
+TEST(Redundancy, SeparationGradientMatchesFiniteDifferences) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const Transcription tr(s, {});
+  const Eigen::VectorXd x = crowded_guess(tr);
+  ASSERT_LT(closest_uavs(tr, x), 0.5 * s.robot.min_uav_distance);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> normal;
+  for (bool moving : {false, true}) {
+    RedundancyOptions options;
+    options.move_platform = moving;
+    const RedundancyProblem problem(tr, x, options);
+    Eigen::VectorXd g;
+    KnotBandedMatrix h = problem.hessian_shape();
+    problem.linearize(problem.start(), g, h);
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd d(problem.dimension());
+      for (int j = 0; j < d.size(); ++j) d[j] = normal(rng);
+      const double eps = 1e-6;
+      const double fd = (problem.cost(problem.retract(problem.start(), eps * d)) -
+                         problem.cost(problem.retract(problem.start(), -eps * d))) /
+                        (2 * eps);
+      EXPECT_NEAR(g.dot(d), fd, 1e-5 * std::max(1.0, std::abs(fd)))
+          << (moving ? "moving" : "held") << " trial " << trial;
+    }
+  }
+}
+
+TEST(Redundancy, ResolvingPutsCrowdedUavsApart) {
+  const Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  const Transcription tr(s, {});
+  Eigen::VectorXd x = crowded_guess(tr);
+  const double before = closest_uavs(tr, x);
+  resolve_redundancy(tr, x);
+  std::cerr << "closest UAVs " << before << " -> " << closest_uavs(tr, x) << " m (separation "
+            << s.robot.min_uav_distance << " m)\n";
+  EXPECT_GT(closest_uavs(tr, x), s.robot.min_uav_distance - 0.01);
 }
 
 // With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
