@@ -477,7 +477,7 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
   }
   // UAV separation: each pair of a knot's UAVs at least the transcription's distance apart (their
   // points move with the platform alike, so only their directions count)
-  for (int k = 1; k <= N_; ++k)
+  for (int k = 1; k <= N_ && options_.separation; ++k)
     for (int i = 0; i < n_aerial_; ++i)
       for (int l = i + 1; l < n_aerial_; ++l) {
         const Vec3 d = aerial(s, k, i) - aerial(s, k, l);
@@ -669,9 +669,11 @@ void refresh_planes(const Transcription& tr, Eigen::VectorXd& x) {
 
 }  // namespace
 
-RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
-                                    const RedundancyOptions& options) {
-  RedundancyResult result;
+namespace {
+
+// Rounds of Levenberg-Marquardt with planes re-derived between them (resolve_redundancy).
+void resolve_in_rounds(const Transcription& tr, Eigen::VectorXd& x,
+                       const RedundancyOptions& options, RedundancyResult& result) {
   const int rounds = std::max(1, options.plane_rounds);
   for (int round = 0; round < rounds; ++round) {
     const RedundancyProblem problem(tr, x, options);  // planes from x's certificates
@@ -679,6 +681,35 @@ RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
     problem.write(levenberg_marquardt(problem, options.max_iterations, result), x);
     x = x.cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi);
     if (round + 1 < rounds) refresh_planes(tr, x);
+  }
+}
+
+// The nearest two UAVs of any knot after the start [m].
+double nearest_uavs(const Transcription& tr, const Eigen::VectorXd& x) {
+  const Layout& L = tr.layout();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (int k = 1; k <= L.intervals; ++k)
+    for (int i = 0; i < L.n_aerial; ++i)
+      for (int l = i + 1; l < L.n_aerial; ++l)
+        nearest = std::min(nearest, (x.segment<3>(L.a(i, k)) - x.segment<3>(L.a(l, k))).norm());
+  return nearest;
+}
+
+}  // namespace
+
+RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
+                                    const RedundancyOptions& options) {
+  RedundancyResult result;
+  const Eigen::VectorXd guess = x;
+  resolve_in_rounds(tr, x, options, result);
+  if (!options.separation && nearest_uavs(tr, x) < 0.5 * tr.scenario().robot.min_uav_distance) {
+    // two UAVs run together (their directions then stay alike): again from the guess, kept apart
+    RedundancyOptions apart = options;
+    apart.separation = true;
+    x = guess;
+    const double cost_before = result.cost_before;
+    resolve_in_rounds(tr, x, apart, result);
+    result.cost_before = cost_before;  // the first pass's, at the guess (this one's is larger)
   }
   tr.set_duals_from_geometry(x);  // the solve's start: every certificate from the geometry
   return result;

@@ -39,6 +39,12 @@ struct RedundancyOptions {
   // round its edge.
   int plane_rounds = 3;
   int max_iterations = 10;  // Levenberg-Marquardt steps per round
+  // Penalise UAV pairs nearer than the transcription's separation. Off by default: as a wall it
+  // keeps UAVs from passing near each other on their way to the optimum's placement (the paper
+  // suite's OMPL paths: 13 of the 100 resolved starts took more Ipopt iterations with it, most
+  // of them 11-26 more); resolve_redundancy turns it on for a second pass from the guess where
+  // the first ran two UAVs together (benchmarks/README.md, "Warm starts").
+  bool separation = false;
 };
 
 // The reduced problem at a transcription point x: UAV directions u_{i,k} on their cable spheres
@@ -46,7 +52,7 @@ struct RedundancyOptions {
 // and the duration T. Cost: the transcription's UAV-motion, tension-regularity (at
 // regular_tensions) and time terms, with a moving platform its path term; quadratic penalties on
 // UAV steps beyond the speed limit at T, on winch steps beyond theirs (moving platform), on
-// tensions out of bounds where none are feasible, on UAVs nearer each other than the
+// tensions out of bounds where none are feasible, optionally on UAVs nearer each other than the
 // transcription's separation, and on points on the wrong side of the
 // separating planes that x's certificates define (held fixed within the problem, re-derived by
 // resolve_redundancy between rounds: a smooth stand-in for obstacle avoidance that the solve then
@@ -153,7 +159,9 @@ struct RedundancyResult {
   double cost_after = 0.0;   // the last round's at the result
 };
 
-// Levenberg-Marquardt on RedundancyProblem from x, in options.plane_rounds rounds. Overwrites x's
+// Levenberg-Marquardt on RedundancyProblem from x, in options.plane_rounds rounds; where that
+// brings two UAVs of a knot nearer than half the transcription's separation, again from x with
+// options.separation. Overwrites x's
 // positions, tensions and T (within the variable bounds) and its certificates: between rounds
 // re-derived from the geometry except for bodies inside their obstacle (they keep their plane),
 // at the end all of them, as Transcription::set_duals_from_geometry does.

@@ -248,7 +248,7 @@ TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
 // A guess whose second UAV flies within a few centimetres of the first at every knot (a learned
 // rollout's UAVs can come that near): the reduced cost's gradient where the separation's penalty
 // acts matches central differences, and resolving puts every pair the transcription's separation
-// apart (without the penalty, the resolve ran such UAVs together).
+// apart (without the penalty's second pass, the resolve ran such UAVs together).
 Eigen::VectorXd crowded_guess(const Transcription& tr) {
   const Layout& L = tr.layout();
   const RobotParams& robot = tr.scenario().robot;
@@ -281,7 +281,12 @@ TEST(Redundancy, SeparationGradientMatchesFiniteDifferences) {
   for (bool moving : {false, true}) {
     RedundancyOptions options;
     options.move_platform = moving;
+    options.separation = true;
     const RedundancyProblem problem(tr, x, options);
+    RedundancyOptions free = options;
+    free.separation = false;
+    EXPECT_GT(problem.cost(problem.start()),
+              RedundancyProblem(tr, x, free).cost(problem.start()) + 1.0);  // the penalty acts
     Eigen::VectorXd g;
     KnotBandedMatrix h = problem.hessian_shape();
     problem.linearize(problem.start(), g, h);
@@ -307,6 +312,36 @@ TEST(Redundancy, ResolvingPutsCrowdedUavsApart) {
   std::cerr << "closest UAVs " << before << " -> " << closest_uavs(tr, x) << " m (separation "
             << s.robot.min_uav_distance << " m)\n";
   EXPECT_GT(closest_uavs(tr, x), s.robot.min_uav_distance - 0.01);
+}
+
+// Why the separation's penalty is only a second pass: on a paper case whose OMPL path has two
+// UAVs 0.6 m apart and the optimum 1.04 m, the resolve's steps first bring them 0.3 m apart
+// (two steps in); with the penalty as a wall throughout it stops at the separation, far from the
+// optimum, and without it lands on the optimum (the estimate's KKT residual far below the
+// hybrid's switch) with the UAVs apart.
+TEST(Redundancy, TheSeparationIsNoWallWhereUavsPassOnTheirWay) {
+  const Scenario s = generate_paper_suite(12, 1).scenarios[11];
+  sampling::SamplerOptions so;
+  so.seed = 1;
+  const sampling::SamplerResult path = sampling::sample_path(s, so);
+  ASSERT_TRUE(path.solved);
+  const Transcription tr(s, {});
+  const Eigen::VectorXd x0 = tr.initial_point(path.trajectory);
+  auto residual = [&](Eigen::VectorXd x) {
+    tr.center_certificates(x);
+    return estimate_multipliers(tr.nlp(), x, kHybridResolvedMu).residual;
+  };
+  Eigen::VectorXd free = x0, wall = x0;
+  resolve_redundancy(tr, free);
+  RedundancyOptions walled;
+  walled.separation = true;
+  resolve_redundancy(tr, wall, walled);
+  std::cerr << "closest UAVs: guess " << closest_uavs(tr, x0) << ", resolved "
+            << closest_uavs(tr, free) << " (residual " << residual(free) << "), walled "
+            << closest_uavs(tr, wall) << " (residual " << residual(wall) << ") m\n";
+  EXPECT_GT(closest_uavs(tr, free), s.robot.min_uav_distance);
+  EXPECT_LT(residual(free), 0.1 * kHybridResolvedMaxResidual);
+  EXPECT_GT(residual(wall), kHybridResolvedMaxResidual);
 }
 
 // With the platform held on the cold optimum's path and the UAVs carried rigidly (as a learned
