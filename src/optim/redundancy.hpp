@@ -53,10 +53,9 @@ struct RedundancyOptions {
 // regular_tensions) and time terms, with a moving platform its path term; quadratic penalties on
 // UAV steps beyond the speed limit at T, on winch steps beyond theirs (moving platform), on
 // tensions out of bounds where none are feasible, optionally on UAVs nearer each other than the
-// transcription's separation, and on points on the wrong side of the
-// separating planes that x's certificates define (held fixed within the problem, re-derived by
-// resolve_redundancy between rounds: a smooth stand-in for obstacle avoidance that the solve then
-// makes exact).
+// transcription's separation, and on points on the wrong side of the separating planes that x's
+// certificates define (held fixed within the problem, re-derived by resolve_redundancy between
+// rounds: a smooth stand-in for obstacle avoidance that the solve then makes exact).
 class RedundancyProblem {
  public:
   RedundancyProblem(const Transcription& tr, const Eigen::VectorXd& x,
@@ -161,10 +160,10 @@ struct RedundancyResult {
 
 // Levenberg-Marquardt on RedundancyProblem from x, in options.plane_rounds rounds; where that
 // brings two UAVs of a knot nearer than half the transcription's separation, again from x with
-// options.separation. Overwrites x's
-// positions, tensions and T (within the variable bounds) and its certificates: between rounds
-// re-derived from the geometry except for bodies inside their obstacle (they keep their plane),
-// at the end all of them, as Transcription::set_duals_from_geometry does.
+// options.separation. Overwrites x's positions, tensions and T (within the variable bounds) and
+// its certificates: between rounds re-derived from the geometry except for bodies inside their
+// obstacle (they keep their plane), at the end all of them, as
+// Transcription::set_duals_from_geometry does.
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
                                     const RedundancyOptions& options = {});
 
