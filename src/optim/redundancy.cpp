@@ -477,20 +477,21 @@ void RedundancyProblem::evaluate(const State& s, Residuals& out, bool jacobians)
   }
   // UAV separation: each pair of a knot's UAVs at least the transcription's distance apart (their
   // points move with the platform alike, so only their directions count)
-  for (int k = 1; k <= N_ && options_.separation; ++k)
-    for (int i = 0; i < n_aerial_; ++i)
-      for (int l = i + 1; l < n_aerial_; ++l) {
-        const Vec3 d = aerial(s, k, i) - aerial(s, k, l);
-        const double len = d.norm(), short_by = robot_.min_uav_distance - len;
-        if (short_by <= 0.0 || len < 1e-12) continue;
-        scalar(separation_penalty_ * short_by);
-        if (!jacobians) continue;
-        const Eigen::RowVector3d e = -separation_penalty_ * (d / len).transpose();
-        for (const auto& [uav, sign] : {std::pair{i, 1.0}, std::pair{l, -1.0}})
-          for (int j = 0; j < 2; ++j)
-            *out.column(u_column(k, uav) + j) =
-                sign * robot_.aerial_cable_lengths[uav] * e.dot(basis[k * n_aerial_ + uav][j]);
-      }
+  if (options_.separation)
+    for (int k = 1; k <= N_; ++k)
+      for (int i = 0; i < n_aerial_; ++i)
+        for (int l = i + 1; l < n_aerial_; ++l) {
+          const Vec3 d = aerial(s, k, i) - aerial(s, k, l);
+          const double len = d.norm(), short_by = robot_.min_uav_distance - len;
+          if (short_by <= 0.0 || len < 1e-12) continue;
+          scalar(separation_penalty_ * short_by);
+          if (!jacobians) continue;
+          const Eigen::RowVector3d e = -separation_penalty_ * (d / len).transpose();
+          for (const auto& [uav, sign] : {std::pair{i, 1.0}, std::pair{l, -1.0}})
+            for (int j = 0; j < 2; ++j)
+              *out.column(u_column(k, uav) + j) =
+                  sign * robot_.aerial_cable_lengths[uav] * e.dot(basis[k * n_aerial_ + uav][j]);
+        }
   // tension regularity and bounds per knot: in closed form where four cables' tensions are
   // feasible, otherwise central differences in the knot's coordinates (the least-violation
   // tensions and the general statics have no closed-form derivative)
@@ -684,7 +685,8 @@ void resolve_in_rounds(const Transcription& tr, Eigen::VectorXd& x,
   }
 }
 
-// The nearest two UAVs of any knot after the start [m].
+}  // namespace
+
 double nearest_uavs(const Transcription& tr, const Eigen::VectorXd& x) {
   const Layout& L = tr.layout();
   double nearest = std::numeric_limits<double>::infinity();
@@ -694,8 +696,6 @@ double nearest_uavs(const Transcription& tr, const Eigen::VectorXd& x) {
         nearest = std::min(nearest, (x.segment<3>(L.a(i, k)) - x.segment<3>(L.a(l, k))).norm());
   return nearest;
 }
-
-}  // namespace
 
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
                                     const RedundancyOptions& options) {

@@ -167,4 +167,8 @@ struct RedundancyResult {
 RedundancyResult resolve_redundancy(const Transcription& tr, Eigen::VectorXd& x,
                                     const RedundancyOptions& options = {});
 
+// The distance between the nearest two UAVs of any knot after the start at x [m] (infinite with
+// one UAV).
+double nearest_uavs(const Transcription& tr, const Eigen::VectorXd& x);
+
 }  // namespace ctap::optim

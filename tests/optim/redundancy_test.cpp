@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
 #include <random>
 
 #include <Eigen/Cholesky>
@@ -261,21 +260,12 @@ Eigen::VectorXd crowded_guess(const Transcription& tr) {
   }
   return x;
 }
-double closest_uavs(const Transcription& tr, const Eigen::VectorXd& x) {
-  const Layout& L = tr.layout();
-  double closest = std::numeric_limits<double>::infinity();
-  for (int k = 1; k <= L.intervals; ++k)
-    for (int i = 0; i < L.n_aerial; ++i)
-      for (int l = i + 1; l < L.n_aerial; ++l)
-        closest = std::min(closest, (x.segment<3>(L.a(i, k)) - x.segment<3>(L.a(l, k))).norm());
-  return closest;
-}
 
 TEST(Redundancy, SeparationGradientMatchesFiniteDifferences) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const Transcription tr(s, {});
   const Eigen::VectorXd x = crowded_guess(tr);
-  ASSERT_LT(closest_uavs(tr, x), 0.5 * s.robot.min_uav_distance);
+  ASSERT_LT(nearest_uavs(tr, x), 0.5 * s.robot.min_uav_distance);
   std::mt19937 rng(9);
   std::normal_distribution<double> normal;
   for (bool moving : {false, true}) {
@@ -307,11 +297,11 @@ TEST(Redundancy, ResolvingPutsCrowdedUavsApart) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   const Transcription tr(s, {});
   Eigen::VectorXd x = crowded_guess(tr);
-  const double before = closest_uavs(tr, x);
+  const double before = nearest_uavs(tr, x);
   resolve_redundancy(tr, x);
-  std::cerr << "closest UAVs " << before << " -> " << closest_uavs(tr, x) << " m (separation "
+  std::cerr << "closest UAVs " << before << " -> " << nearest_uavs(tr, x) << " m (separation "
             << s.robot.min_uav_distance << " m)\n";
-  EXPECT_GT(closest_uavs(tr, x), s.robot.min_uav_distance - 0.01);
+  EXPECT_GT(nearest_uavs(tr, x), s.robot.min_uav_distance - 0.01);
 }
 
 // Why the separation's penalty is only a second pass: on a paper case whose OMPL path has two
@@ -336,10 +326,10 @@ TEST(Redundancy, TheSeparationIsNoWallWhereUavsPassOnTheirWay) {
   RedundancyOptions walled;
   walled.separation = true;
   resolve_redundancy(tr, wall, walled);
-  std::cerr << "closest UAVs: guess " << closest_uavs(tr, x0) << ", resolved "
-            << closest_uavs(tr, free) << " (residual " << residual(free) << "), walled "
-            << closest_uavs(tr, wall) << " (residual " << residual(wall) << ") m\n";
-  EXPECT_GT(closest_uavs(tr, free), s.robot.min_uav_distance);
+  std::cerr << "closest UAVs: guess " << nearest_uavs(tr, x0) << ", resolved "
+            << nearest_uavs(tr, free) << " (residual " << residual(free) << "), walled "
+            << nearest_uavs(tr, wall) << " (residual " << residual(wall) << ") m\n";
+  EXPECT_GT(nearest_uavs(tr, free), s.robot.min_uav_distance);
   EXPECT_LT(residual(free), 0.1 * kHybridResolvedMaxResidual);
   EXPECT_GT(residual(wall), kHybridResolvedMaxResidual);
 }
