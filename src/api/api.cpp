@@ -318,4 +318,19 @@ PlanResult solve(const Scenario& scenario, const PlanOptions& options) {
   return make_planner(options)->solve(scenario, sim);
 }
 
+void warm_up(const Scenario& scenario, PlanOptions options,
+             const std::vector<std::string>& planners) {
+  options.time_limit_s = options.time_limit_s > 0.0
+                             ? std::min(options.time_limit_s, kWarmUpTimeLimit)
+                             : kWarmUpTimeLimit;
+  for (const std::string& p : planners) {
+    options.planner = p;
+    try {
+      solve(scenario, options);
+    } catch (const std::exception&) {
+      // the real run with this planner fails the same way and reports it
+    }
+  }
+}
+
 }  // namespace ctap

@@ -95,4 +95,13 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options);
 // Plan, execute in the simulation, judge.
 PlanResult solve(const Scenario& scenario, const PlanOptions& options = {});
 
+inline constexpr double kWarmUpTimeLimit = 1.0;  // [s] per planner (warm_up)
+// Plans the scenario once with each of `planners` (the rest of `options` as given, the time limit
+// at most kWarmUpTimeLimit), untimed, results discarded, errors left to the real runs: a
+// process's first plan pays for faulting in code and heap pages (about 10 ms on the real-world
+// case), which would otherwise fall on whichever planner of a comparison runs first. Per
+// thread: each thread has its own heap arena and Ipopt registry.
+void warm_up(const Scenario& scenario, PlanOptions options,
+             const std::vector<std::string>& planners);
+
 }  // namespace ctap

@@ -135,6 +135,25 @@ std::vector<json> open_journal(const BenchJournal& journal, const BenchSpec& spe
   return found;
 }
 
+// The settings of one run: planner p on case i (scenario s) of the spec's suite.
+PlanOptions run_options(const BenchSpec& spec, const std::string& p, int i, const Scenario& s) {
+  PlanOptions opt;
+  opt.planner = p;
+  opt.seed = spec.seed;
+  opt.sim = bench_sim_options(spec, i, s.robot);
+  opt.optimizer.ipopt = spec.ipopt;
+  opt.optimizer.linear_solver = spec.linear_solver;
+  opt.marl_inflation = spec.marl_inflation;
+  opt.marl_inflation_top = spec.marl_inflation_top;
+  opt.hybrid_start = spec.hybrid_start;
+  opt.hybrid_handover = spec.hybrid_handover;
+  opt.marl_route = spec.marl_route;
+  opt.optimizer.certificate_screening = spec.certificate_screening;
+  opt.time_limit_s = spec.time_limit_s;
+  opt.sampler.time_limit = spec.ompl_time_s;
+  return opt;
+}
+
 }  // namespace
 
 nlohmann::json run_bench(const BenchSpec& spec,
@@ -166,28 +185,21 @@ nlohmann::json run_bench(const BenchSpec& spec,
     progress(done, total, "resumed: " + std::to_string(done) + " done before");
   std::exception_ptr failure;
   const int to_run = static_cast<int>(todo.size());
+  if (progress && spec.warmup && to_run > 0)
+    progress(done, total, "warming up: the first case once per planner, untimed");
   auto work = [&] {
+    if (spec.warmup && to_run > 0) {
+      const int i = mine[todo[0] / planners];
+      warm_up(suite.scenarios[i], run_options(spec, spec.planners.front(), i, suite.scenarios[i]),
+              spec.planners);
+    }
     for (int n = next++; n < to_run; n = next++) {
       const int t = todo[n];
       const int i = mine[t / planners];
       const std::string& p = spec.planners[t % planners];
       const Scenario& s = suite.scenarios[i];
-      PlanOptions opt;
-      opt.planner = p;
-      opt.seed = spec.seed;
-      opt.sim = bench_sim_options(spec, i, s.robot);
-      opt.optimizer.ipopt = spec.ipopt;
-      opt.optimizer.linear_solver = spec.linear_solver;
-      opt.marl_inflation = spec.marl_inflation;
-      opt.marl_inflation_top = spec.marl_inflation_top;
-      opt.hybrid_start = spec.hybrid_start;
-      opt.hybrid_handover = spec.hybrid_handover;
-      opt.marl_route = spec.marl_route;
-      opt.optimizer.certificate_screening = spec.certificate_screening;
-      opt.time_limit_s = spec.time_limit_s;
-      opt.sampler.time_limit = spec.ompl_time_s;
       try {
-        const PlanResult r = solve(s, opt);
+        const PlanResult r = solve(s, run_options(spec, p, i, s));
         records[t] = run_record(i, s, r);
         if (spec.on_result) spec.on_result(i, s, r);
         if (!journal.dir.empty())
@@ -264,6 +276,7 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["linear_solver"] = spec.linear_solver;
   s["time_limit_s"] = spec.time_limit_s;
   s["ompl_time_s"] = spec.ompl_time_s;
+  s["warmup"] = spec.warmup;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
   s["count"] = cases.size();
@@ -505,15 +518,17 @@ json merge_summaries(const std::vector<json>& shards) {
   spec.time_limit_s = shards.front().value("time_limit_s", 0.0);
   // shards written before the key existed gave OMPL the default
   spec.ompl_time_s = shards.front().value("ompl_time_s", sampling::SamplerOptions().time_limit);
+  // shards written before the key existed timed their first runs cold
+  spec.warmup = shards.front().value("warmup", false);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
     if (s.at("suite") != first.at("suite") || s.at("seed") != first.at("seed") ||
         s.at("planner_order") != first.at("planner_order"))
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
-    for (const char* key :
-         {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "hybrid_handover",
-          "marl_route", "certificate_screening", "linear_solver", "time_limit_s", "ompl_time_s"})
+    for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start",
+                            "hybrid_handover", "marl_route", "certificate_screening",
+                            "linear_solver", "time_limit_s", "ompl_time_s", "warmup"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

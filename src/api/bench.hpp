@@ -36,6 +36,9 @@ struct BenchSpec {
   double certificate_screening = optim::OptimizerOptions().certificate_screening;
   std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
   int jobs = 1;  // runs at once, in threads; the results do not depend on it
+  // Each thread first plans the first case once with every planner, untimed (warm_up), so that
+  // no planner's first run carries the process's start-up
+  bool warmup = true;
   double time_limit_s = kBenchTimeLimit;  // per run (0: none)
   // [s] OMPL's budget in the sampling planners (SamplerOptions::time_limit)
   double ompl_time_s = sampling::SamplerOptions().time_limit;

@@ -107,6 +107,10 @@ void add_bench(CLI::App& app) {
   cmd->add_option("--jobs", a->spec.jobs,
                   "Runs at once, in threads (default 1); results do not depend on it")
       ->check(CLI::Range(1, 256));
+  cmd->add_flag("!--no-warmup", a->spec.warmup,
+                "Time every planner's first run cold: without this, each thread first plans the "
+                "first case once with every planner, untimed (at most 1 s each), so that the "
+                "process's start-up falls on no planner's figures");
   cmd->add_option("--marl-inflation", a->spec.marl_inflation, kInflationHelp)
       ->capture_default_str();
   cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)

@@ -39,18 +39,23 @@ void add_compare(CLI::App& app) {
     std::ostringstream table;  // the table again, as HTML beside the viewer
     table << "<table><tr><th>planner</th><th>status</th><th>time [s]</th><th>path [m]</th>"
              "<th>path / bound</th><th>T / rating</th></tr>";
-    std::stringstream list(a->planners);
-    std::string name;
+    std::vector<std::string> names;
+    {
+      std::stringstream list(a->planners);
+      for (std::string name; std::getline(list, name, ',');) names.push_back(name);
+    }
+    PlanOptions base;
+    base.seed = a->seed;
+    base.policy = a->policy;
+    warm_up(s, base, names);  // so that the first planner's time is not the process's start-up
     std::cout << std::left << std::setw(10) << "planner" << std::setw(10) << "success"
               << std::setw(14) << "status" << std::right << std::setw(12) << "time [s]"
               << std::setw(11) << "path [m]" << std::setw(9) << "ratio" << std::setw(12)
               << "clear. [m]" << std::setw(11) << "T/rating"
               << "  note\n";
-    while (std::getline(list, name, ',')) {
-      PlanOptions opt;
+    for (const std::string& name : names) {
+      PlanOptions opt = base;
       opt.planner = name;
-      opt.seed = a->seed;
-      opt.policy = a->policy;
       PlanResult r;
       try {
         r = solve(s, opt);

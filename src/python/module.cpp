@@ -352,7 +352,7 @@ PYBIND11_MODULE(_ctap, m) {
   m.def(
       "bench",
       [](const py::object& suite, const std::vector<std::string>& planners, int count,
-         std::uint64_t seed, int jobs, double time_limit, double ompl_time,
+         std::uint64_t seed, int jobs, double time_limit, double ompl_time, bool warmup,
          const py::object& progress) {
         BenchSpec spec;
         if (py::isinstance<py::str>(suite)) {
@@ -370,6 +370,7 @@ PYBIND11_MODULE(_ctap, m) {
         spec.jobs = jobs;
         spec.time_limit_s = time_limit;
         spec.ompl_time_s = ompl_time;
+        spec.warmup = warmup;
         std::function<void(int, int, const std::string&)> report;
         if (!progress.is_none())
           report = [progress](int done, int total, const std::string& line) {
@@ -386,11 +387,12 @@ PYBIND11_MODULE(_ctap, m) {
       py::arg("suite") = "paper", py::arg("planners") = std::vector<std::string>{"opt"},
       py::arg("count") = 100, py::arg("seed") = 1, py::arg("jobs") = 1,
       py::arg("time_limit") = kBenchTimeLimit,
-      py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
+      py::arg("ompl_time") = sampling::SamplerOptions().time_limit, py::arg("warmup") = true,
       py::arg("progress") = py::none(),
       "Run a suite (a name as in ctap bench --suite, or a list of scenarios) with several "
       "planners; the summary of interface.md as a dict. `progress(done, total, line)` is called "
-      "after each run.");
+      "after each run. `warmup`: each thread first plans the first case once with every planner, "
+      "untimed (ctap bench without --no-warmup).");
 
   py::class_<rl::Policy>(m, "Policy", "The learned agents' actors (the .ctp runtime, no libtorch)")
       .def_static(

@@ -57,6 +57,20 @@ TEST(Bench, TwoJobsGiveTheResultsOfOne) {
   EXPECT_EQ(two["linear_solver"], "ldl");
 }
 
+TEST(Bench, TheWarmUpChangesNoResult) {
+  BenchSpec spec;
+  spec.count = 3;
+  spec.planners = {"opt", "hybrid", "marl"};
+  const nlohmann::json warm = run_bench(spec);
+  spec.warmup = false;
+  const nlohmann::json cold = run_bench(spec);
+  EXPECT_EQ(warm["warmup"], true);
+  EXPECT_EQ(cold["warmup"], false);
+  ASSERT_EQ(warm["runs"].size(), cold["runs"].size());
+  for (size_t k = 0; k < cold["runs"].size(); ++k)
+    EXPECT_EQ(deterministic(warm["runs"][k]), deterministic(cold["runs"][k])) << "run " << k;
+}
+
 TEST(Bench, SummaryHasTheInterfaceFields) {
   BenchSpec spec;
   spec.suite = "realworld";
