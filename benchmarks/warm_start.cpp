@@ -205,8 +205,9 @@ int run(int argc, char** argv) {
                              kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
     guess_time.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    guesses.emplace_back("marl",
-                         ro.reached() ? std::optional<Trajectory>(ro.trajectory) : std::nullopt);
+    guesses.emplace_back(
+        "marl", ro.reached() ? std::optional<Trajectory>(hybrid_resolved_guess(sc, ro.trajectory))
+                             : std::nullopt);
     // the hybrid's guess for its primal and estimated starts: the rollout shortcut
     std::optional<Trajectory> shortcut;
     double shortcut_s = guess_time.back();

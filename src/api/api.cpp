@@ -22,9 +22,9 @@ namespace ctap {
 namespace {
 
 // The hybrid planner: the learned agents rolled out in the quasi-static model, warm-start the
-// optimizer (the rollout resolved, or shortcut for the other starts). A rollout that does not reach
-// the target is replaced by the sampling planner's path; a solve that fails returns the learned
-// rollout, marked unrefined.
+// optimizer (the rollout resolved, string-pulled first where it detours; or shortcut for the
+// other starts). A rollout that does not reach the target is replaced by the sampling planner's
+// path; a solve that fails returns the learned rollout, marked unrefined.
 class HybridPlanner : public OfflinePlanner {
  public:
   // `warm` starts from the learned guess, `cold` from the sampling seed (the warm-start study:
@@ -70,7 +70,9 @@ class HybridPlanner : public OfflinePlanner {
       guess_name = name.str();
     }
     if (ro.reached() && warm.resolve_redundancy) {
-      guess = ro.trajectory;  // the resolve straightens it for the optimizer's own cost
+      bool pulled = false;
+      guess = hybrid_resolved_guess(scenario, ro.trajectory, &pulled);
+      if (pulled) guess_name += ", string-pulled";
     } else if (ro.reached()) {
       // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
       // at Ipopt's defaults (the warm-start study in benchmarks/README.md)
@@ -310,6 +312,15 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;
   throw InputError("--planner: expected one of " + names + ", got '" + options.planner + "'");
+}
+
+Trajectory hybrid_resolved_guess(const Scenario& scenario, const Trajectory& rollout,
+                                 bool* pulled) {
+  // the resolve straightens a rollout for the optimizer's own cost, but not round a long detour
+  const std::vector<Vec3> route = sampling::shorten_route(scenario, rollout.platform);
+  const bool pull = path_length(rollout.platform) > kHybridPullDetour * path_length(route);
+  if (pulled) *pulled = pull;
+  return pull ? sampling::along_route(scenario.robot, rollout, route) : rollout;
 }
 
 PlanResult solve(const Scenario& scenario, const PlanOptions& options) {

@@ -37,6 +37,16 @@ inline constexpr int kHybridResolvedPlaneRounds = 1;
 // need not drive the last stretch, nor approach the target within the reach tolerance
 // (benchmarks/README.md, "Warm starts")
 inline constexpr double kHybridHandoverClearance = 0.1;
+// The resolved start lays a rollout along its platform path string-pulled
+// (sampling::shorten_route, sampling::along_route) where that path is more than this many times
+// the pulled one's length: the resolve does not undo a long detour, and Ipopt then takes many
+// iterations; pulling a short one costs more than it saves, as the pulled path runs nearer the
+// boxes and certifies more bodies (benchmarks/README.md, "Warm starts")
+inline constexpr double kHybridPullDetour = 1.1;
+// The hybrid's guess for its resolved start from a rollout that reached: the rollout itself, or
+// laid along its platform path string-pulled where kHybridPullDetour says so (*pulled then true).
+Trajectory hybrid_resolved_guess(const Scenario& scenario, const Trajectory& rollout,
+                                 bool* pulled = nullptr);
 
 // The optimizer options of the hybrid's resolved start from `base` (the constants above: the
 // guess resolved in one round of planes, multipliers estimated, the monotone update and fast
@@ -61,8 +71,9 @@ struct PlanOptions {
   std::string marl_route = kDefaultMarlRoute;
   // hybrid: how Ipopt starts from the learned guess (one of hybrid_start_names()): "primal" (its
   // point at Ipopt's defaults), "estimated" (with centred certificates and multipliers estimated
-  // at barrier kHybridEstimatedMu) or "resolved", the default (its positions, tensions and T
-  // first re-chosen for the optimizer's cost, optim/redundancy.hpp, then estimated at
+  // at barrier kHybridEstimatedMu) or "resolved", the default (string-pulled where it detours,
+  // hybrid_resolved_guess; its positions, tensions and T then re-chosen for the optimizer's
+  // cost, optim/redundancy.hpp, then estimated at
   // kHybridResolvedMu, re-estimated at kHybridResolvedFallbackMu where that estimate's KKT
   // residual exceeds kHybridResolvedMaxResidual, and solved with kHybridResolvedMuStrategy and
   // fast steps); the sampling fallback always takes the primal start at Ipopt's defaults;

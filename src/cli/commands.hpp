@@ -35,8 +35,9 @@ inline const char* kCertificateScreeningHelp =
     "interval, against an obstacle) this near their obstacle along its guess, solving again when "
     "one left out comes too near (0: every body)";
 inline const char* kHybridStartHelp =
-    "Hybrid: how Ipopt starts from the learned guess: resolved (its UAV placements, tensions, "
-    "duration and platform path first re-chosen for the optimizer's cost, then multipliers "
+    "Hybrid: how Ipopt starts from the learned guess: resolved (its platform path string-pulled "
+    "where it is over 1.1 x the pulled one's length; its UAV placements, tensions, duration and "
+    "platform path then re-chosen for the optimizer's cost, then multipliers "
     "estimated at barrier 1e-6, or at 1e-3 where that estimate's KKT residual exceeds 0.05, "
     "and solved with Ipopt's monotone barrier update and fast steps), "
     "primal (the guess's point at Ipopt's defaults) or estimated (the point with multipliers "

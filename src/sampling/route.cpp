@@ -1,5 +1,6 @@
 #include "sampling/route.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "model/geometry.hpp"
@@ -29,6 +30,30 @@ std::vector<Vec3> shorten_route(const Scenario& scenario, const std::vector<Vec3
     while (j > i + 1 && !route_motion_clear(scenario, path[i], path[j])) --j;
     out.push_back(path[j]);
     i = j;
+  }
+  return out;
+}
+
+Trajectory along_route(const RobotParams& robot, const Trajectory& guess,
+                       const std::vector<Vec3>& route) {
+  if (guess.size() < 2 || guess.duration() <= 0.0 || route.empty()) return guess;
+  std::vector<double> along(route.size(), 0.0);  // arc length at each route point
+  for (size_t k = 1; k < route.size(); ++k)
+    along[k] = along[k - 1] + (route[k] - route[k - 1]).norm();
+  Trajectory out = Trajectory::for_robot(robot);
+  const double t0 = guess.t.front();
+  size_t k = 0;  // the route segment [k, k+1] of the current sample
+  for (int j = 0; j < guess.size(); ++j) {
+    const double s = along.back() * (guess.t[j] - t0) / guess.duration();
+    while (k + 2 < route.size() && along[k + 1] < s) ++k;
+    const double len = k + 1 < route.size() ? along[k + 1] - along[k] : 0.0;
+    const Vec3 p = len > 0.0 ? Vec3(route[k] + std::clamp((s - along[k]) / len, 0.0, 1.0) *
+                                                   (route[k + 1] - route[k]))
+                             : route[k];
+    Configuration q = guess.configuration(j);
+    for (Vec3& a : q.aerial) a += p - q.platform;
+    q.platform = p;
+    out.push_back(guess.t[j], q, winch_lengths(robot, p));
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "model/scenario.hpp"
+#include "model/trajectory.hpp"
 #include "sampling/sampler.hpp"
 
 namespace ctap::sampling {
@@ -19,6 +20,13 @@ bool route_motion_clear(const Scenario& scenario, const Vec3& a, const Vec3& b);
 // `path` string-pulled: from each kept point, the farthest later point it reaches clear
 // (route_motion_clear); the first and last points stay.
 std::vector<Vec3> shorten_route(const Scenario& scenario, const std::vector<Vec3>& path);
+
+// The guess laid along `route` (a platform path from its start to its end, e.g. its own
+// string-pulled: shorten_route), travelled at a constant speed over the guess's duration; the UAVs
+// keep their offsets from the platform at every sample, the winches their taut lengths, and the
+// tensions are dropped (an optimizer's start derives its own).
+Trajectory along_route(const RobotParams& robot, const Trajectory& guess,
+                       const std::vector<Vec3>& route);
 
 // The straight line when it is clear; else sample_path's platform positions, shortened; empty when
 // sample_path finds no path. `seconds`: the wall time it took. Moving obstacles count where they

@@ -7,6 +7,7 @@
 #include "model/lower_bound.hpp"
 #include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
+#include "sampling/route.hpp"
 
 namespace ctap {
 namespace {
@@ -242,6 +243,29 @@ TEST(Planners, HybridHandsTheStraightRestOfTheWayToTheOptimizer) {
   const PlanResult driven = solve(s, opt);
   expect_judged_success(driven, s);
   EXPECT_EQ(driven.initial_guess.rfind("marl rollout (", 0), 0u) << driven.initial_guess;
+}
+
+// On the real-world case the agents go round the box well clear of it (their rollout's platform
+// path 1.15 x its string-pulled one): the hybrid lays the rollout along the pulled path
+// (kHybridPullDetour) and solves from there, judged in simulation.
+TEST(Planners, HybridPullsARolloutsLongDetourStraight) {
+  const Scenario s = realworld_scenario();
+  const rl::Rollout ro =
+      rl::planning_rollout(rl::load_policy(default_policy_path()), s, 1, kDefaultObstacleInflation,
+                           kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
+  ASSERT_TRUE(ro.reached());
+  const double detour = path_length(ro.trajectory.platform) /
+                        path_length(sampling::shorten_route(s, ro.trajectory.platform));
+  EXPECT_GT(detour, kHybridPullDetour);
+  PlanOptions opt;
+  opt.planner = "hybrid";
+  const PlanResult r = solve(s, opt);
+  expect_judged_success(r, s);
+  EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 17.2 s, string-pulled (", 0), 0u)
+      << r.initial_guess;
+  // a short detour is the resolve's to straighten: the validation case above keeps its rollout
+  const PlanResult kept = solve(generate_validation_suite(8, 1).scenarios[5], opt);
+  EXPECT_EQ(kept.initial_guess.find("string-pulled"), std::string::npos) << kept.initial_guess;
 }
 
 // Where the solve from a handed-over rollout fails (here Ipopt is allowed one iteration), the

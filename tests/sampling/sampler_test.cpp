@@ -163,5 +163,40 @@ TEST(Route, StringPullingKeepsTheEndsAndLeavesOnlyClearLegs) {
   EXPECT_EQ(platform_route(open, SamplerOptions{}), (std::vector<Vec3>{open.start, open.target}));
 }
 
+TEST(Route, AGuessLaidAlongARouteTravelsItEvenlyWithItsUavsOffsetAsBefore) {
+  const Scenario s = realworld_scenario();
+  // a guess that goes out sideways and back, slowly at first, each UAV offset from the platform
+  Trajectory guess = Trajectory::for_robot(s.robot);
+  const Vec3 a = s.start, b = s.start + Vec3(1.0, 0.0, 0.0), side(0.0, 0.4, 0.0);
+  for (int j = 0; j <= 10; ++j) {
+    const double u = j / 10.0;
+    Configuration q;
+    q.platform = a + u * u * (b - a) + 4.0 * u * (1.0 - u) * side;
+    for (int i = 0; i < s.robot.n_aerial(); ++i)
+      q.aerial.push_back(q.platform + Vec3(0.1 * i, 0.2 * j, 1.0));
+    guess.push_back(0.5 * j, q, winch_lengths(s.robot, q.platform), {1.0, 2.0, 3.0, 4.0});
+  }
+  const Trajectory out = along_route(s.robot, guess, {a, b});
+  out.validate(s.robot);
+  ASSERT_EQ(out.size(), guess.size());
+  EXPECT_FALSE(out.has_tensions());
+  for (int j = 0; j < out.size(); ++j) {
+    EXPECT_EQ(out.t[j], guess.t[j]);
+    // on the route, at the fraction of its length that the fraction of the time says
+    EXPECT_LT((out.platform[j] - (a + (j / 10.0) * (b - a))).norm(), 1e-12) << "sample " << j;
+    for (int i = 0; i < s.robot.n_aerial(); ++i)
+      EXPECT_LT(
+          ((out.aerial[i][j] - out.platform[j]) - (guess.aerial[i][j] - guess.platform[j])).norm(),
+          1e-12);
+    const std::vector<double> taut = winch_lengths(s.robot, out.platform[j]);
+    for (int w = 0; w < s.robot.n_ground(); ++w) EXPECT_EQ(out.winch_lengths[w][j], taut[w]);
+  }
+  // a route of several legs: each sample's point on the leg its arc length falls in
+  const std::vector<Vec3> bent{a, a + Vec3(0.0, 0.6, 0.0), b + Vec3(0.0, 0.6, 0.0)};
+  const Trajectory along = along_route(s.robot, guess, bent);
+  EXPECT_LT((along.platform[5] - bent[1] - Vec3(0.2, 0.0, 0.0)).norm(), 1e-12);  // 0.8 of 1.6 m
+  EXPECT_LT((along.platform.back() - bent.back()).norm(), 1e-12);
+}
+
 }  // namespace
 }  // namespace ctap::sampling
