@@ -7,7 +7,6 @@
 #include "model/lower_bound.hpp"
 #include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
-#include "sampling/route.hpp"
 
 namespace ctap {
 namespace {
@@ -254,9 +253,12 @@ TEST(Planners, HybridPullsARolloutsLongDetourStraight) {
       rl::planning_rollout(rl::load_policy(default_policy_path()), s, 1, kDefaultObstacleInflation,
                            kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
   ASSERT_TRUE(ro.reached());
-  const double detour = path_length(ro.trajectory.platform) /
-                        path_length(sampling::shorten_route(s, ro.trajectory.platform));
-  EXPECT_GT(detour, kHybridPullDetour);
+  bool pulled = false;
+  const Trajectory guess = hybrid_resolved_guess(s, ro.trajectory, &pulled);
+  EXPECT_TRUE(pulled);
+  EXPECT_LT(path_length(guess.platform), path_length(ro.trajectory.platform) / kHybridPullDetour);
+  EXPECT_EQ(guess.platform.front(), ro.trajectory.platform.front());
+  EXPECT_EQ(guess.platform.back(), ro.trajectory.platform.back());
   PlanOptions opt;
   opt.planner = "hybrid";
   const PlanResult r = solve(s, opt);
