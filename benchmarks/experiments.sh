@@ -3,7 +3,8 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation
-#                                        validation3uav ablation kkt jobs timelimit clutter coltrans
+#                                        validation3uav oracle ablation kkt jobs timelimit clutter
+#                                        coltrans
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -45,6 +46,14 @@ if [ "$only" = all ] || [ "$only" = kkt ]; then
   for solver in mumps ldl; do
     "$ctap" bench merge out/kkt/shards-$solver/shard-* --out "out/kkt/$solver" >/dev/null
     python3 benchmarks/table.py "out/kkt/$solver"
+  done
+fi
+# the hybrid with the optimum as its learned guess (an oracle warm start), validation and paper
+if [ "$only" = all ] || [ "$only" = oracle ]; then
+  for suite in validation paper; do
+    echo "== oracle/$suite: ctap_oracle_guess --suite $suite --count 100 --seed 1" >&2
+    build/benchmarks/ctap_oracle_guess --suite "$suite" --count 100 --seed 1 \
+      --out "out/oracle/$suite" 2>/dev/null
   done
 fi
 # cluttered scenes, 10 of each size (screened optimizer)

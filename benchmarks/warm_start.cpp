@@ -4,8 +4,6 @@
 // writes runs.csv and table.md to --out.
 //
 //   build/benchmarks/ctap_warmstart --count 100 --seed 1 --out out/warmstart
-#include <dlfcn.h>
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -24,6 +22,7 @@
 #include "optim/planner.hpp"
 #include "rl/marl_planner.hpp"
 #include "sampling/sampler.hpp"
+#include "study.hpp"
 
 namespace ctap {
 namespace {
@@ -125,12 +124,7 @@ std::vector<Setting> settings() {
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using study::median;
 
 struct Row {
   std::string scenario, guess, setting;
@@ -311,12 +305,5 @@ int run(int argc, char** argv) {
 }  // namespace ctap
 
 int main(int argc, char** argv) {
-  using SetThreads = void (*)(int);  // single-threaded BLAS, as the ctap command runs
-  if (auto f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
-  try {
-    return ctap::run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "ctap_warmstart: " << e.what() << "\n";
-    return 2;
-  }
+  return ctap::study::main("ctap_warmstart", ctap::run, argc, argv);
 }
