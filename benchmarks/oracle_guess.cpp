@@ -106,20 +106,21 @@ int run(int argc, char** argv) {
       ok[c] = o.ok;
       if (c == 0) executed = o.plan;
     }
-    // the optimum, untimed: the cold solve's knots and opt's executed plan
+    // the optimum's knots, untimed: opt's solve again (its planner returns the executed plan only)
     const optim::OptimizerResult cold =
         optim::optimize_with_restart(sc, po.optimizer, std::nullopt, "straight line");
     const auto r0 = std::chrono::steady_clock::now();
     const rl::Rollout ro = rl::planning_rollout(policy, sc, seed, po.marl_inflation,
                                                 po.marl_inflation_top, {}, po.hybrid_handover);
     const double rollout_s = seconds_since(r0);
-    const bool oracle = ro.reached() && cold.ok() && ok[0];
+    const bool solved = cold.ok() && ok[0];
     reached += ro.reached();
     for (int c = 2; c < 6; ++c) {
       s[c] = s[1];
       it[c] = it[1];
       ok[c] = ok[1];
-      if (!(c >= 4 ? cold.ok() && ok[0] : oracle)) continue;
+      const bool every_case = c >= 4;
+      if (!solved || !(every_case || ro.reached())) continue;
       const Trajectory& guess = c % 2 ? cold.plan : executed;
       const auto t0 = std::chrono::steady_clock::now();
       ok[c] = refine(sc, guess, it[c]);
