@@ -4,7 +4,7 @@
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation
 #                                        validation3uav oracle ablation kkt jobs timelimit clutter
-#                                        coltrans
+#                                        coltrans forest forest-paper
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ctap=build/ctap
@@ -18,12 +18,12 @@ run() {  # name, then the bench arguments
     python3 benchmarks/table.py ${CASES:+--cases} "out/$name"
   fi
 }
-run paper --count 100 --seed 1 --planners marl,opt,opt-ompl,ompl,hybrid
+run paper --count 100 --seed 1 --planners auto,marl,opt,opt-ompl,ompl,hybrid
 run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
 run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan,marl
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
-run validation --suite validation --count 100 --seed 1 --planners opt,hybrid,marl
+run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl
 # the validation scenes of three UAVs without winches, planned with that team's shipped policy
 if [ "$only" = all ] || [ "$only" = validation3uav ]; then
   mkdir -p out
@@ -58,7 +58,7 @@ if [ "$only" = all ] || [ "$only" = oracle ]; then
 fi
 # cluttered scenes, 10 of each size (screened optimizer)
 for n in 8 16 32 48 64; do
-  run "clutter/$n" --suite "clutter$n" --count 10 --seed 1 --planners opt,hybrid,opt-ompl,ompl
+  run "clutter/$n" --suite "clutter$n" --count 10 --seed 1 --planners auto,opt,hybrid,opt-ompl,ompl
 done
 # the coltrans-planning benchmark: their four shared instances and the same environments with 3-6
 # robots (benchmarks/coltrans/), imported
@@ -67,7 +67,12 @@ if [ "$only" = all ] || [ "$only" = coltrans ]; then
   "$ctap" import coltrans ../shared/peers/coltrans/*.yaml benchmarks/coltrans/*.yaml \
     --out out/coltrans.json 2>/dev/null
 fi
-CASES=1 run coltrans --suite out/coltrans.json --planners opt,opt-ompl,ompl,hybrid
+CASES=1 run coltrans --suite out/coltrans.json --planners auto,opt,opt-route,opt-ompl,ompl,hybrid
+# pole forests (ctap suite --forest): 100 of 2-6 UAVs alone, 20 of the paper's team; seed 1 is
+# reported, seed 2 is where the route seed's settings were chosen (docs/tuning.md)
+run forest --suite forest --count 100 --seed 1 --planners auto,opt,opt-route,opt-ompl,ompl
+run forest-paper --suite forest-paper --count 20 --seed 1 \
+  --planners auto,opt,opt-route,opt-ompl,ompl
 # time limits: `ctap plan --time-limit 0.5`, the whole command timed, on three 64-box scenes and
 # an infeasible start, every planner
 if [ "$only" = all ] || [ "$only" = timelimit ]; then

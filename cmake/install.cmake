@@ -2,13 +2,14 @@
 # trainer module, the shipped policy and scenarios, a CMake package (ctap::ctap and the modules'
 # targets) and ctap.pc.
 include(CMakePackageConfigHelpers)
-set(ctap_libraries ctap_model ctap_sim ctap_render ctap_optim ctap_sampling ctap_rl ctap_api)
+set(ctap_libraries ctap_model ctap_sim ctap_render ctap_optim ctap_sampling ctap_rl ctap_planners ctap_api)
 set_target_properties(ctap_model PROPERTIES EXPORT_NAME model)
 set_target_properties(ctap_sim PROPERTIES EXPORT_NAME sim)
 set_target_properties(ctap_render PROPERTIES EXPORT_NAME render)
 set_target_properties(ctap_optim PROPERTIES EXPORT_NAME optim)
 set_target_properties(ctap_sampling PROPERTIES EXPORT_NAME sampling)
 set_target_properties(ctap_rl PROPERTIES EXPORT_NAME rl)
+set_target_properties(ctap_planners PROPERTIES EXPORT_NAME planners)
 set_target_properties(ctap_api PROPERTIES EXPORT_NAME ctap)
 foreach(t IN LISTS ctap_libraries)
   set_target_properties(${t} PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
@@ -22,7 +23,7 @@ install(TARGETS ctap_rl_trainer LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
                                 ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ctap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ctap_train_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ctap)
-foreach(dir model sim render optim sampling rl api)
+foreach(dir model sim render optim sampling rl planners api)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctap/${dir}
           FILES_MATCHING PATTERN "*.hpp")
 endforeach()

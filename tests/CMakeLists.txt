@@ -14,6 +14,7 @@ add_executable(ctap_tests
   optim/redundancy_test.cpp
   optim/screening_test.cpp
   sampling/sampler_test.cpp
+  sampling/corridor_test.cpp
   api/planners_test.cpp
   api/bench_test.cpp
   api/time_limit_test.cpp
@@ -32,9 +33,9 @@ gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 
 # the command line, end to end (exit codes and messages)
 add_test(NAME cli.check_realworld COMMAND ctap check)
-# the defaults run without arguments: plan (hybrid, the shipped policy) and compare
+# the defaults run without arguments: plan (auto, the default planner) and compare
 add_test(NAME cli.plan_default COMMAND ctap plan --out ${CMAKE_CURRENT_BINARY_DIR}/plan-default.json)
-set_tests_properties(cli.plan_default PROPERTIES PASS_REGULAR_EXPRESSION "planner hybrid on realworld: SUCCESS")
+set_tests_properties(cli.plan_default PROPERTIES PASS_REGULAR_EXPRESSION "planner auto on realworld: SUCCESS")
 add_test(NAME cli.compare_default COMMAND ctap compare --out ${CMAKE_CURRENT_BINARY_DIR}/compare-out)
 set_tests_properties(cli.compare_default PROPERTIES PASS_REGULAR_EXPRESSION "paths.svg")
 add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>

@@ -4,5 +4,6 @@
 add_library(ctap_api api.cpp bench.cpp replan.cpp)
 add_library(ctap::ctap ALIAS ctap_api)
 target_link_libraries(ctap_api PUBLIC ctap::model ctap::sim ctap::optim ctap::sampling ctap::rl
+                               ctap::planners
                                PRIVATE ctap_blas_first ${CMAKE_DL_LIBS} ctap_warnings)
 target_compile_definitions(ctap_api PRIVATE CTAP_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

@@ -13,6 +13,8 @@
 
 #include "model/stopwatch.hpp"
 #include "optim/planner.hpp"
+#include "planners/auto.hpp"
+#include "planners/route.hpp"
 #include "rl/marl_planner.hpp"
 #include "sampling/planner.hpp"
 #include "sampling/route.hpp"
@@ -255,7 +257,7 @@ std::vector<std::string> hybrid_start_names() {
 }
 
 std::vector<std::string> planner_names() {
-  return {"opt", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
+  return {"auto", "opt", "opt-route", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
 }
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
@@ -267,8 +269,13 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   const double limit = options.time_limit_s;
   if (!(limit >= 0.0))  // NaN too
     throw InputError("--time-limit: expected seconds >= 0 (0: none), got " + std::to_string(limit));
+  if (options.planner == "auto")
+    return std::make_unique<AutoPlanner>(options.optimizer, sampling::CorridorOptions{}, sampler,
+                                         limit);
   if (options.planner == "opt")
     return std::make_unique<optim::OptimizationPlanner>(options.optimizer, nullptr, "opt", limit);
+  if (options.planner == "opt-route")
+    return std::make_unique<RoutePlanner>(options.optimizer, sampling::CorridorOptions{}, limit);
   if (options.planner == "opt-ompl") {
     // the optimizer warm-started from the sampling planner's path
     auto guess = [sampler](const Scenario& s, const Deadline& deadline, std::string& name) {

@@ -57,8 +57,8 @@ optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base);
 std::vector<std::string> hybrid_start_names();
 
 struct PlanOptions {
-  std::string planner = "opt";  // one of planner_names()
-  std::string policy;           // learned planners: policy file (default: the shipped one)
+  std::string planner = "auto";  // one of planner_names()
+  std::string policy;            // learned planners: policy file (default: the shipped one)
   std::uint64_t seed = 1;
   // learned planners: [m] the agents see obstacles this much larger on the sides, on top
   // (EnvConfig)

@@ -2,6 +2,7 @@
 
 #include "model/random.hpp"
 #include "model/stopwatch.hpp"
+#include "sampling/forest.hpp"
 
 #include <unistd.h>
 
@@ -50,6 +51,9 @@ Suite bench_suite(const BenchSpec& spec) {
   }
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
   if (spec.suite == "validation") return generate_validation_suite(spec.count, spec.seed);
+  if (spec.suite == "forest") return sampling::generate_forest_suite(spec.count, spec.seed, "uavs");
+  if (spec.suite == "forest-paper")
+    return sampling::generate_forest_suite(spec.count, spec.seed, "paper");
   if (const std::optional<int> boxes = clutter_boxes(spec.suite))
     return generate_clutter_suite(spec.count, *boxes, spec.seed);
   return load_scenarios(spec.suite);

@@ -19,11 +19,12 @@ inline constexpr double kBenchTimeLimit = 60.0;
 struct BenchSpec {
   // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
   // "noise" (1 cm noise on what learned agents observe), "clutterN" (N small boxes,
-  // generate_clutter_suite), or a suite file
+  // generate_clutter_suite), "forest" / "forest-paper" (pole forests,
+  // sampling::generate_forest_suite), or a suite file
   std::string suite = "paper";
   int count = 100;  // paper suite size
   std::uint64_t seed = 1;
-  std::vector<std::string> planners{"opt"};
+  std::vector<std::string> planners{"auto", "opt"};
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
   // Ipopt options for every optimizer planner (name, value), e.g. {"mu_init", "0.01"}
   std::vector<std::pair<std::string, std::string>> ipopt;

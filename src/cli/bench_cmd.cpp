@@ -84,19 +84,21 @@ void add_bench(CLI::App& app) {
       app.add_subcommand("bench", "Run a suite with several planners, judged in simulation");
   struct Args {
     BenchSpec spec;
-    std::string planners = "opt,ompl", out = "bench-out", shard;
+    std::string planners = "auto,opt,ompl", out = "bench-out", shard;
     std::vector<std::string> merge_in, ipopt;
     std::string merge_out = "bench-out";
     bool resume = false, html = false;
   };
   auto a = std::make_shared<Args>();
-  cmd->add_option("--suite", a->spec.suite,
-                  "paper | realworld | dynamic | failure | noise | clutterN (N small boxes) | "
-                  "validation (1-4 boxes, one in the way) | FILE.json (default paper)");
+  cmd->add_option(
+      "--suite", a->spec.suite,
+      "paper | realworld | dynamic | failure | noise | clutterN (N small boxes) | "
+      "validation (1-4 boxes, one in the way) | forest (pole forests, 2-6 UAVs alone) | "
+      "forest-paper (the paper's team in pole forests) | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of a generated suite (default 100)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
-  cmd->add_option("--planners", a->planners, "Comma-separated planners (default opt,ompl)");
+  cmd->add_option("--planners", a->planners, "Comma-separated planners (default auto,opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
   cmd->add_flag("--html", a->html,
                 "Also write each run's 3D viewer page to OUT/viewer/ (report.html links them)");

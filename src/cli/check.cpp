@@ -10,6 +10,7 @@
 #include "model/coltrans.hpp"
 #include "model/lower_bound.hpp"
 #include "model/scenario.hpp"
+#include "sampling/forest.hpp"
 
 namespace ctap::cli {
 
@@ -121,11 +122,13 @@ void add_check(CLI::App& app) {
 void add_suite(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "suite",
-      "Write a generated suite (the paper's, cluttered scenes, or the validation scenes) as a "
+      "Write a generated suite (the paper's, cluttered scenes, the validation scenes or pole "
+      "forests) as a "
       "suite file");
   auto count = std::make_shared<int>(100);
   auto clutter = std::make_shared<int>(-1);
   auto validation = std::make_shared<bool>(false);
+  auto forest = std::make_shared<std::string>();
   auto seed = std::make_shared<std::uint64_t>(1);
   auto out = std::make_shared<std::string>();
   cmd->add_option("--count", *count, "Number of cases (default 100)")->check(CLI::Range(1, 100000));
@@ -137,20 +140,27 @@ void add_suite(CLI::App& app) {
                 "The learned planner's validation scenes (1-4 boxes, one in the way, wider ranges "
                 "than its training)")
       ->excludes("--clutter");
+  cmd->add_option("--forest", *forest,
+                  "Pole forests (0.1 m poles 3 m tall, one near the straight line, a way through "
+                  "for the team) for a team: uavs (2-6 UAVs alone on 0.5 m cables) or paper")
+      ->check(CLI::IsMember(sampling::forest_team_names()))
+      ->excludes("--clutter")
+      ->excludes("--validation");
   auto robot_file = std::make_shared<std::string>();
   cmd->add_option("--robot", *robot_file,
                   "The validation scenes' team: a JSON file of a robot object, as a scenario's "
                   "\"robot\" key (default: the paper's two UAVs and two winches)")
       ->needs("--validation");
   cmd->add_option("--out", *out, "Suite file to write")->required();
-  cmd->callback([count, seed, out, clutter, validation, robot_file] {
+  cmd->callback([count, seed, out, clutter, validation, forest, robot_file] {
     RobotParams robot;
     if (!robot_file->empty())
       robot = robot_from_json(parse_json_text(read_text_file(*robot_file), *robot_file),
                               *robot_file, "");
-    const Suite suite = *validation     ? generate_validation_suite(*count, *seed, robot)
-                        : *clutter >= 0 ? generate_clutter_suite(*count, *clutter, *seed)
-                                        : generate_paper_suite(*count, *seed);
+    const Suite suite = !forest->empty() ? sampling::generate_forest_suite(*count, *seed, *forest)
+                        : *validation    ? generate_validation_suite(*count, *seed, robot)
+                        : *clutter >= 0  ? generate_clutter_suite(*count, *clutter, *seed)
+                                         : generate_paper_suite(*count, *seed);
     std::ofstream f(*out);
     if (!f) throw InputError(*out + ": cannot open for writing");
     nlohmann::json j = to_json(suite);

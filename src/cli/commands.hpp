@@ -33,7 +33,8 @@ inline const char* kMarlRouteHelp =
 inline const char* kCertificateScreeningHelp =
     "[m] Every optimizer solve certifies only the swept bodies (platform, UAV or cable over an "
     "interval, against an obstacle) this near their obstacle along its guess, solving again when "
-    "one left out comes too near (0: every body)";
+    "one left out comes too near (0: every body; a solve from the route seed, in opt-route and "
+    "auto, keeps 0.3 m unless this is 0)";
 inline const char* kHybridStartHelp =
     "Hybrid: how Ipopt starts from the learned guess: resolved (its platform path string-pulled "
     "where it is over 1.1 x the pulled one's length; its UAV placements, tensions, duration and "

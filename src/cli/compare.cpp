@@ -20,7 +20,8 @@ void add_compare(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "compare", "Every planner on one scenario: a table on stdout, results and pictures in DIR");
   struct Args {
-    std::string scenario, out = "compare-out", planners = "opt,opt-ompl,ompl,marl,hybrid", policy;
+    std::string scenario, out = "compare-out",
+                          planners = "auto,opt,opt-route,opt-ompl,ompl,marl,hybrid", policy;
     std::uint64_t seed = 1;
     bool no_png = false;
   };

@@ -85,7 +85,7 @@ void add_plan(CLI::App& app) {
                                  "Solve one scenario; the plan is executed in the MuJoCo "
                                  "simulation and judged there");
   struct Args {
-    std::string scenario, out, planner = "hybrid";
+    std::string scenario, out, planner = "auto";
     std::uint64_t seed = 1;
     std::string svg, png, policy, tensions_svg, html, video;
     double video_fps = 25.0;
@@ -104,7 +104,7 @@ void add_plan(CLI::App& app) {
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : "|") + n;
-  cmd->add_option("--planner", a->planner, "Planner: " + names + " (default hybrid)");
+  cmd->add_option("--planner", a->planner, "Planner: " + names + " (default auto)");
   cmd->add_option("--out", a->out, "Write the result (with trajectories) as JSON");
   cmd->add_option("--seed", a->seed, "Seed for sampling planners and the simulation (default 1)");
   cmd->add_option("--policy", a->policy,

@@ -337,7 +337,7 @@ PYBIND11_MODULE(_ctap, m) {
         out->r = solve(out->scenario, o);
         return out;
       },
-      py::arg("scenario"), py::arg("planner") = "hybrid", py::arg("seed") = 1,
+      py::arg("scenario"), py::arg("planner") = "auto", py::arg("seed") = 1,
       py::arg("time_limit") = 0.0, py::arg("policy") = "", py::arg("linear_solver") = "ldl",
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
       py::arg("ipopt") = std::map<std::string, std::string>{},
@@ -384,7 +384,7 @@ PYBIND11_MODULE(_ctap, m) {
         }
         return to_python(summary);
       },
-      py::arg("suite") = "paper", py::arg("planners") = std::vector<std::string>{"opt"},
+      py::arg("suite") = "paper", py::arg("planners") = std::vector<std::string>{"auto", "opt"},
       py::arg("count") = 100, py::arg("seed") = 1, py::arg("jobs") = 1,
       py::arg("time_limit") = kBenchTimeLimit,
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit, py::arg("warmup") = true,

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include "api/api.hpp"
+#include "model/coltrans.hpp"
 #include "model/lower_bound.hpp"
 #include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
+#include "sampling/corridor.hpp"
 
 namespace ctap {
 namespace {
@@ -412,6 +414,60 @@ TEST(Planners, ColtransProblemsArePlannedAndJudged) {
   expect_planned_and_judged(dir + "window_2robots.yaml", "ompl");
   expect_planned_and_judged(dir + "forest_2robots.yaml", "opt-ompl");
   expect_planned_and_judged(dir + "empty_3robots.yaml", "hybrid");
+}
+
+}  // namespace
+}  // namespace ctap
+
+namespace ctap {
+namespace {
+
+const std::string kColtransDir = std::string(CTAP_SOURCE_DIR) + "/benchmarks/coltrans/";
+
+// The default planner through a forest whose straight line runs into poles: the route seed, then
+// the optimizer, judged in simulation (opt from the straight line reports it infeasible).
+TEST(Planners, TheDefaultPlannerSolvesAForestTheStraightLineCannotCross) {
+  const Scenario s = load_coltrans(kColtransDir + "forest_3robots.yaml");
+  ASSERT_FALSE(sampling::straight_line_clear(s));
+  const PlanResult r = solve(s);
+  EXPECT_EQ(r.planner, "auto");
+  expect_judged_success(r, s);
+  EXPECT_EQ(r.initial_guess.rfind("route", 0), 0u) << r.initial_guess;
+  PlanOptions named;
+  named.planner = "opt-route";
+  expect_judged_success(solve(s, named), s);
+}
+
+// A wall of poles whose every gap is narrower than a UAV with its margin: no way through, said at
+// once (no optimizer solve) with the passage named.
+TEST(Planners, AForestWithEveryGapTooNarrowEndsInfeasibleWithTheGap) {
+  Scenario s = load_coltrans(kColtransDir + "forest_3robots.yaml");
+  s.obstacles.clear();
+  for (int k = -8; k <= 8; ++k)
+    s.obstacles.push_back(Obstacle::cuboid({k * 0.35, 0.5, 0.0}, {0.1, 0.1, 3.0}));
+  for (const std::string name : {"auto", "opt-route"}) {
+    PlanOptions o;
+    o.planner = name;
+    const PlanResult r = solve(s, o);
+    EXPECT_FALSE(r.success);
+    EXPECT_EQ(r.status, PlanStatus::kInfeasible) << name << " " << to_string(r.status);
+    EXPECT_EQ(r.iterations, -1) << name;
+    EXPECT_NE(r.note.find("too narrow"), std::string::npos) << r.note;
+  }
+}
+
+// Where the straight line is clear, the default planner is the optimizer from it.
+TEST(Planners, TheDefaultPlannerTakesTheStraightLineWhereItIsClear) {
+  const Scenario s = load_coltrans(kColtransDir + "empty_4robots.yaml");
+  ASSERT_TRUE(sampling::straight_line_clear(s));
+  const PlanResult r = solve(s);
+  expect_judged_success(r, s);
+  EXPECT_EQ(r.initial_guess, "straight line");
+  PlanOptions opt;
+  opt.planner = "opt";
+  const PlanResult o = solve(s, opt);
+  EXPECT_EQ(r.iterations, o.iterations);
+  EXPECT_EQ(r.trajectory.platform.back(), o.trajectory.platform.back());
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 Plan a case, executed and judged in the MuJoCo simulation::
 
     import ctap
-    r = ctap.solve(ctap.realworld(), planner="hybrid")
+    r = ctap.solve(ctap.realworld(), planner="auto")
     print(r.success, r.status, r.trajectory.platform.shape)
 
 Scenarios come from ``ctap.realworld()``, ``ctap.load_scenario(path)`` (JSON, or a

@@ -119,7 +119,7 @@ def default_policy_path() -> str: ...
 def shipped_policy_paths() -> List[str]: ...
 def solve(
     scenario: ScenarioLike,
-    planner: str = "hybrid",
+    planner: str = "auto",
     seed: int = 1,
     time_limit: float = 0.0,
     policy: str = "",
@@ -131,7 +131,7 @@ def solve(
 ) -> Result: ...
 def bench(
     suite: Union[str, Sequence[ScenarioLike]] = "paper",
-    planners: Sequence[str] = ("opt",),
+    planners: Sequence[str] = ("auto", "opt"),
     count: int = 100,
     seed: int = 1,
     jobs: int = 1,

@@ -1,0 +1,35 @@
+// `opt-route`: the optimizer from the route seed (sampling/corridor.hpp): the way through found
+// first, the team's formation placed along it, then solved. Where no way exists it ends
+// `infeasible` at once, its note naming the passage that is too narrow.
+#pragma once
+
+#include <string>
+
+#include "optim/optimizer.hpp"
+#include "sampling/corridor.hpp"
+#include "sim/result.hpp"
+
+namespace ctap {
+
+// The route seed solved by the optimizer by `deadline` (the seed's search included).
+PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions options,
+                            sampling::CorridorOptions corridor, const Deadline& deadline);
+
+class RoutePlanner : public OfflinePlanner {
+ public:
+  // `time_limit_s`: of each plan() call (<= 0 or infinite: none)
+  RoutePlanner(optim::OptimizerOptions options, sampling::CorridorOptions corridor,
+               double time_limit_s)
+      : options_(std::move(options)), corridor_(corridor), time_limit_s_(time_limit_s) {}
+  std::string name() const override { return "opt-route"; }
+  PlanOutcome plan(const Scenario& scenario) override {
+    return plan_from_route(scenario, options_, corridor_, Deadline::after(time_limit_s_));
+  }
+
+ private:
+  optim::OptimizerOptions options_;
+  sampling::CorridorOptions corridor_;
+  double time_limit_s_;
+};
+
+}  // namespace ctap

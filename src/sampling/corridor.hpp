@@ -1,0 +1,50 @@
+// The route seed: how the platform gets through, found before the optimizer runs. A grid search
+// for the platform alone with the clearance the team needs, string-pulled, with the UAV formation
+// placed along it waypoint by waypoint. Where no way exists it says which passage is too narrow.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/scenario.hpp"
+#include "model/stopwatch.hpp"
+#include "model/trajectory.hpp"
+
+namespace ctap::sampling {
+
+struct CorridorOptions {
+  int max_cells = 60000;           // the search grid's cells (its spacing follows, >= min_cell)
+  double min_cell = 0.02;          // [m]
+  double waypoint_spacing = 0.05;  // [m] between the formation's placements along the route
+  double speed_margin = 0.85;      // time-parameterisation at this fraction of the limits
+  bool place_formation = true;     // false: the route alone (no guess)
+  Deadline deadline;
+};
+
+struct CorridorResult {
+  bool found = false;          // a route from start to target with the clearance the team needs
+  std::vector<Vec3> route;     // the platform's route, string-pulled
+  Trajectory guess;            // the team along the route, time-parameterised
+  int placements_invalid = 0;  // waypoints where no valid formation was found (guess kept)
+  double narrowest = 0.0;      // [m] the least excess clearance along the route (route_excess)
+  std::string reason;          // when not found: which passage is too narrow, and for whom
+  double time_s = 0.0;
+  bool out_of_time = false;
+};
+
+// The excess clearance of the platform at p, in metres beyond what the team needs there (negative:
+// no legal configuration passes p): the platform's planning radius from every obstacle; each
+// winch cable, anchor to p, its cable radius; and, from an obstacle that spans the UAVs' whole
+// height range (a pole or wall they cannot fly over), a UAV's planning radius horizontally, as
+// every UAV must pass through any gap that the platform passes.
+double route_excess(const Scenario& scenario, const Vec3& p);
+
+// The route seed for `scenario` (obstacles where they stand at t = 0).
+CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& options = {});
+
+// Whether the straight line start -> target is clear for the team: route_excess >= 0 and the
+// start's formation carried along it clear of every obstacle with the planning radii (sampled
+// every `step` m; no nearer than the start and target themselves are).
+bool straight_line_clear(const Scenario& scenario, double step = 0.02);
+
+}  // namespace ctap::sampling
