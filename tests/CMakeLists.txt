@@ -91,6 +91,10 @@ set_tests_properties(cli.viewer_in_a_browser PROPERTIES TIMEOUT 300)
 add_test(NAME cli.policy_guide
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_guide_check.py
                  $<TARGET_FILE:ctap> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/policy-guide)
+# the worked example of docs/scenario.md, extracted from the page, passes ctap check
+add_test(NAME docs.scenario_example
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_example.py
+                 $<TARGET_FILE:ctap> ${PROJECT_SOURCE_DIR}/docs/scenario.md)
 # ctap plan --video (MuJoCo frames through ffmpeg), and the message without ffmpeg
 add_test(NAME cli.plan_video COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)

@@ -1,5 +1,5 @@
 // Problem files of IMRCLab's coltrans-planning (a team of multirotors carrying a point-mass
-// payload on cables, no ground winches; format in ../shared/peers/coltrans/README.md) as ctap
+// payload on cables, no ground winches; docs/scenario.md, "coltrans-planning problems") as ctap
 // scenarios. The payload is the platform, its box the platform's workspace; the UAVs start where
 // the start's cable azimuths and elevations put them; the target is the goal's payload position
 // (the goal's angles are the configuration their planner ends in, not part of the problem).

@@ -73,6 +73,16 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
   return again;
 }
 
+PlanOutcome plan_from(const Scenario& scenario, const OptimizerOptions& options,
+                      const std::optional<Trajectory>& guess, const std::string& guess_name) {
+  const OptimizerResult r = optimize_with_restart(scenario, options, guess, guess_name);
+  PlanOutcome o = to_outcome(scenario, r);
+  // the transcription's knots fix the path and its speeds, not how velocities change at them:
+  // start and stop at rest, and turn no faster than the actuators can
+  if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);
+  return o;
+}
+
 PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   OptimizerOptions options = options_;
   options.deadline = Deadline::after(time_limit_s_);
@@ -86,11 +96,7 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
       guess_name = "straight line";
     }
   }
-  const OptimizerResult r = optimize_with_restart(scenario, options, guess, guess_name);
-  PlanOutcome o = to_outcome(scenario, r);
-  // the transcription's knots fix the path and its speeds, not how velocities change at them:
-  // start and stop at rest, and turn no faster than the actuators can
-  if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);
+  PlanOutcome o = plan_from(scenario, options, guess, guess_name);
   if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
   return o;
 }

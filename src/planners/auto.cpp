@@ -7,14 +7,6 @@ namespace ctap {
 
 namespace {
 
-PlanOutcome solve_from(const Scenario& scenario, const optim::OptimizerOptions& options,
-                       const std::optional<Trajectory>& guess, const std::string& name) {
-  const optim::OptimizerResult r = optim::optimize_with_restart(scenario, options, guess, name);
-  PlanOutcome o = optim::to_outcome(scenario, r);
-  if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);  // start and stop at rest
-  return o;
-}
-
 // why an attempt failed, for the note of the next
 std::string why(const PlanOutcome& o) {
   return o.initial_guess + " failed (" + (o.note.empty() ? o.solver_status : o.note) + ")";
@@ -34,18 +26,18 @@ PlanOutcome AutoPlanner::plan(const Scenario& scenario) {
   std::string note;
   bool tried_line = false;
   if (sampling::straight_line_clear(scenario)) {
-    PlanOutcome o = solve_from(scenario, options, std::nullopt, "straight line");
+    PlanOutcome o = optim::plan_from(scenario, options, std::nullopt, "straight line");
     if (o.ok || o.failure == PlanStatus::kTimeLimit) return o;
     note = why(o);
     tried_line = true;
   }
-  PlanOutcome o = plan_from_route(scenario, options, corridor_, deadline);
+  bool no_way = false;
+  PlanOutcome o = plan_from_route(scenario, options, corridor_, deadline, &no_way);
   if (o.ok || o.failure == PlanStatus::kTimeLimit) return noted(o, note);
-  if (o.failure == PlanStatus::kInfeasible && o.iterations < 0)
-    return noted(o, note);  // the route search found no way through: there is none to seed
+  if (no_way) return noted(o, note);  // the route search showed there is no way through
   note = note.empty() ? why(o) : note + "; " + why(o);
   if (!tried_line) {
-    o = solve_from(scenario, options, std::nullopt, "straight line");
+    o = optim::plan_from(scenario, options, std::nullopt, "straight line");
     if (o.ok || o.failure == PlanStatus::kTimeLimit) return noted(o, note);
     note += "; " + why(o);
   }
@@ -56,7 +48,7 @@ PlanOutcome AutoPlanner::plan(const Scenario& scenario) {
     if (sr.out_of_time) o.failure = PlanStatus::kTimeLimit;
     return noted(o, note + "; the sampling planner found no path");
   }
-  return noted(solve_from(scenario, options, sr.trajectory, "ompl"), note);
+  return noted(optim::plan_from(scenario, options, sr.trajectory, "ompl"), note);
 }
 
 }  // namespace ctap

@@ -1,6 +1,7 @@
 // `opt-route`: the optimizer from the route seed (sampling/corridor.hpp): the way through found
 // first, the team's formation placed along it, then solved. Where no way exists it ends
-// `infeasible` at once, its note naming the passage that is too narrow.
+// `infeasible` at once, its note naming the passage that is too narrow; where the search is
+// inconclusive (a passage narrower than its grid can tell), from the straight line instead.
 #pragma once
 
 #include <string>
@@ -11,9 +12,12 @@
 
 namespace ctap {
 
-// The route seed solved by the optimizer by `deadline` (the seed's search included).
+// The route seed solved by the optimizer by `deadline` (the seed's search included). Without a
+// seed: `infeasible` with the search's reason, and `*no_way` (when given) says whether the search
+// showed there is no way (else it was inconclusive or out of time).
 PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions options,
-                            sampling::CorridorOptions corridor, const Deadline& deadline);
+                            sampling::CorridorOptions corridor, const Deadline& deadline,
+                            bool* no_way = nullptr);
 
 class RoutePlanner : public OfflinePlanner {
  public:
@@ -22,9 +26,7 @@ class RoutePlanner : public OfflinePlanner {
                double time_limit_s)
       : options_(std::move(options)), corridor_(corridor), time_limit_s_(time_limit_s) {}
   std::string name() const override { return "opt-route"; }
-  PlanOutcome plan(const Scenario& scenario) override {
-    return plan_from_route(scenario, options_, corridor_, Deadline::after(time_limit_s_));
-  }
+  PlanOutcome plan(const Scenario& scenario) override;
 
  private:
   optim::OptimizerOptions options_;

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <sstream>
 
@@ -27,21 +28,30 @@ double horizontal_distance(const Vec3& p, const Aabb& box) {
   return std::hypot(dx, dy);
 }
 
-// route_excess against one obstacle
-double excess_from(const RobotParams& robot, const Obstacle& o, const Vec3& p) {
-  double e = o.distance(p) - robot.planning.platform;
+// route_excess against one obstacle, or `cap` when it cannot be less (bounds on the distances
+// from the obstacle's box skip the exact ones)
+double excess_from(const RobotParams& robot, const Obstacle& o, const Vec3& p, double cap = 1e9) {
   const Aabb& box = o.bounds();
+  double e = cap;
+  if (point_box_distance(p, box) - robot.planning.platform < e)
+    e = std::min(e, o.distance(p) - robot.planning.platform);
   if (spans_uav_height(robot, box))
     e = std::min(e, horizontal_distance(p, box) - robot.planning.uav);
-  for (const Vec3& g : robot.ground_anchors)
-    e = std::min(e, segment_box_distance(g, p, box) - robot.planning.cable);
+  for (const Vec3& g : robot.ground_anchors) {
+    // the segment's own box against the obstacle's: no nearer than that
+    const Aabb seg{g.cwiseMin(p), g.cwiseMax(p)};
+    const Vec3 gap = (box.lo - seg.hi).cwiseMax(seg.lo - box.hi).cwiseMax(Vec3::Zero());
+    if (gap.norm() - robot.planning.cable < e)
+      e = std::min(e, segment_box_distance(g, p, box) - robot.planning.cable);
+  }
   return e;
 }
 
 // The search grid over a region of the platform's box, clearances computed when first asked for.
 class Grid {
  public:
-  Grid(const Scenario& s, const CorridorOptions& options) : scenario_(s) {
+  // `cap`: excess clearances beyond it are not needed (they count as `cap`)
+  Grid(const Scenario& s, const CorridorOptions& options, double cap) : scenario_(s), cap_(cap) {
     const RobotParams& robot = s.robot;
     // the start's and target's box, widened by a margin for detours
     Vec3 lo = s.start.cwiseMin(s.target), hi = s.start.cwiseMax(s.target);
@@ -93,9 +103,10 @@ class Grid {
     if (std::isnan(e)) e = static_cast<float>(excess_at(point(i)));
     return e;
   }
+  // route_excess at p, at most `cap_` (beyond it the search does not look)
   double excess_at(const Vec3& p) const {
-    double e = 1e9;
-    for (const Obstacle* o : obstacles_) e = std::min(e, excess_from(scenario_.robot, *o, p));
+    double e = cap_;
+    for (const Obstacle* o : obstacles_) e = std::min(e, excess_from(scenario_.robot, *o, p, e));
     return e;
   }
   // the obstacles nearest p, by their index in the scenario
@@ -111,6 +122,7 @@ class Grid {
 
  private:
   const Scenario& scenario_;
+  double cap_;
   Vec3 lo_;
   double cell_ = 0.02;
   int n_[3] = {1, 1, 1};
@@ -327,33 +339,56 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
   for (const Vec3& a : start_aerial)
     spread = std::max(spread, Vec3(a - scenario.start).head<2>().norm());
   spread = std::clamp(spread, 0.05, 0.5);
-  Grid grid(scenario, options);
   const double reach = spread + robot.planning.uav + robot.planning.platform;
-  const Need need{scenario.start, scenario.target,
-                  route_excess(scenario, scenario.start) - grid.cell(),
-                  route_excess(scenario, scenario.target) - grid.cell(), reach};
-  bool out_of_time = false;
-  const std::vector<int> cells = search(grid, scenario, need, options.deadline, &out_of_time);
-  if (cells.empty()) {
+  // the search on the grid, and where it finds no way by less than the grid's resolution once
+  // more on one of half the spacing: a passage narrower than a cell may still be there
+  CorridorOptions fine = options;
+  std::unique_ptr<Grid> grid_at;
+  std::vector<int> cells;
+  for (int level = 0; level < 2; ++level) {
+    grid_at = std::make_unique<Grid>(scenario, fine, spread);
+    Grid& grid = *grid_at;
+    const Need need{scenario.start, scenario.target,
+                    route_excess(scenario, scenario.start) - grid.cell(),
+                    route_excess(scenario, scenario.target) - grid.cell(), reach};
+    bool out_of_time = false;
+    cells = search(grid, scenario, need, options.deadline, &out_of_time);
+    if (!cells.empty()) break;
     result.out_of_time = out_of_time;
     if (out_of_time) {
       result.reason = "the route search stopped at the time limit";
       return finish();
     }
     const auto [least, where] = widest_bottleneck(grid, scenario, need);
-    std::ostringstream os;
-    os.precision(3);
-    os << "no way through: the widest passage from start to target is " << -least
-       << " m too narrow at (" << where.x() << ", " << where.y() << ", " << where.z()
-       << "), between obstacles";
-    for (int k : grid.nearest_obstacles(where, 2)) os << " " << k;
-    os << " (the platform needs " << robot.planning.platform << " m of clearance";
-    if (robot.n_aerial() > 0) os << ", a UAV " << robot.planning.uav << " m beside a pole or wall";
-    if (robot.n_ground() > 0) os << ", each winch cable " << robot.planning.cable << " m";
-    os << ")";
-    result.reason = os.str();
-    return finish();
+    // the excess is 1-Lipschitz: a way with excess >= 0 passes within half a cell diagonal of
+    // grid points whose excess is at least minus that
+    result.no_way = least < -0.87 * grid.cell();
+    if (result.no_way || level == 1) {
+      std::ostringstream os;
+      os.precision(3);
+      if (result.no_way)
+        os << "no way through: the widest passage from start to target is " << -least
+           << " m too narrow";
+      else
+        os << "no way found: the widest passage from start to target is " << -least
+           << " m too narrow on the route search's grid, within its resolution (" << grid.cell()
+           << " m)";
+      os << " at (" << where.x() << ", " << where.y() << ", " << where.z() << "), near obstacle";
+      const std::vector<int> near = grid.nearest_obstacles(where, 2);
+      if (near.size() > 1) os << "s";
+      for (size_t k = 0; k < near.size(); ++k) os << (k ? " and " : " ") << near[k];
+      os << " (the platform needs " << robot.planning.platform << " m of clearance";
+      if (robot.n_aerial() > 0)
+        os << ", a UAV " << robot.planning.uav << " m beside a pole or wall";
+      if (robot.n_ground() > 0) os << ", each winch cable " << robot.planning.cable << " m";
+      os << ")";
+      result.reason = os.str();
+      return finish();
+    }
+    fine.min_cell = 0.5 * grid.cell();
+    fine.max_cells = 8 * options.max_cells;
   }
+  Grid& grid = *grid_at;
   std::vector<Vec3> path;
   std::vector<double> excess;
   for (int i : cells) {
@@ -411,6 +446,10 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
   cushioned.planning.cable += 0.01;
   std::vector<Configuration> configs{scenario.start_configuration()};
   Vec3 heading = overall;
+  double longest = 0.0;
+  for (double l : robot.aerial_cable_lengths) longest = std::max(longest, l);
+  const double reach_uav = longest + cushioned.planning.uav + cushioned.planning.cable + 0.1;
+  const double reach_cable = cushioned.planning.cable + 0.1;
   const int look = std::max(1, static_cast<int>(std::lround(0.2 / options.waypoint_spacing)));
   for (int k = 1; k < n; ++k) {
     const Vec3 p = waypoints[k];
@@ -428,13 +467,20 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
       }
       q.aerial.push_back(p + L * u);
     }
+    // the obstacles a body can reach here: near the UAVs' spheres or a winch cable
+    std::vector<Obstacle> near;
+    for (const Obstacle& o : scenario.obstacles) {
+      bool close = point_box_distance(p, o.bounds()) <= reach_uav;
+      for (size_t j = 0; j < robot.ground_anchors.size() && !close; ++j)
+        close = segment_box_distance(robot.ground_anchors[j], p, o.bounds()) <= reach_cable;
+      if (close) near.push_back(o);
+    }
     const auto valid = [&](const Configuration& c) {
-      return check_configuration(robot, scenario.obstacles, c, robot.planning,
-                                 robot.planning_tension_fraction)
+      return check_configuration(robot, near, c, robot.planning, robot.planning_tension_fraction)
           .valid(1e-6);
     };
     if (!valid(q)) {
-      const RepairResult rep = repair_configuration(cushioned, scenario.obstacles, q, true);
+      const RepairResult rep = repair_configuration(cushioned, near, q, true);
       if (rep.valid || valid(rep.q))
         q = rep.q;
       else

@@ -27,7 +27,10 @@ struct CorridorResult {
   Trajectory guess;            // the team along the route, time-parameterised
   int placements_invalid = 0;  // waypoints where no valid formation was found (guess kept)
   double narrowest = 0.0;      // [m] the least excess clearance along the route (route_excess)
-  std::string reason;          // when not found: which passage is too narrow, and for whom
+  // not found, and shown: every way's narrowest passage is too narrow by more than the grid's
+  // resolution (else the search is inconclusive: no way found on its grid)
+  bool no_way = false;
+  std::string reason;  // when not found: which passage is too narrow, and for whom
   double time_s = 0.0;
   bool out_of_time = false;
 };

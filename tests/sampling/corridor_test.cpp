@@ -60,12 +60,20 @@ TEST(Corridor, NamesTheGapWhereEveryGapIsTooNarrow) {
   const Scenario s = wall_of_poles(0.25);
   const CorridorResult r = corridor_guess(s);
   EXPECT_FALSE(r.found);
+  EXPECT_TRUE(r.no_way);
   EXPECT_FALSE(r.out_of_time);
+  EXPECT_NE(r.reason.find("no way through"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("too narrow"), std::string::npos) << r.reason;
-  EXPECT_NE(r.reason.find("between obstacles"), std::string::npos) << r.reason;
-  // 0.4 m gaps do
+  // the gap next to the straight line's pole (poles 7 and 8 stand at x = -0.35 and 0)
+  EXPECT_NE(r.reason.find("near obstacles 7 and 8"), std::string::npos) << r.reason;
+  // 0.4 m gaps do; 0.29 m gaps, 5 mm too narrow on either side, are below the grid's
+  // resolution: no way found, but none shown either
   const CorridorResult wide = corridor_guess(wall_of_poles(0.4));
   EXPECT_TRUE(wide.found) << wide.reason;
+  const CorridorResult close = corridor_guess(wall_of_poles(0.29));
+  EXPECT_FALSE(close.found);
+  EXPECT_FALSE(close.no_way) << close.reason;
+  EXPECT_NE(close.reason.find("within its resolution"), std::string::npos) << close.reason;
 }
 
 TEST(Corridor, TheExcessClearanceCountsPolesForUavsAndBoxesForThePlatform) {
