@@ -142,12 +142,14 @@ RepairResult repair_configuration(const RobotParams& robot, const std::vector<Ob
   const Limits limits{&robot, 10.0};
   add_auto(limits, limits.residuals());
   const ClearanceResidual clr{&robot, &obstacles, 10.0};
-  auto* ccost = new ceres::DynamicNumericDiffCostFunction<ClearanceResidual, ceres::CENTRAL>(
-      new ClearanceResidual(clr));
-  ccost->AddParameterBlock(3);
-  ccost->AddParameterBlock(3 * na);
-  ccost->SetNumResiduals(clr.residuals());
-  problem.AddResidualBlock(ccost, nullptr, p.data(), a.data());
+  if (clr.residuals() > 0) {  // (none without obstacles)
+    auto* ccost = new ceres::DynamicNumericDiffCostFunction<ClearanceResidual, ceres::CENTRAL>(
+        new ClearanceResidual(clr));
+    ccost->AddParameterBlock(3);
+    ccost->AddParameterBlock(3 * na);
+    ccost->SetNumResiduals(clr.residuals());
+    problem.AddResidualBlock(ccost, nullptr, p.data(), a.data());
+  }
   // stay near the given configuration
   auto* anchor = new ceres::DynamicNumericDiffCostFunction<Anchor>(new Anchor{a, 0.05});
   anchor->AddParameterBlock(3 * na);

@@ -103,6 +103,16 @@ TEST(Repair, MovesAUavOutOfTheBuilding) {
       << check_configuration(s.robot, s.obstacles, r.q, s.robot.planning).reason(s.robot);
 }
 
+// Without obstacles there is no clearance to repair, only the cables and tensions (once a Ceres
+// check failure: a cost with no residuals).
+TEST(Repair, RepairsWithoutObstacles) {
+  const Scenario s = realworld_scenario();
+  Configuration q = s.start_configuration();
+  q.aerial[0] += Vec3(0.0, 0.2, -0.1);  // off its cable sphere
+  const RepairResult r = repair_configuration(s.robot, {}, q, true);
+  EXPECT_TRUE(r.valid) << check_configuration(s.robot, {}, r.q, s.robot.planning).reason(s.robot);
+}
+
 // A scene with one low box between the platform's path and winch 0's anchor at (1.5, 0, 0).
 Scenario box_beside_the_way(double height) {
   Scenario s;
