@@ -40,6 +40,8 @@ add_test(NAME cli.compare_default COMMAND ctap compare --out ${CMAKE_CURRENT_BIN
 set_tests_properties(cli.compare_default PROPERTIES PASS_REGULAR_EXPRESSION "paths.svg")
 add_test(NAME cli.bad_input COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input.cmake)
+add_test(NAME cli.bad_flags COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_flags.cmake)
 add_test(NAME cli.paper_suite_checks COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/suite_check.cmake)
 add_test(NAME cli.bench_ompl_log COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>

@@ -56,6 +56,12 @@ Suite bench_suite(const BenchSpec& spec) {
     return sampling::generate_forest_suite(spec.count, spec.seed, "paper");
   if (const std::optional<int> boxes = clutter_boxes(spec.suite))
     return generate_clutter_suite(spec.count, *boxes, spec.seed);
+  std::error_code ec;
+  if (!std::filesystem::exists(spec.suite, ec))
+    throw InputError(
+        "suite: expected paper, realworld, dynamic, failure, noise, clutterN (N "
+        "boxes), validation, forest, forest-paper or a suite file, got '" +
+        spec.suite + "' (no such file)");
   return load_scenarios(spec.suite);
 }
 

@@ -166,17 +166,18 @@ void add_bench(CLI::App& app) {
   cmd->callback([a, merge] {
     if (merge->parsed()) return;
     BenchSpec& spec = a->spec;
-    spec.planners = split(a->planners, ',');
+    spec.planners = planner_list(a->planners, "--planners");
     if (!a->shard.empty()) parse_shard(a->shard, spec);
     spec.ipopt = ipopt_pairs(a->ipopt);
     // shards write beside each other, for `ctap bench merge OUT/shard-*`
     const std::string out =
         spec.shards > 1 ? a->out + "/shard-" + std::to_string(spec.shard) : a->out;
+    make_output_folder(out, "--out");
     auto viewer_file = [](int index, const std::string& planner) {
       return "viewer/case-" + std::to_string(index) + "-" + planner + ".html";
     };
     if (a->html) {
-      std::filesystem::create_directories(out + "/viewer");
+      make_output_folder(out + "/viewer", "--out");
       spec.on_result = [out, viewer_file](int index, const Scenario& s, const PlanResult& r) {
         write_text_file_atomic(out + "/" + viewer_file(index, r.planner),
                                viewer_html(s, {{r.planner, &r}}, r.planner + " on " + s.name));

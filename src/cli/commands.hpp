@@ -23,6 +23,13 @@ inline std::vector<std::pair<std::string, std::string>> ipopt_pairs(
   }
   return out;
 }
+// `--planners a,b,c`: the names in order; InputError naming `flag` for an empty list or entry, an
+// unknown planner (with the known ones) or one named twice.
+std::vector<std::string> planner_list(const std::string& text, const std::string& flag);
+// An output folder, created before any planning; InputError naming `flag` and the folder when it
+// cannot be (a file of that name, no permission, an empty name).
+void make_output_folder(const std::string& dir, const std::string& flag);
+
 inline const char* kInflationHelp =
     "Learned planners: the agents see obstacles this many metres larger on every side";
 inline const char* kInflationTopHelp = "Learned planners: ... and this many metres higher";

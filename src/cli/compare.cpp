@@ -33,18 +33,14 @@ void add_compare(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "Seed (default 1)");
   cmd->add_flag("--no-png", a->no_png, "Skip the MuJoCo frames");
   cmd->callback([a] {
+    const std::vector<std::string> names = planner_list(a->planners, "--planners");
+    make_output_folder(a->out, "--out");
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
-    std::filesystem::create_directories(a->out);
     std::vector<NamedTrajectory> paths;
     std::vector<std::pair<std::string, PlanResult>> results;  // for the viewer
     std::ostringstream table;  // the table again, as HTML beside the viewer
     table << "<table><tr><th>planner</th><th>status</th><th>time [s]</th><th>path [m]</th>"
              "<th>path / bound</th><th>T / rating</th></tr>";
-    std::vector<std::string> names;
-    {
-      std::stringstream list(a->planners);
-      for (std::string name; std::getline(list, name, ',');) names.push_back(name);
-    }
     PlanOptions base;
     base.seed = a->seed;
     base.policy = a->policy;
