@@ -7,6 +7,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <sstream>
 
@@ -129,21 +131,37 @@ class PyEnv {
     else if (backend != "quasi_static")
       throw InputError("MultiAgentEnv: backend: expected quasi_static or mujoco, got \"" + backend +
                        "\"");
+    if (!(time_limit > 0.0 && std::isfinite(time_limit)))
+      throw InputError("MultiAgentEnv: time_limit: expected simulated seconds > 0, got " +
+                       py::repr(py::float_(time_limit)).cast<std::string>());
     c.time_limit = time_limit;
     c.end_on_overload = end_on_overload;
     env_ = std::make_unique<MultiAgentEnv>(s.robot, c);
   }
   const std::vector<std::string>& agents() const { return env_->agents(); }
+  // PettingZoo's `agents`: the agents still acting, none before reset() and after the episode
+  std::vector<std::string> live_agents() const {
+    return done_ ? std::vector<std::string>{} : agents();
+  }
   int observation_size() const { return env_->observation_size(); }
   int action_size(const std::string& agent) const { return env_->action_size(index(agent)); }
 
   py::tuple reset(std::uint64_t seed, const py::object& scenario) {
     if (!scenario.is_none()) scenario_ = scenario_from(scenario);
     const auto obs = env_->reset(scenario_, seed);
+    done_ = false;
     return py::make_tuple(observations(obs), infos(nullptr));
   }
 
   py::tuple step(const py::dict& actions) {
+    if (done_)
+      throw InputError(
+          "MultiAgentEnv.step: no agent is acting (the episode ended, or reset() was not called)");
+    for (const auto& item : actions) {
+      const std::string key = py::str(item.first);
+      if (std::find(agents().begin(), agents().end(), key) == agents().end())
+        throw InputError("actions: no agent \"" + key + "\" (the agents: " + agent_list() + ")");
+    }
     std::vector<Eigen::VectorXf> a;
     for (int k = 0; k < env_->num_agents(); ++k) {
       const std::string& name = agents()[k];
@@ -151,6 +169,8 @@ class PyEnv {
         throw py::type_error("actions: expected one array per agent, missing \"" + name + "\"");
       a.push_back(
           vector_of(actions[py::str(name)], env_->action_size(k), "actions[\"" + name + "\"]"));
+      if (!a.back().allFinite())
+        throw InputError("actions[\"" + name + "\"]: expected finite numbers");
     }
     EnvStep st;
     {
@@ -158,18 +178,26 @@ class PyEnv {
       st = env_->step(a);
     }
     py::dict rewards, terminations, truncations;
+    bool all_done = true;
     for (int k = 0; k < env_->num_agents(); ++k) {
       const py::str name(agents()[k]);
       rewards[name] = st.rewards[k];
       terminations[name] = static_cast<bool>(st.terminated[k]);
       truncations[name] = static_cast<bool>(st.truncated[k]);
+      all_done = all_done && (st.terminated[k] || st.truncated[k]);
     }
+    done_ = all_done;
     return py::make_tuple(observations(st.observations), rewards, terminations, truncations,
                           infos(&st.info));
   }
   py::array_t<float> state() const { return array_of(env_->state()); }
 
  private:
+  std::string agent_list() const {
+    std::string out;
+    for (const std::string& n : agents()) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  }
   int index(const std::string& agent) const {
     for (int k = 0; k < env_->num_agents(); ++k)
       if (agents()[k] == agent) return k;
@@ -199,6 +227,7 @@ class PyEnv {
   }
   Scenario scenario_;
   std::unique_ptr<MultiAgentEnv> env_;
+  bool done_ = true;
 };
 
 }  // namespace
@@ -438,7 +467,9 @@ PYBIND11_MODULE(_ctap, m) {
            "policy: observe in that policy's layout and, for a residual policy, take actions as "
            "corrections to its guide (default: the current layout, no guide)")
       .def_property_readonly("possible_agents", &PyEnv::agents)
-      .def_property_readonly("agents", &PyEnv::agents)
+      .def_property_readonly("agents", &PyEnv::live_agents,
+                             "The agents still acting: all after reset(), none once the episode "
+                             "has ended")
       .def_property_readonly("observation_size", &PyEnv::observation_size)
       .def("action_size", &PyEnv::action_size, py::arg("agent"))
       .def("reset", &PyEnv::reset, py::arg("seed") = 1, py::arg("scenario") = py::none(),

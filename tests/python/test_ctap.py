@@ -184,3 +184,39 @@ def test_coltrans_files_and_generators():
     assert s.n_aerial == 2 and s.n_ground == 0 and s.obstacle_count == 2
     assert len(ctap.clutter_suite(2, 8, 1)) == 2
     assert "hybrid" in ctap.planner_names()
+
+
+def test_pettingzoo_loop_ends_when_the_agents_are_done():
+    env = ctap.MultiAgentEnv(ctap.realworld(), time_limit=1.0)
+    assert env.agents == []  # before reset
+    obs, infos = env.reset(seed=2)
+    assert env.agents == env.possible_agents == ["aerial_0", "aerial_1", "ground"]
+    steps = 0
+    while env.agents:  # PettingZoo's standard parallel loop
+        actions = {a: env.action_space(a).sample() for a in env.agents}
+        obs, rewards, terminations, truncations, infos = env.step(actions)
+        steps += 1
+        assert steps <= 11
+    assert any(truncations.values()) or any(terminations.values())
+    with pytest.raises(ValueError, match="no agent is acting"):
+        env.step({a: np.zeros(env.action_size(a)) for a in env.possible_agents})
+
+
+def test_environment_spaces_and_bad_actions():
+    env = ctap.MultiAgentEnv(ctap.realworld())
+    env.reset(seed=1)
+    space = env.action_space("aerial_0")
+    assert space.shape == (3,) and float(space.low.min()) == -1.0 and float(space.high.max()) == 1.0
+    assert env.action_space("ground").shape == (2,)
+    assert env.observation_space("ground").shape == (env.observation_size,)
+    with pytest.raises(ValueError, match='no agent "aerial_7"'):
+        env.action_space("aerial_7")
+    zeros = {a: np.zeros(env.action_size(a)) for a in env.possible_agents}
+    with pytest.raises(ValueError, match=r'actions\["aerial_1"\]: expected finite numbers'):
+        env.step({**zeros, "aerial_1": np.array([0.0, np.nan, 0.0])})
+    with pytest.raises(ValueError, match='no agent "aerial_9"'):
+        env.step({**zeros, "aerial_9": np.zeros(3)})
+    env.step(zeros)  # still acting after the refused steps
+    for bad in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="time_limit: expected simulated seconds > 0"):
+            ctap.MultiAgentEnv(ctap.realworld(), time_limit=bad)
