@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -269,6 +270,8 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   const double limit = options.time_limit_s;
   if (!(limit >= 0.0))  // NaN too
     throw InputError("--time-limit: expected seconds >= 0 (0: none), got " + std::to_string(limit));
+  if (!(options.sampler.time_limit > 0.0 && std::isfinite(options.sampler.time_limit)))
+    throw InputError("ompl_time: expected seconds > 0 for the sampling planner's budget");
   if (options.planner == "auto")
     return std::make_unique<AutoPlanner>(options.optimizer, sampling::CorridorOptions{}, sampler,
                                          limit);

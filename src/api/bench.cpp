@@ -166,14 +166,32 @@ PlanOptions run_options(const BenchSpec& spec, const std::string& p, int i, cons
 
 }  // namespace
 
-nlohmann::json run_bench(const BenchSpec& spec,
-                         const std::function<void(int, int, const std::string&)>& progress,
-                         const BenchJournal& journal) {
+void validate(const BenchSpec& spec) {
+  if (spec.count < 1 || spec.count > static_cast<int>(kMaxScenarios))
+    throw InputError("count: expected 1 to " + std::to_string(kMaxScenarios) + " cases, got " +
+                     std::to_string(spec.count));
+  if (spec.jobs < 1 || spec.jobs > 256)
+    throw InputError("jobs: expected 1 to 256 threads, got " + std::to_string(spec.jobs));
+  if (spec.planners.empty()) throw InputError("planners: expected at least one planner");
+  for (size_t i = 0; i < spec.planners.size(); ++i)
+    for (size_t j = 0; j < i; ++j)
+      if (spec.planners[i] == spec.planners[j])
+        throw InputError("planners: '" + spec.planners[i] + "' named twice");
+  if (!(spec.time_limit_s >= 0.0))  // NaN too
+    throw InputError("time_limit: expected seconds >= 0 (0: none)");
+  if (!(spec.ompl_time_s > 0.0 && std::isfinite(spec.ompl_time_s)))
+    throw InputError("ompl_time: expected seconds > 0");
   for (const std::string& p : spec.planners) {
     PlanOptions probe;
     probe.planner = p;
     make_planner(probe);  // rejects unknown names before any work
   }
+}
+
+nlohmann::json run_bench(const BenchSpec& spec,
+                         const std::function<void(int, int, const std::string&)>& progress,
+                         const BenchJournal& journal) {
+  validate(spec);
   const auto t0 = std::chrono::steady_clock::now();
   const Suite suite = bench_suite(spec);
   std::vector<int> mine;

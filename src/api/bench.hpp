@@ -50,6 +50,11 @@ struct BenchSpec {
   std::function<void(int, const Scenario&, const PlanResult&)> on_result;
 };
 
+// Throws InputError naming the field (count, jobs, planners, ...) and what was expected when a
+// value is out of its range; run_bench calls it first, so the command line and Python alike get
+// the same answer.
+void validate(const BenchSpec& spec);
+
 // N of a "clutterN" suite name (at most 4 digits), else nullopt.
 std::optional<int> clutter_boxes(const std::string& suite);
 // The suite's scenarios (every one, before sharding).

@@ -61,7 +61,18 @@ std::optional<Scenario> random_case(Rng& rng, int index, const CaseRanges& range
   return s;
 }
 
+namespace {
+
+void check_count(int count, const std::string& suite) {
+  if (count < 1 || count > static_cast<int>(kMaxScenarios))
+    throw InputError(suite + " suite: count: expected 1 to " + std::to_string(kMaxScenarios) +
+                     " cases, got " + std::to_string(count));
+}
+
+}  // namespace
+
 Suite generate_paper_suite(int count, std::uint64_t seed) {
+  check_count(count, "paper");
   Suite suite;
   suite.name = "paper";
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
@@ -110,6 +121,7 @@ std::optional<Scenario> clutter_case(Rng& rng, int index, int boxes) {
 }
 
 Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed) {
+  check_count(count, "clutter");
   if (boxes < 0 || boxes > static_cast<int>(kMaxObstacles))
     throw InputError("clutter suite: expected 0 to " + std::to_string(kMaxObstacles) +
                      " boxes, got " + std::to_string(boxes));
@@ -239,6 +251,7 @@ SceneRanges validation_ranges() {
 }
 
 Suite generate_validation_suite(int count, std::uint64_t seed, const RobotParams& robot) {
+  check_count(count, "validation");
   Suite suite;
   suite.name = "validation";
   SceneRanges ranges = validation_ranges();

@@ -58,6 +58,9 @@ Suite generate_forest_suite(int count, std::uint64_t seed, const std::string& te
   const std::vector<std::string> teams = forest_team_names();
   if (std::find(teams.begin(), teams.end(), team) == teams.end())
     throw InputError("forest suite: expected a team of uavs or paper, got '" + team + "'");
+  if (count < 1 || count > static_cast<int>(kMaxScenarios))
+    throw InputError("forest suite: count: expected 1 to " + std::to_string(kMaxScenarios) +
+                     " cases, got " + std::to_string(count));
   Suite suite;
   suite.name = team == "paper" ? "forest-paper" : "forest";
   const bool uavs = team == "uavs";

@@ -220,3 +220,24 @@ def test_environment_spaces_and_bad_actions():
     for bad in (0.0, -1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="time_limit: expected simulated seconds > 0"):
             ctap.MultiAgentEnv(ctap.realworld(), time_limit=bad)
+
+
+def test_python_refuses_what_the_command_line_refuses():
+    for count in (-1, 0, 10**9):
+        with pytest.raises(ValueError, match="paper suite: count: expected 1 to 100000"):
+            ctap.paper_suite(count)
+    cases = ctap.paper_suite(2)
+    with pytest.raises(ValueError, match="count: expected 1 to"):
+        ctap.bench("paper", count=0)
+    for jobs in (0, -3):
+        with pytest.raises(ValueError, match="jobs: expected 1 to 256"):
+            ctap.bench(cases, jobs=jobs)
+    with pytest.raises(ValueError, match="planners: expected at least one planner"):
+        ctap.bench(cases, planners=[])
+    with pytest.raises(ValueError, match="planners: 'opt' named twice"):
+        ctap.bench(cases, planners=["opt", "opt"])
+    for t in (0.0, -5.0):
+        with pytest.raises(ValueError, match="ompl_time: expected seconds > 0"):
+            ctap.solve(cases[0], planner="ompl", ompl_time=t)
+        with pytest.raises(ValueError, match="ompl_time: expected seconds > 0"):
+            ctap.bench(cases, planners=["ompl"], ompl_time=t)
