@@ -64,7 +64,7 @@ done
 # robots (benchmarks/coltrans/), imported
 if [ "$only" = all ] || [ "$only" = coltrans ]; then
   mkdir -p out
-  "$ctap" import coltrans ../shared/peers/coltrans/*.yaml benchmarks/coltrans/*.yaml \
+  "$ctap" import coltrans benchmarks/coltrans/*.yaml \
     --out out/coltrans.json 2>/dev/null
 fi
 CASES=1 run coltrans --suite out/coltrans.json --planners auto,opt,opt-route,opt-ompl,ompl,hybrid

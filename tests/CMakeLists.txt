@@ -93,6 +93,9 @@ set_tests_properties(cli.viewer_in_a_browser PROPERTIES TIMEOUT 300)
 add_test(NAME cli.policy_guide
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_guide_check.py
                  $<TARGET_FILE:ctap> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/policy-guide)
+# no file sends a reader outside the repository for what ctap does
+add_test(NAME docs.no_outside_references
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_outside_references.cmake)
 # the worked example of docs/scenario.md, extracted from the page, passes ctap check
 add_test(NAME docs.scenario_example
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/doc_example.py

@@ -66,7 +66,8 @@ SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams
 // suite) and "scenario" (its name).
 nlohmann::json run_record(int index, const Scenario& s, const PlanResult& r);
 
-// The summary of interface.md from run records (any order; sorted by case, then planner order).
+// The summary (docs/cli.md, "Outputs") from run records (any order; sorted by case, then planner
+// order).
 nlohmann::json summarize(const BenchSpec& spec, nlohmann::json runs, double wall_time_s);
 
 // Where finished runs are kept while a bench runs, so that a killed run can be resumed: each

@@ -53,8 +53,8 @@ ConfigurationCheck check_configuration(const RobotParams& robot,
                                        const Configuration& q, const BodyRadii& radii,
                                        double tension_fraction = 1.0);
 
-// The default UAV placement of interface.md: UAV i at p + L_i (sin30 cos phi_i, sin30 sin phi_i,
-// cos30), phi_i = 90 deg + i 360 deg / n_a.
+// The default UAV placement (docs/scenario.md, start_aerial): UAV i at p + L_i (sin30 cos phi_i,
+// sin30 sin phi_i, cos30), phi_i = 90 deg + i 360 deg / n_a.
 std::vector<Vec3> default_aerial_placement(const RobotParams& robot, const Vec3& platform);
 
 // A valid UAV placement for a given platform position (planning radii), the one with the most

@@ -1,4 +1,5 @@
-// Robot parameters of a CTAP: actuators, cables, limits, radii. Defaults are model.md section 1.
+// Robot parameters of a CTAP: actuators, cables, limits, radii. Defaults: docs/scenario.md, "Robot
+// keys".
 #pragma once
 
 #include <algorithm>
@@ -28,7 +29,7 @@ struct RobotParams {
   double tension_min = 0.2;          // all cables [N]
   double tension_max_aerial = 5.0;   // [N]
   double tension_max_ground = 10.0;  // [N]
-  // The winch law (model.md section 5): tension = clamp(t_ff + k_p (l - l_cmd) +
+  // The winch law (docs/model.md section 6): tension = clamp(t_ff + k_p (l - l_cmd) +
   // k_d (dl/dt - dl_cmd/dt), tension_min, tension_max_ground), l the cable's length, l_cmd the
   // commanded length.
   // 500 N/m: 2 mm of length error per newton of tension error (tracking within a few mm);

@@ -1,4 +1,4 @@
-// Scenarios and suites: the files users write (interface.md), with strict validation.
+// Scenarios and suites: the files users write (docs/scenario.md), with strict validation.
 #pragma once
 
 #include <cstddef>
@@ -39,7 +39,7 @@ struct Suite {
   std::vector<Scenario> scenarios;
 };
 
-// The paper's real-world case (model.md section 7), the embedded default scenario.
+// The paper's real-world case (docs/model.md section 7), the embedded default scenario.
 Scenario realworld_scenario();
 
 // Parse and validate. `source` (a file name) prefixes every error message.
@@ -100,7 +100,7 @@ struct CaseRanges {
 // One case drawn from `rng`, or nullopt when its start or target is infeasible (draw again).
 std::optional<Scenario> random_case(class Rng& rng, int index, const CaseRanges& ranges);
 
-// The seeded paper suite of model.md section 7: `count` cases, each one's start and target
+// The seeded paper suite of docs/model.md section 7: `count` cases, each one's start and target
 // statically feasible and clear of the obstacle. Deterministic per (count, seed).
 Suite generate_paper_suite(int count, std::uint64_t seed);
 

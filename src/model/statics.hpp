@@ -69,7 +69,7 @@ struct ForwardStatics {
 ForwardStatics forward_statics(const RobotParams& robot, const std::vector<Vec3>& aerial,
                                const std::vector<double>& winch_lengths);
 
-// The winch law (model.md section 5): a torque-limited, pretensioned motor. It pulls with
+// The winch law (docs/model.md section 6): a torque-limited, pretensioned motor. It pulls with
 // clamp(t_ff + k_p (length - command) + k_d rate_error, tension_min, tension_max_ground), where
 // rate_error is the cable's rate minus the commanded rate (damping of the tracking error, so
 // that reeling at the commanded speed costs no tension): it tracks its
@@ -114,7 +114,7 @@ PlatformEnergy platform_energy(const RobotParams& robot, const std::vector<Vec3>
                                const std::vector<double>& feedforward, const Vec3& p);
 
 // Forward statics with torque-limited winches: where the platform rests for given UAV positions,
-// winch commands and feed-forward tensions (model.md section 5, at rest: no damping term). The
+// winch commands and feed-forward tensions (docs/model.md section 6, at rest: no damping term). The
 // platform minimises its potential energy plus each winch law's (a convex function of p; aerial
 // cables as stiff pull-only springs), solved by Newton's method with a line search from
 // `guess`. Always has an answer: UAVs that pull their cables apart show as huge tensions.

@@ -1,4 +1,4 @@
-// The scene generators: the seeded paper suite (model.md section 7), cluttered scenes, and the
+// The scene generators: the seeded paper suite (docs/model.md section 7), cluttered scenes, and the
 // wider scenes of the learned planner's training and validation.
 #include <algorithm>
 #include <cmath>

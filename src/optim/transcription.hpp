@@ -1,4 +1,4 @@
-// Building the NLP of model.md section 3 from a scenario, warm starts, and reading plans back.
+// Building the NLP of docs/model.md section 3 from a scenario, warm starts, and reading plans back.
 #pragma once
 
 #include <string>

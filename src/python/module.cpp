@@ -244,7 +244,7 @@ PYBIND11_MODULE(_ctap, m) {
           [](const py::object& d) {
             return scenario_from_json(from_python(d, "scenario"), "scenario");
           },
-          py::arg("d"), "A scenario from a dict in the file format of interface.md")
+          py::arg("d"), "A scenario from a dict in the file format of docs/scenario.md")
       .def_static(
           "from_json", [](const std::string& text) { return parse_scenario(text, "scenario"); },
           py::arg("text"))
@@ -339,7 +339,8 @@ PYBIND11_MODULE(_ctap, m) {
   m.def(
       "paper_suite",
       [](int count, std::uint64_t seed) { return generate_paper_suite(count, seed).scenarios; },
-      py::arg("count") = 100, py::arg("seed") = 1, "The seeded paper suite (model.md section 7)");
+      py::arg("count") = 100, py::arg("seed") = 1,
+      "The seeded paper suite (docs/model.md section 7)");
   m.def(
       "clutter_suite",
       [](int count, int boxes, std::uint64_t seed) {
@@ -419,7 +420,8 @@ PYBIND11_MODULE(_ctap, m) {
       py::arg("ompl_time") = sampling::SamplerOptions().time_limit, py::arg("warmup") = true,
       py::arg("progress") = py::none(),
       "Run a suite (a name as in ctap bench --suite, or a list of scenarios) with several "
-      "planners; the summary of interface.md as a dict. `progress(done, total, line)` is called "
+      "planners; the summary (docs/cli.md, Outputs) as a dict. `progress(done, total, line)` is "
+      "called "
       "after each run. `warmup`: each thread first plans the first case once with every planner, "
       "untimed (ctap bench without --no-warmup).");
 

@@ -2,7 +2,7 @@
 // ("aerial_i", action: its velocity), one for all winches ("ground", action: each winch's rate).
 // Actions are in [-1, 1] and scaled to the limits. Two backends behind one interface: the
 // quasi-static model (forward statics with torque-limited winches, fast) and the MuJoCo
-// simulation; both run the winch law of model.md section 5 (statics.hpp).
+// simulation; both run the winch law of docs/model.md section 6 (statics.hpp).
 #pragma once
 
 #include <array>
@@ -23,7 +23,7 @@ namespace ctap {
 
 enum class EnvBackend { kQuasiStatic, kMuJoCo };
 
-// The reward of model.md section 6 in three groups, each switchable (the paper's ablation).
+// The reward of docs/model.md section 5 in three groups, each switchable (the paper's ablation).
 struct RewardConfig {
   bool goal = true;          // goal-reaching
   bool collision = true;     // collision-avoidance

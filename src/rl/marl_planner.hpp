@@ -14,7 +14,7 @@ namespace ctap::rl {
 
 struct MarlOptions {
   bool threaded = true;            // one thread per agent
-  double time_limit = 60.0;        // [s] simulated (interface.md "Success")
+  double time_limit = 60.0;        // [s] simulated (docs/model.md section 6, the judge)
   double wall_time_limit_s = 0.0;  // [s] of wall time for the episode (<= 0: none; PlanOptions)
   double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
   double obstacle_inflation_top = kDefaultObstacleInflationTop;

@@ -1,4 +1,4 @@
-// Planners, their outcomes, and the judged result of a run (interface.md "Result of one run").
+// Planners, their outcomes, and the judged result of a run (docs/cli.md, "Outputs").
 #pragma once
 
 #include <chrono>
@@ -185,7 +185,7 @@ class OfflinePlanner : public Planner {
   }
 };
 
-constexpr double kTimeLimit = 60.0;  // simulated seconds (interface.md "Success")
+constexpr double kTimeLimit = 60.0;  // simulated seconds (docs/model.md section 6, the judge)
 
 nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_trajectory = true);
 nlohmann::json to_json(const Trajectory& t);

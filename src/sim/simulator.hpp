@@ -109,7 +109,7 @@ class Simulator {
 // The MJCF model of a scenario: obstacles, platform, UAVs as mocap bodies, aerial cables as
 // pull-only spatial tendons (tendon limit at the cable length, tension from its limit force),
 // ground cables as spatial tendons pulled by a tendon motor each whose force the winch law sets
-// every time step (model.md section 5).
+// every time step (docs/model.md section 6).
 std::string build_mjcf(const Scenario& scenario, const SimOptions& options);
 
 }  // namespace ctap

@@ -406,10 +406,10 @@ TEST(Planners, OtherTeamsArePlannedByEveryModelPlanner) {
       expect_planned_and_judged(kData + file, planner);
 }
 
-// The peer's problems, imported (../shared/peers/coltrans): a payload carried by two UAVs alone
+// The peer's problems, imported (benchmarks/coltrans): a payload carried by two UAVs alone
 // through a window (the formation must turn to pass) and through a forest, and by three.
 TEST(Planners, ColtransProblemsArePlannedAndJudged) {
-  const std::string dir = std::string(CTAP_SOURCE_DIR) + "/../shared/peers/coltrans/";
+  const std::string dir = std::string(CTAP_SOURCE_DIR) + "/benchmarks/coltrans/";
   expect_planned_and_judged(dir + "window_2robots.yaml", "opt");
   expect_planned_and_judged(dir + "window_2robots.yaml", "ompl");
   expect_planned_and_judged(dir + "forest_2robots.yaml", "opt-ompl");

@@ -11,7 +11,7 @@
 namespace ctap {
 namespace {
 
-const std::string kColtrans = std::string(CTAP_SOURCE_DIR) + "/../shared/peers/coltrans/";
+const std::string kColtrans = std::string(CTAP_SOURCE_DIR) + "/benchmarks/coltrans/";
 
 std::string yaml_error(const std::string& text) {
   try {
