@@ -1,21 +1,6 @@
 # Bad command-line values: exit status 2 and one line on stderr naming the flag and what was
 # expected, before any planning.
-function(expect_bad expected)
-  execute_process(COMMAND ${CTAP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(JOIN " " args ${ARGN})
-  if(NOT rc EQUAL 2)
-    message(FATAL_ERROR "ctap ${args}: exit status ${rc}, expected 2\nstdout: ${out}\nstderr: ${err}")
-  endif()
-  string(STRIP "${err}" err)
-  string(FIND "${err}" "\n" newline)
-  if(NOT newline EQUAL -1)
-    message(FATAL_ERROR "ctap ${args}: more than one line on stderr:\n${err}")
-  endif()
-  string(FIND "${err}" "${expected}" at)
-  if(at EQUAL -1)
-    message(FATAL_ERROR "ctap ${args}: stderr does not say '${expected}':\n${err}")
-  endif()
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/expect_bad.cmake)
 
 file(WRITE ${OUT}/bad-flags-a-file "")
 expect_bad("--out ${OUT}/bad-flags-a-file: cannot create a folder there"

@@ -1,4 +1,5 @@
 # Every bad scenario: exit status 2 and one line on stderr that names the key.
+include(${CMAKE_CURRENT_LIST_DIR}/expect_bad.cmake)
 set(cases
   "malformed.json|malformed JSON at line 2"
   "unknown_key.json|targit: unknown key"
@@ -30,20 +31,8 @@ foreach(c IN LISTS cases)
   string(REPLACE "|" ";" parts "${c}")
   list(GET parts 0 file)
   list(GET parts 1 expected)
-  execute_process(COMMAND ${CTAP} check ${DATA}/bad/${file} RESULT_VARIABLE rc
-                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 2)
-    message(FATAL_ERROR "${file}: exit status ${rc}, expected 2\nstderr: ${err}")
-  endif()
-  string(STRIP "${err}" err)
-  string(FIND "${err}" "\n" newline)
-  if(NOT newline EQUAL -1)
-    message(FATAL_ERROR "${file}: expected one line on stderr, got:\n${err}")
-  endif()
-  string(FIND "${err}" "${expected}" found)
-  if(found EQUAL -1)
-    message(FATAL_ERROR "${file}: stderr does not contain '${expected}':\n${err}")
-  endif()
+  expect_bad("${expected}" check ${DATA}/bad/${file})
+  set(err "${bad_stderr}")
   string(FIND "${err}" "${file}" named)
   if(named EQUAL -1)
     message(FATAL_ERROR "${file}: stderr does not name the file:\n${err}")
@@ -52,13 +41,7 @@ foreach(c IN LISTS cases)
 endforeach()
 # ctap plan rejects them the same way, before any planning
 foreach(file start_ratings.json start_pretension.json)
-  execute_process(COMMAND ${CTAP} plan ${DATA}/bad/${file} --planner opt RESULT_VARIABLE rc
-                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(STRIP "${err}" err)
-  string(FIND "${err}" "\n" newline)
-  if(NOT rc EQUAL 2 OR NOT newline EQUAL -1)
-    message(FATAL_ERROR "plan ${file}: exit status ${rc} (expected 2), stderr:\n${err}")
-  endif()
+  expect_bad("${file}" plan ${DATA}/bad/${file} --planner opt)
 endforeach()
 execute_process(COMMAND ${CTAP} check ${DATA}/does-not-exist.json RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2)
