@@ -395,9 +395,12 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
     path.push_back(grid.point(i));
     excess.push_back(grid.excess(i));
   }
+  if (path.size() == 1) {  // start and target in one cell
+    path.push_back(path.front());
+    excess.push_back(excess.front());
+  }
   path.front() = scenario.start;
   path.back() = scenario.target;
-  if (path.size() == 1) path.push_back(scenario.target), excess.push_back(excess.back());
   excess.front() = excess.back() = spread;  // the ends are the scenario's
   result.route = pull(grid, path, excess, spread);
   result.narrowest = 1e9;
@@ -414,6 +417,7 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
   std::vector<Vec3> waypoints{result.route.front()};
   for (size_t k = 1; k < result.route.size(); ++k) {
     const Vec3 a = result.route[k - 1], b = result.route[k];
+    if ((b - a).norm() < 1e-9) continue;  // (a trajectory's times must increase)
     const int steps =
         std::max(1, static_cast<int>(std::ceil((b - a).norm() / options.waypoint_spacing)));
     for (int j = 1; j <= steps; ++j) waypoints.push_back(a + (b - a) * (double(j) / steps));

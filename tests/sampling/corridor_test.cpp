@@ -76,6 +76,19 @@ TEST(Corridor, NamesTheGapWhereEveryGapIsTooNarrow) {
   EXPECT_NE(close.reason.find("within its resolution"), std::string::npos) << close.reason;
 }
 
+// A target in the start's own grid cell: the route is the two ends, the guess goes there.
+TEST(Corridor, ATargetBesideTheStart) {
+  Scenario s = load_coltrans(kColtrans + "empty_4robots.yaml");
+  s.target = s.start + Vec3(0.005, 0.0, 0.0);
+  const CorridorResult r = corridor_guess(s);
+  ASSERT_TRUE(r.found) << r.reason;
+  ASSERT_EQ(r.route.size(), 2u);
+  EXPECT_EQ(r.route.front(), s.start);
+  EXPECT_EQ(r.route.back(), s.target);
+  EXPECT_EQ(r.guess.platform.front(), s.start);
+  EXPECT_LE((r.guess.platform.back() - s.target).norm(), 1e-9);
+}
+
 TEST(Corridor, TheExcessClearanceCountsPolesForUavsAndBoxesForThePlatform) {
   Scenario s = load_coltrans(kColtrans + "forest_3robots.yaml");
   s.obstacles = {Obstacle::cuboid({0.0, 0.0, 0.0}, {0.1, 0.1, 3.0})};
