@@ -47,6 +47,17 @@ double excess_from(const RobotParams& robot, const Obstacle& o, const Vec3& p, d
   return e;
 }
 
+// the 26 neighbours of a grid cell
+constexpr std::array<std::array<int, 3>, 26> kNeighbours = [] {
+  std::array<std::array<int, 3>, 26> n{};
+  int k = 0;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (dx || dy || dz) n[k++] = {dx, dy, dz};
+  return n;
+}();
+
 // The search grid over a region of the platform's box, clearances computed when first asked for.
 class Grid {
  public:
@@ -87,6 +98,16 @@ class Grid {
     return x >= 0 && y >= 0 && z >= 0 && x < n_[0] && y < n_[1] && z < n_[2];
   }
   int index(int x, int y, int z) const { return x + n_[0] * (y + n_[1] * z); }
+  // f(j, step length) for each cell j next to cell i
+  template <class F>
+  void for_each_neighbour(int i, F&& f) const {
+    const auto c = index3(i);
+    for (const auto& d : kNeighbours) {
+      const int x = c[0] + d[0], y = c[1] + d[1], z = c[2] + d[2];
+      if (inside(x, y, z))
+        f(index(x, y, z), cell_ * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])));
+    }
+  }
   Vec3 point(int i) const {
     const auto c = index3(i);
     Vec3 p = lo_ + cell_ * Vec3(c[0], c[1], c[2]);
@@ -130,16 +151,6 @@ class Grid {
   std::vector<float> excess_;
 };
 
-constexpr std::array<std::array<int, 3>, 26> kNeighbours = [] {
-  std::array<std::array<int, 3>, 26> n{};
-  int k = 0;
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz)
-        if (dx || dy || dz) n[k++] = {dx, dy, dz};
-  return n;
-}();
-
 // What a cell's excess must be to pass: 0, or near the start (target) no less than the start's
 // (target's) own less a cell, within `reach` of it: a start beside a pole is the scenario's, and
 // the way out of it may not go nearer.
@@ -180,20 +191,15 @@ std::vector<int> search(Grid& grid, const Scenario& s, const Need& need, const D
       *out_of_time = true;
       return {};
     }
-    const auto c = grid.index3(i);
-    for (const auto& d : kNeighbours) {
-      const int x = c[0] + d[0], y = c[1] + d[1], z = c[2] + d[2];
-      if (!grid.inside(x, y, z)) continue;
-      const int j = grid.index(x, y, z);
-      if (closed[j] || !passable(j)) continue;
-      const double len = grid.cell() * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+    grid.for_each_neighbour(i, [&](int j, double len) {
+      if (closed[j] || !passable(j)) return;
       const float gj = g[i] + static_cast<float>(len);
       if (gj < g[j]) {
         g[j] = gj;
         parent[j] = i;
         open.push({gj + static_cast<float>((grid.point(j) - goal_p).norm()), j});
       }
-    }
+    });
   }
   if (parent[goal] < 0 && goal != start) return {};
   std::vector<int> path{goal};
@@ -219,19 +225,15 @@ std::pair<double, Vec3> widest_bottleneck(Grid& grid, const Scenario& s, const N
     if (closed[i]) continue;
     closed[i] = 1;
     if (i == goal) break;
-    const auto c = grid.index3(i);
-    for (const auto& d : kNeighbours) {
-      const int x = c[0] + d[0], y = c[1] + d[1], z = c[2] + d[2];
-      if (!grid.inside(x, y, z)) continue;
-      const int j = grid.index(x, y, z);
-      if (closed[j]) continue;
+    grid.for_each_neighbour(i, [&](int j, double) {
+      if (closed[j]) return;
       const float bj = std::min(b, static_cast<float>(excess(j)));
       if (bj > best[j]) {
         best[j] = bj;
         parent[j] = i;
         open.push({bj, j});
       }
-    }
+    });
   }
   // where the bottleneck is along that path
   double least = 1e9;
