@@ -22,8 +22,9 @@
 #include "cli/progress.hpp"
 #include "model/stopwatch.hpp"
 #include "model/trajectory.hpp"
-#include "optim/planner.hpp"
-#include "rl/marl_planner.hpp"
+#include "optim/outcome.hpp"
+#include "planners/detail/hybrid_start.hpp"
+#include "rl/rollout.hpp"
 #include "study.hpp"
 
 namespace ctap {

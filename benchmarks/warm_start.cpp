@@ -19,8 +19,9 @@
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "model/trajectory.hpp"
-#include "optim/planner.hpp"
-#include "rl/marl_planner.hpp"
+#include "optim/outcome.hpp"
+#include "planners/detail/hybrid_start.hpp"
+#include "rl/rollout.hpp"
 #include "sampling/sampler.hpp"
 #include "study.hpp"
 

@@ -1,7 +1,7 @@
 #include "planners/auto.hpp"
 
-#include "optim/planner.hpp"
-#include "planners/route.hpp"
+#include "optim/outcome.hpp"
+#include "planners/opt_route.hpp"
 
 namespace ctap {
 

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "optim/optimizer.hpp"
+#include "planners/planner.hpp"
 #include "sampling/corridor.hpp"
 #include "sampling/sampler.hpp"
-#include "sim/result.hpp"
 
 namespace ctap {
 

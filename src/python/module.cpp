@@ -16,8 +16,8 @@
 #include "api/bench.hpp"
 #include "model/coltrans.hpp"
 #include "rl/env.hpp"
-#include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
+#include "rl/rollout.hpp"
 
 namespace py = pybind11;
 

@@ -1,6 +1,6 @@
 # ctap_rl: the deployed policy (Eigen only), decentralized execution, the learned planner, the
 # training configuration.
-add_library(ctap_rl env.cpp guide.cpp policy.cpp team.cpp marl_planner.cpp train_config.cpp)
+add_library(ctap_rl env.cpp guide.cpp policy.cpp team.cpp rollout.cpp train_config.cpp)
 add_library(ctap::rl ALIAS ctap_rl)
 find_package(Threads REQUIRED)
 target_link_libraries(ctap_rl PUBLIC ctap::sim Threads::Threads PRIVATE ctap_warnings)

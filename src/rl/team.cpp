@@ -5,7 +5,7 @@
 #include <mutex>
 #include <thread>
 
-#include "rl/marl_planner.hpp"
+#include "rl/rollout.hpp"
 
 namespace ctap::rl {
 

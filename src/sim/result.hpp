@@ -1,7 +1,6 @@
-// Planners, their outcomes, and the judged result of a run (docs/cli.md, "Outputs").
+// What planners hand over, and the judged result of a run (docs/cli.md, "Outputs").
 #pragma once
 
-#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,7 +8,6 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "model/scenario.hpp"
-#include "model/stopwatch.hpp"
 #include "model/trajectory.hpp"
 #include "sim/simulator.hpp"
 
@@ -36,9 +34,10 @@ struct PlanOutcome {
   bool ok = false;                                 // a plan exists
   PlanStatus failure = PlanStatus::kSolverFailed;  // why not, when !ok
   Trajectory plan;
-  double planning_time_s = 0.0;  // set by OfflinePlanner::solve: the wall time of plan()
-  int iterations = -1;           // optimizer iterations (-1: not an optimizer)
-  double solver_time_s = -1.0;   // of planning_time_s, inside the NLP solver (< 0: none)
+  double planning_time_s =
+      0.0;  // set by OfflinePlanner::solve (planners/planner.hpp): the wall time of plan()
+  int iterations = -1;          // optimizer iterations (-1: not an optimizer)
+  double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   std::string initial_guess;
   std::string note;  // fallbacks taken, etc.
@@ -161,29 +160,6 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
 // bound), or nullopt when both hold.
 std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
                                                const std::string& planner);
-
-class Planner {
- public:
-  virtual ~Planner() = default;
-  virtual std::string name() const = 0;
-  // Plan and execute in the simulation; the result is judged there.
-  virtual PlanResult solve(const Scenario& scenario, const SimOptions& sim) = 0;
-};
-
-// A planner that computes a whole trajectory first; execution and judging are shared. Its
-// planning time is the wall time of plan(), whatever the planner counted: the user waits for all
-// of it (the optimizer's exact re-check of its plan and the acceleration limit too).
-class OfflinePlanner : public Planner {
- public:
-  virtual PlanOutcome plan(const Scenario& scenario) = 0;
-  PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
-    if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
-    const auto t0 = std::chrono::steady_clock::now();
-    PlanOutcome outcome = plan(scenario);
-    outcome.planning_time_s = seconds_since(t0);
-    return judge(scenario, outcome, name(), sim);
-  }
-};
 
 constexpr double kTimeLimit = 60.0;  // simulated seconds (docs/model.md section 6, the judge)
 

@@ -6,8 +6,9 @@
 #include "api/api.hpp"
 #include "model/coltrans.hpp"
 #include "model/lower_bound.hpp"
-#include "rl/marl_planner.hpp"
+#include "planners/detail/hybrid_start.hpp"
 #include "rl/policy.hpp"
+#include "rl/rollout.hpp"
 #include "sampling/corridor.hpp"
 
 namespace ctap {

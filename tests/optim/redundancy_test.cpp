@@ -12,9 +12,10 @@
 #include "model/statics.hpp"
 #include "optim/multipliers.hpp"
 #include "optim/optimizer.hpp"
+#include "planners/detail/hybrid_start.hpp"
 #include "rl/env.hpp"
-#include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
+#include "rl/rollout.hpp"
 #include "sampling/sampler.hpp"
 
 namespace ctap::optim {

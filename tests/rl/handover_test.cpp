@@ -5,8 +5,8 @@
 
 #include "model/configuration.hpp"
 #include "model/scenario.hpp"
-#include "rl/marl_planner.hpp"
 #include "rl/policy.hpp"
+#include "rl/rollout.hpp"
 
 namespace ctap::rl {
 namespace {

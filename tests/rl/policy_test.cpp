@@ -7,8 +7,8 @@
 
 #include "model/random.hpp"
 #include "model/scenario.hpp"
-#include "rl/marl_planner.hpp"
 #include "rl/matd3.hpp"
+#include "rl/rollout.hpp"
 #include "rl/team.hpp"
 
 namespace ctap::rl {

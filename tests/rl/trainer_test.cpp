@@ -182,7 +182,7 @@ TEST(Trainer, InitFromAnotherRunStartsFromItsNetworks) {
 }  // namespace ctap::rl
 
 #include "model/random.hpp"
-#include "rl/marl_planner.hpp"
+#include "rl/rollout.hpp"
 
 namespace ctap::rl {
 namespace {

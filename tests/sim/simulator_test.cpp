@@ -4,6 +4,7 @@
 
 #include "model/random.hpp"
 #include "model/statics.hpp"
+#include "planners/planner.hpp"
 #include "sim/result.hpp"
 
 #include <algorithm>

@@ -1,38 +1,14 @@
-// The optimizer as a planner: any initial guess in, a judged result out.
+// The optimizer's result as what a planner hands over: solved from a guess (restarted once
+// where it stops at a limit), re-checked between knots, started and stopped at rest.
 #pragma once
 
-#include <functional>
 #include <optional>
+#include <string>
 
 #include "optim/optimizer.hpp"
 #include "sim/result.hpp"
 
 namespace ctap::optim {
-
-// Produces an initial guess for a scenario (e.g. the sampling planner) by the deadline, or nullopt
-// when it cannot; the string names it in the result.
-using GuessProvider =
-    std::function<std::optional<Trajectory>(const Scenario&, const Deadline&, std::string& name)>;
-
-class OptimizationPlanner : public OfflinePlanner {
- public:
-  // `time_limit_s`: of each plan() call, guess included (<= 0 or infinite: none)
-  explicit OptimizationPlanner(OptimizerOptions options = {}, GuessProvider guess = nullptr,
-                               std::string name = "opt", double time_limit_s = 0.0)
-      : options_(std::move(options)),
-        guess_(std::move(guess)),
-        name_(std::move(name)),
-        time_limit_s_(time_limit_s) {}
-  std::string name() const override { return name_; }
-  // A failed guess falls back to the straight line (noted in the result).
-  PlanOutcome plan(const Scenario& scenario) override;
-
- private:
-  OptimizerOptions options_;
-  GuessProvider guess_;
-  std::string name_;
-  double time_limit_s_;
-};
 
 // optimize(), and when that stops at the iteration or CPU-time limit, once more from the same
 // guess with face-plane certificates (another start for the duals); times and iterations add up.

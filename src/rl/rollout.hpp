@@ -1,7 +1,7 @@
-// The learned planner: the agents run closed-loop in the MuJoCo simulation, each deciding alone.
+// The learned agents rolled out: an episode run to its end by the decentralized team, and the
+// quasi-static rollout the planners take as an initial guess.
 #pragma once
 
-#include <functional>
 #include <optional>
 #include <string>
 
@@ -11,18 +11,6 @@
 #include "sim/result.hpp"
 
 namespace ctap::rl {
-
-struct MarlOptions {
-  bool threaded = true;            // one thread per agent
-  double time_limit = 60.0;        // [s] simulated (docs/model.md section 6, the judge)
-  double wall_time_limit_s = 0.0;  // [s] of wall time for the episode (<= 0: none; PlanOptions)
-  double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
-  double obstacle_inflation_top = kDefaultObstacleInflationTop;
-  // A platform route for the agents to follow (EnvConfig::route), made before the episode from
-  // the scenario by the given deadline, with the seconds it took; empty when it finds none (the
-  // agents then head for the target). Unset: no route.
-  std::function<std::vector<Vec3>(const Scenario&, const Deadline&, double& seconds)> route;
-};
 
 // Roll the agents out in an environment until the episode ends; the trajectory of what happened.
 struct Rollout {
@@ -81,17 +69,5 @@ Rollout planning_rollout(const Policy& policy, const Scenario& scenario, std::ui
 // mid-range), or nothing when it does not pass as planning_rollout says.
 std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
                                             double t0, double clearance);
-
-class MarlPlanner : public Planner {
- public:
-  MarlPlanner(Policy policy, MarlOptions options = {})
-      : policy_(std::move(policy)), options_(options) {}
-  std::string name() const override { return "marl"; }
-  PlanResult solve(const Scenario& scenario, const SimOptions& sim) override;
-
- private:
-  Policy policy_;
-  MarlOptions options_;
-};
 
 }  // namespace ctap::rl

@@ -1,6 +1,6 @@
-#include "planners/route.hpp"
+#include "planners/opt_route.hpp"
 
-#include "optim/planner.hpp"
+#include "optim/outcome.hpp"
 
 namespace ctap {
 

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "optim/optimizer.hpp"
+#include "planners/planner.hpp"
 #include "sampling/corridor.hpp"
-#include "sim/result.hpp"
 
 namespace ctap {
 

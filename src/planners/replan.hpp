@@ -5,9 +5,9 @@
 #include <optional>
 
 #include "optim/optimizer.hpp"
+#include "planners/planner.hpp"
 #include "rl/env.hpp"
 #include "rl/policy.hpp"
-#include "sim/result.hpp"
 
 namespace ctap {
 

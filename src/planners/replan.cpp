@@ -1,4 +1,4 @@
-#include "api/replan.hpp"
+#include "planners/replan.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -6,9 +6,9 @@
 
 #include "model/lower_bound.hpp"
 #include "model/stopwatch.hpp"
-#include "optim/planner.hpp"
+#include "optim/outcome.hpp"
 #include "optim/screening.hpp"
-#include "rl/marl_planner.hpp"
+#include "rl/rollout.hpp"
 
 namespace ctap {
 

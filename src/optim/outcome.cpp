@@ -1,4 +1,4 @@
-#include "optim/planner.hpp"
+#include "optim/outcome.hpp"
 
 #include <sstream>
 
@@ -80,24 +80,6 @@ PlanOutcome plan_from(const Scenario& scenario, const OptimizerOptions& options,
   // the transcription's knots fix the path and its speeds, not how velocities change at them:
   // start and stop at rest, and turn no faster than the actuators can
   if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);
-  return o;
-}
-
-PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
-  OptimizerOptions options = options_;
-  options.deadline = Deadline::after(time_limit_s_);
-  std::optional<Trajectory> guess;
-  std::string guess_name = "straight line";
-  std::string note;
-  if (guess_) {
-    guess = guess_(scenario, options.deadline, guess_name);
-    if (!guess) {
-      note = guess_name + " gave no initial guess; fell back to the straight line";
-      guess_name = "straight line";
-    }
-  }
-  PlanOutcome o = plan_from(scenario, options, guess, guess_name);
-  if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
   return o;
 }
 

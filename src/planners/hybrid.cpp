@@ -1,0 +1,122 @@
+#include "planners/hybrid.hpp"
+
+#include <iomanip>
+#include <sstream>
+
+#include "optim/outcome.hpp"
+#include "planners/detail/hybrid_start.hpp"
+#include "rl/rollout.hpp"
+#include "sampling/route.hpp"
+
+namespace ctap {
+
+PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
+  const Deadline deadline = Deadline::after(time_limit_s_);
+  // a policy trained for another team: no rollout, the sampling seed instead
+  const std::string other_team = rl::team_mismatch(policy_, scenario.robot);
+  const rl::Rollout ro = other_team.empty()
+                             ? rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
+                                                    inflation_top_, deadline, handover_)
+                             : rl::Rollout{};
+  if (ro.out_of_time) {
+    PlanOutcome o;
+    o.failure = PlanStatus::kTimeLimit;
+    o.plan = ro.trajectory;  // as far as it got
+    o.initial_guess = "marl rollout";
+    o.note = "the learned rollout stopped at the time limit";
+    return o;
+  }
+  sampling::SamplerOptions sampler = sampler_;
+  sampler.deadline = deadline;
+  optim::OptimizerOptions warm = warm_, cold = cold_;
+  warm.deadline = cold.deadline = deadline;
+  std::optional<Trajectory> guess;
+  std::string guess_name = "marl rollout", note;
+  if (ro.handed_over) {
+    std::ostringstream name;
+    name << "marl rollout, straight on from " << std::fixed << std::setprecision(1)
+         << ro.handover_time_s << " s";
+    guess_name = name.str();
+  }
+  if (ro.reached() && warm.resolve_redundancy) {
+    bool pulled = false;
+    guess = hybrid_resolved_guess(scenario, ro.trajectory, &pulled);
+    if (pulled) guess_name += ", string-pulled";
+  } else if (ro.reached()) {
+    // the rollout's detours shortcut away (OMPL, planning radii): a start nearer the optimum
+    // at Ipopt's defaults (the warm-start study in benchmarks/README.md)
+    const sampling::SamplerResult sc = sampling::shortcut_path(scenario, ro.trajectory, sampler);
+    if (sc.solved) {
+      guess = sc.trajectory;
+      guess_name = "marl rollout, shortcut";
+    } else {
+      guess = ro.trajectory;
+    }
+  } else {
+    note =
+        other_team.empty()
+            ? "learned rollout did not reach the target; fell back to the sampling seed"
+            : "the policy is for another team (" + other_team + "); fell back to the sampling seed";
+    const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler);
+    guess_name = "ompl";
+    if (sr.solved) guess = sr.trajectory;
+  }
+  const optim::OptimizerResult r =
+      optim::optimize_with_restart(scenario, ro.reached() ? warm : cold, guess, guess_name);
+  PlanOutcome o = optim::to_outcome(scenario, r);
+  if (r.deadline_passed) {
+    // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
+    if (ro.reached()) o.plan = ro.trajectory;
+    note = note.empty() ? "stopped at the time limit" : note + "; stopped at the time limit";
+  } else if (!o.ok && ro.reached()) {
+    // the agents' own plan, driven to the target: a handed-over rollout's straight tail is
+    // the optimizer's to make feasible, so the episode is rolled out again without it
+    const rl::Rollout driven = ro.handed_over
+                                   ? rl::planning_rollout(policy_, scenario, sampler_.seed,
+                                                          inflation_, inflation_top_, deadline)
+                                   : ro;
+    if (!driven.last.reached) {
+      if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+      return o;  // the optimizer's failure: the agents alone do not reach
+    }
+    const std::string why = o.note.empty() ? o.solver_status : o.note;
+    o = PlanOutcome{};
+    o.ok = true;
+    o.plan = driven.trajectory;
+    o.iterations = r.iterations;
+    o.solver_time_s = r.ipopt_time_s;
+    o.solver_status = r.ipopt_status;
+    o.initial_guess = guess_name;
+    note = "unrefined: the optimizer failed (" + why + "); the learned rollout is the plan";
+  }
+  if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+  if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);  // start and stop at rest
+  return o;
+}
+
+optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base) {
+  base.resolve_redundancy = true;
+  base.estimate_multipliers = true;
+  base.estimated_mu = kHybridResolvedMu;
+  base.estimate_max_residual = kHybridResolvedMaxResidual;
+  base.estimate_fallback_mu = kHybridResolvedFallbackMu;
+  base.mu_strategy = kHybridResolvedMuStrategy;
+  base.fast_step_computation = true;
+  base.redundancy.plane_rounds = kHybridResolvedPlaneRounds;
+  return base;
+}
+
+std::vector<std::string> hybrid_start_names() {
+  return {"primal", "estimated", "resolved"};
+}
+
+Trajectory hybrid_resolved_guess(const Scenario& scenario, const Trajectory& rollout,
+                                 bool* pulled) {
+  // the resolve straightens a rollout for the optimizer's own cost, but not round a long detour
+  const std::vector<Vec3> route = sampling::shorten_route(scenario, rollout.platform);
+  const bool pull = path_length(rollout.platform) > kHybridPullDetour * path_length(route);
+  if (pulled) *pulled = pull;
+  return pull ? sampling::along_route(scenario.robot, rollout, route) : rollout;
+}
+
+}  // namespace ctap

@@ -1,0 +1,39 @@
+// `opt`: the optimizer from an initial guess, the straight line unless a guess provider is given
+// (opt-ompl's sampling seed, for one).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "optim/optimizer.hpp"
+#include "planners/planner.hpp"
+
+namespace ctap {
+
+// Produces an initial guess for a scenario (e.g. the sampling planner) by the deadline, or nullopt
+// when it cannot; the string names it in the result.
+using GuessProvider =
+    std::function<std::optional<Trajectory>(const Scenario&, const Deadline&, std::string& name)>;
+
+class OptimizationPlanner : public OfflinePlanner {
+ public:
+  // `time_limit_s`: of each plan() call, guess included (<= 0 or infinite: none)
+  explicit OptimizationPlanner(optim::OptimizerOptions options = {}, GuessProvider guess = nullptr,
+                               std::string name = "opt", double time_limit_s = 0.0)
+      : options_(std::move(options)),
+        guess_(std::move(guess)),
+        name_(std::move(name)),
+        time_limit_s_(time_limit_s) {}
+  std::string name() const override { return name_; }
+  // A failed guess falls back to the straight line (noted in the result).
+  PlanOutcome plan(const Scenario& scenario) override;
+
+ private:
+  optim::OptimizerOptions options_;
+  GuessProvider guess_;
+  std::string name_;
+  double time_limit_s_;
+};
+
+}  // namespace ctap

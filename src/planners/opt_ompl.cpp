@@ -1,0 +1,24 @@
+#include "planners/opt_ompl.hpp"
+
+namespace ctap {
+
+namespace {
+
+GuessProvider sampling_guess(sampling::SamplerOptions sampler) {
+  return [sampler](const Scenario& s, const Deadline& deadline, std::string& name) {
+    name = "ompl";
+    sampling::SamplerOptions o = sampler;
+    o.deadline = deadline;
+    const sampling::SamplerResult r = sampling::sample_path(s, o);
+    return r.solved ? std::optional<Trajectory>(r.trajectory) : std::nullopt;
+  };
+}
+
+}  // namespace
+
+OptOmplPlanner::OptOmplPlanner(optim::OptimizerOptions options, sampling::SamplerOptions sampler,
+                               double time_limit_s)
+    : OptimizationPlanner(std::move(options), sampling_guess(std::move(sampler)), "opt-ompl",
+                          time_limit_s) {}
+
+}  // namespace ctap
