@@ -7,20 +7,20 @@
 #include <memory>
 #include <vector>
 
-#include "api/api.hpp"
-#include "model/lower_bound.hpp"
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "model/statics.hpp"
-#include "optim/kkt_solver.hpp"
-#include "optim/multipliers.hpp"
-#include "optim/optimizer.hpp"
-#include "optim/redundancy.hpp"
-#include "render/html.hpp"
-#include "rl/env.hpp"
-#include "rl/policy.hpp"
-#include "rl/team.hpp"
-#include "sim/simulator.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/optim/kkt_solver.hpp"
+#include "ctap/optim/multipliers.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/optim/redundancy.hpp"
+#include "ctap/render/html.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/team.hpp"
+#include "ctap/sim/simulator.hpp"
 
 namespace ctap {
 namespace {

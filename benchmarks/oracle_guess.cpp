@@ -18,13 +18,13 @@
 #include <iostream>
 #include <sstream>
 
-#include "api/api.hpp"
 #include "cli/progress.hpp"
-#include "model/stopwatch.hpp"
-#include "model/trajectory.hpp"
-#include "optim/outcome.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/optim/outcome.hpp"
+#include "ctap/planners/detail/hybrid_start.hpp"
+#include "ctap/rl/rollout.hpp"
 #include "study.hpp"
 
 namespace ctap {
@@ -56,7 +56,7 @@ int run(int argc, char** argv) {
                                                  : generate_paper_suite(count, seed);
   PlanOptions po;
   po.seed = seed;
-  po.policy = policy_path;
+  po.learned.policy = policy_path;
   po.planner = "opt";
   const std::unique_ptr<Planner> opt_planner = make_planner(po);
   po.planner = "hybrid";
@@ -111,8 +111,8 @@ int run(int argc, char** argv) {
     const optim::OptimizerResult cold =
         optim::optimize_with_restart(sc, po.optimizer, std::nullopt, "straight line");
     const auto r0 = std::chrono::steady_clock::now();
-    const rl::Rollout ro = rl::planning_rollout(policy, sc, seed, po.marl_inflation,
-                                                po.marl_inflation_top, {}, po.hybrid_handover);
+    const rl::Rollout ro = rl::planning_rollout(policy, sc, seed, po.learned.inflation,
+                                                po.learned.inflation_top, {}, po.hybrid.handover);
     const double rollout_s = seconds_since(r0);
     const bool solved = cold.ok() && ok[0];
     reached += ro.reached();

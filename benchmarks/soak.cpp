@@ -18,10 +18,10 @@
 #include <mutex>
 #include <thread>
 
-#include "api/api.hpp"
-#include "api/bench.hpp"
 #include "cli/progress.hpp"
-#include "model/random.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/api/bench.hpp"
+#include "ctap/model/random.hpp"
 
 namespace ctap {
 namespace {

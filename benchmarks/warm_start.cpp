@@ -15,14 +15,14 @@
 #include <map>
 #include <sstream>
 
-#include "api/api.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
-#include "model/trajectory.hpp"
-#include "optim/outcome.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "rl/rollout.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/optim/outcome.hpp"
+#include "ctap/planners/detail/hybrid_start.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/sampling/sampler.hpp"
 #include "study.hpp"
 
 namespace ctap {
@@ -161,7 +161,11 @@ int run(int argc, char** argv) {
   std::vector<std::string> ipopt;
   app.add_option("--ipopt", ipopt, "An Ipopt option NAME=VALUE for every setting (repeatable)");
   CLI11_PARSE(app, argc, argv);
-  const auto extra = cli::ipopt_pairs(ipopt);
+  PlanOptions parsed;
+  for (const Option& o : options_of(parsed))
+    if (std::string(o.key) == "ipopt")
+      for (const std::string& a : ipopt) set_option(o, a);
+  const IpoptSettings extra = parsed.optimizer.ipopt;
 
   const Suite suite = suite_name == "validation" ? generate_validation_suite(count, seed)
                                                  : generate_paper_suite(count, seed);
@@ -197,7 +201,7 @@ int run(int argc, char** argv) {
     // as the hybrid rolls out: handed over where the rest of the way is a clear straight line
     const rl::Rollout ro =
         rl::planning_rollout(policy, sc, seed, kDefaultObstacleInflation,
-                             kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
+                             kDefaultObstacleInflationTop, {}, HybridOptions().handover);
     guess_time.push_back(
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     guesses.emplace_back(

@@ -1,4 +1,4 @@
-# cmake --install: the libraries, public headers under include/ctap/, the ctap command and its
+# cmake --install: the libraries, public headers under include/ctap/ (included as <ctap/...>), the ctap command and its
 # trainer module, the shipped policy and scenarios, a CMake package (ctap::ctap and the modules'
 # targets) and ctap.pc.
 include(CMakePackageConfigHelpers)
@@ -23,9 +23,16 @@ install(TARGETS ctap_rl_trainer LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
                                 ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS ctap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ctap_train_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ctap)
+# the public headers, as <ctap/MODULE/NAME.hpp>: every header but those internal to a module's
+# sources (parsers' helpers, the KKT solver, the trainer, a planner's tuning, the command line)
+set(ctap_private_headers model/json_reader.hpp model/yaml.hpp optim/kkt_solver.hpp
+                         optim/multipliers.hpp optim/screening.hpp rl/matd3.hpp rl/train_module.hpp)
 foreach(dir model sim render optim sampling rl planners api)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctap/${dir}
-          FILES_MATCHING PATTERN "*.hpp")
+  file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/${dir}/*.hpp)
+  list(REMOVE_ITEM headers ${ctap_private_headers})
+  foreach(h IN LISTS headers)
+    install(FILES ${PROJECT_SOURCE_DIR}/src/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctap/${dir})
+  endforeach()
 endforeach()
 install(FILES ${PROJECT_SOURCE_DIR}/data/policy/policy.ctp
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy)

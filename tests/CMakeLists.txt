@@ -18,6 +18,7 @@ add_executable(ctap_tests
   api/planners_test.cpp
   api/bench_test.cpp
   api/time_limit_test.cpp
+  api/options_test.cpp
   rl/env_test.cpp
   rl/guide_test.cpp
   rl/policy_test.cpp

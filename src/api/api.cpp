@@ -1,8 +1,9 @@
-#include "api/api.hpp"
+#include "ctap/api/api.hpp"
 
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -10,21 +11,22 @@
 #include <iomanip>
 #include <sstream>
 
-#include "model/stopwatch.hpp"
-#include "planners/auto.hpp"
-#include "planners/by_team.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "planners/hybrid.hpp"
-#include "planners/marl.hpp"
-#include "planners/ompl.hpp"
-#include "planners/opt.hpp"
-#include "planners/opt_ompl.hpp"
-#include "planners/opt_route.hpp"
-#include "planners/replan.hpp"
-#include "rl/rollout.hpp"
-#include "sampling/route.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/planners/auto.hpp"
+#include "ctap/planners/by_team.hpp"
+#include "ctap/planners/hybrid.hpp"
+#include "ctap/planners/marl.hpp"
+#include "ctap/planners/ompl.hpp"
+#include "ctap/planners/opt.hpp"
+#include "ctap/planners/opt_ompl.hpp"
+#include "ctap/planners/opt_route.hpp"
+#include "ctap/planners/replan.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/sampling/route.hpp"
 
 namespace ctap {
+
+constexpr double kWarmUpTimeLimit = 1.0;  // [s] per planner (warm_up)
 
 namespace {
 
@@ -48,43 +50,21 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
   sampling::SamplerOptions sampler = options.sampler;
   sampler.seed = options.seed;
   const double limit = options.time_limit_s;
-  if (options.planner == "replan") {
-    // the learned rollout is its second warm start, when a policy is at hand
-    ReplanOptions ro;
-    ro.obstacle_inflation = options.marl_inflation;
-    ro.obstacle_inflation_top = options.marl_inflation_top;
-    ro.time_limit_s = limit;
-    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), ro);
-  }
+  if (options.planner == "replan")  // the learned rollout is its second warm start, if any
+    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), options.replan,
+                                               options.learned, limit, options.seed);
   if (options.planner == "marl") {
-    MarlOptions mo;
-    mo.obstacle_inflation = options.marl_inflation;
-    mo.obstacle_inflation_top = options.marl_inflation_top;
-    mo.wall_time_limit_s = limit;
-    const std::vector<std::string> routes = marl_route_names();
-    if (std::find(routes.begin(), routes.end(), options.marl_route) == routes.end())
-      throw InputError("--marl-route: expected ompl or none, got '" + options.marl_route + "'");
-    if (options.marl_route == "ompl")
-      mo.route = [sampler](const Scenario& s, const Deadline& deadline, double& seconds) {
+    MarlPlanner::RouteMaker route;
+    if (options.marl.route == "ompl")
+      route = [sampler](const Scenario& s, const Deadline& deadline, double& seconds) {
         sampling::SamplerOptions o = sampler;
         o.deadline = deadline;
         return sampling::platform_route(s, o, &seconds);
       };
-    return std::make_unique<MarlPlanner>(std::move(*policy), mo);
+    return std::make_unique<MarlPlanner>(std::move(*policy), options.marl, options.learned, limit,
+                                         route, options.seed);
   }
-  const std::vector<std::string> starts = hybrid_start_names();
-  if (std::find(starts.begin(), starts.end(), options.hybrid_start) == starts.end())
-    throw InputError("--hybrid-start: expected primal, estimated or resolved, got '" +
-                     options.hybrid_start + "'");
-  optim::OptimizerOptions warm = options.optimizer;
-  if (options.hybrid_start == "resolved") {
-    warm = hybrid_resolved_options(options.optimizer);
-  } else if (options.hybrid_start == "estimated") {
-    warm.estimate_multipliers = true;
-    warm.estimated_mu = kHybridEstimatedMu;
-  }
-  return std::make_unique<HybridPlanner>(std::move(*policy), options.marl_inflation,
-                                         options.marl_inflation_top, options.hybrid_handover, warm,
+  return std::make_unique<HybridPlanner>(std::move(*policy), options.learned, options.hybrid,
                                          options.optimizer, sampler, limit);
 }
 
@@ -111,38 +91,26 @@ std::vector<std::string> planner_names() {
 }
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
-  if (!(options.optimizer.certificate_screening >= 0.0))  // NaN too
-    throw InputError("--certificate-screening: expected a distance >= 0 m (0: every body), got " +
-                     std::to_string(options.optimizer.certificate_screening));
+  options.validate();
   sampling::SamplerOptions sampler = options.sampler;
   sampler.seed = options.seed;
   const double limit = options.time_limit_s;
-  if (!(limit >= 0.0))  // NaN too
-    throw InputError("--time-limit: expected seconds >= 0 (0: none), got " + std::to_string(limit));
-  if (!(options.sampler.time_limit > 0.0 && std::isfinite(options.sampler.time_limit)))
-    throw InputError("ompl_time: expected seconds > 0 for the sampling planner's budget");
   if (options.planner == "auto")
-    return std::make_unique<AutoPlanner>(options.optimizer, sampling::CorridorOptions{}, sampler,
-                                         limit);
+    return std::make_unique<AutoPlanner>(options.optimizer, options.route, sampler, limit);
   if (options.planner == "opt")
     return std::make_unique<OptimizationPlanner>(options.optimizer, nullptr, "opt", limit);
   if (options.planner == "opt-route")
-    return std::make_unique<RoutePlanner>(options.optimizer, sampling::CorridorOptions{}, limit);
+    return std::make_unique<RoutePlanner>(options.optimizer, options.route, limit);
   if (options.planner == "opt-ompl")
     return std::make_unique<OptOmplPlanner>(options.optimizer, sampler, limit);
   if (options.planner == "ompl") return std::make_unique<SamplingPlanner>(sampler, limit);
   if (options.planner == "marl" || options.planner == "hybrid" || options.planner == "replan") {
-    for (const auto& [flag, m] : {std::pair{"--marl-inflation", options.marl_inflation},
-                                  std::pair{"--marl-inflation-top", options.marl_inflation_top}})
-      if (!(m >= 0.0 && m < 1.0))
-        throw InputError(std::string(flag) + ": expected a margin in [0, 1) m, got " +
-                         std::to_string(m));
     const std::vector<std::string> shipped = shipped_policy_paths();
-    if (!options.policy.empty() || shipped.size() < 2) {
-      const std::string path = !options.policy.empty() ? options.policy
-                               : shipped.empty()       ? default_policy_path()
-                                                       : shipped.front();
-      const bool have_policy = !options.policy.empty() || std::ifstream(path).good();
+    if (!options.learned.policy.empty() || shipped.size() < 2) {
+      const std::string path = !options.learned.policy.empty() ? options.learned.policy
+                               : shipped.empty()               ? default_policy_path()
+                                                               : shipped.front();
+      const bool have_policy = !options.learned.policy.empty() || std::ifstream(path).good();
       if (options.planner != "replan" && !have_policy)
         throw InputError(path +
                          ": no trained policy here; train one with `ctap train` or give "
@@ -158,15 +126,51 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
     }
     return by_team;
   }
-  std::string names;
-  for (const auto& n : planner_names()) names += (names.empty() ? "" : ", ") + n;
-  throw InputError("--planner: expected one of " + names + ", got '" + options.planner + "'");
+  throw std::logic_error("make_planner: no planner '" + options.planner + "'");  // (validated)
+}
+
+namespace {
+
+// The options' simulation, seeded; OptionError for an actuator the team does not have.
+SimOptions sim_options(const Scenario& scenario, const PlanOptions& options) {
+  SimOptions sim = options.sim;
+  sim.seed = options.seed;
+  if (sim.failed_actuator >= scenario.robot.n_cables())
+    throw OptionError("sim.failed_actuator", "expected -1 (none) or an actuator 0.." +
+                                                 std::to_string(scenario.robot.n_cables() - 1) +
+                                                 " of this team, got " +
+                                                 std::to_string(sim.failed_actuator));
+  return sim;
+}
+
+}  // namespace
+
+PlanOutcome plan(const Scenario& scenario, const PlanOptions& options) {
+  std::unique_ptr<Planner> planner = make_planner(options);
+  if (std::optional<PlanResult> bad = infeasible_endpoints(scenario, planner->name())) {
+    PlanOutcome o;
+    o.failure = bad->status;
+    o.note = bad->note;
+    return o;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanOutcome o = planner->plan(scenario);
+  o.planning_time_s = seconds_since(t0);
+  return o;
+}
+
+PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const PlanOptions& options) {
+  options.validate();
+  PlanResult r = judge(scenario, outcome, options.planner, sim_options(scenario, options));
+  r.seed = options.seed;
+  return r;
 }
 
 PlanResult solve(const Scenario& scenario, const PlanOptions& options) {
-  SimOptions sim = options.sim;
-  sim.seed = options.seed;
-  return make_planner(options)->solve(scenario, sim);
+  std::unique_ptr<Planner> planner = make_planner(options);
+  PlanResult r = planner->solve(scenario, sim_options(scenario, options));
+  r.seed = options.seed;
+  return r;
 }
 
 void warm_up(const Scenario& scenario, PlanOptions options,

@@ -1,8 +1,8 @@
-#include "api/bench.hpp"
+#include "ctap/api/bench.hpp"
 
-#include "model/random.hpp"
-#include "model/stopwatch.hpp"
-#include "sampling/forest.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/sampling/forest.hpp"
 
 #include <unistd.h>
 
@@ -34,28 +34,29 @@ std::optional<int> clutter_boxes(const std::string& suite) {
 Suite bench_suite(const BenchSpec& spec) {
   if (spec.scenarios) return *spec.scenarios;
   if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise") {
-    Suite s = generate_paper_suite(spec.count, spec.seed);
+    Suite s = generate_paper_suite(spec.count, spec.options.seed);
     s.name = spec.suite;
     return s;
   }
   if (spec.suite == "dynamic") {
     // the paper suite with each obstacle moving at a seeded constant horizontal velocity
-    Suite s = generate_paper_suite(spec.count, spec.seed);
+    Suite s = generate_paper_suite(spec.count, spec.options.seed);
     s.name = "dynamic";
     for (size_t i = 0; i < s.scenarios.size(); ++i) {
-      Rng rng(Rng::derive(spec.seed, 5000 + i));
+      Rng rng(Rng::derive(spec.options.seed, 5000 + i));
       const double speed = rng.uniform(0.01, 0.05), angle = rng.uniform(0, 2 * M_PI);
       s.scenarios[i].obstacle_velocity = Vec3(speed * std::cos(angle), speed * std::sin(angle), 0);
     }
     return s;
   }
   if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
-  if (spec.suite == "validation") return generate_validation_suite(spec.count, spec.seed);
-  if (spec.suite == "forest") return sampling::generate_forest_suite(spec.count, spec.seed, "uavs");
+  if (spec.suite == "validation") return generate_validation_suite(spec.count, spec.options.seed);
+  if (spec.suite == "forest")
+    return sampling::generate_forest_suite(spec.count, spec.options.seed, "uavs");
   if (spec.suite == "forest-paper")
-    return sampling::generate_forest_suite(spec.count, spec.seed, "paper");
+    return sampling::generate_forest_suite(spec.count, spec.options.seed, "paper");
   if (const std::optional<int> boxes = clutter_boxes(spec.suite))
-    return generate_clutter_suite(spec.count, *boxes, spec.seed);
+    return generate_clutter_suite(spec.count, *boxes, spec.options.seed);
   std::error_code ec;
   if (!std::filesystem::exists(spec.suite, ec))
     throw InputError(
@@ -66,7 +67,7 @@ Suite bench_suite(const BenchSpec& spec) {
 }
 
 SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot) {
-  SimOptions sim;
+  SimOptions sim = spec.options.sim;
   if (spec.suite == "failure") {
     // one actuator (taking turns over the cases) stops responding 5 s into the run
     sim.failed_actuator = index % robot.n_cables();
@@ -147,20 +148,9 @@ std::vector<json> open_journal(const BenchJournal& journal, const BenchSpec& spe
 
 // The settings of one run: planner p on case i (scenario s) of the spec's suite.
 PlanOptions run_options(const BenchSpec& spec, const std::string& p, int i, const Scenario& s) {
-  PlanOptions opt;
+  PlanOptions opt = spec.options;
   opt.planner = p;
-  opt.seed = spec.seed;
   opt.sim = bench_sim_options(spec, i, s.robot);
-  opt.optimizer.ipopt = spec.ipopt;
-  opt.optimizer.linear_solver = spec.linear_solver;
-  opt.marl_inflation = spec.marl_inflation;
-  opt.marl_inflation_top = spec.marl_inflation_top;
-  opt.hybrid_start = spec.hybrid_start;
-  opt.hybrid_handover = spec.hybrid_handover;
-  opt.marl_route = spec.marl_route;
-  opt.optimizer.certificate_screening = spec.certificate_screening;
-  opt.time_limit_s = spec.time_limit_s;
-  opt.sampler.time_limit = spec.ompl_time_s;
   return opt;
 }
 
@@ -177,14 +167,15 @@ void validate(const BenchSpec& spec) {
     for (size_t j = 0; j < i; ++j)
       if (spec.planners[i] == spec.planners[j])
         throw InputError("planners: '" + spec.planners[i] + "' named twice");
-  if (!(spec.time_limit_s >= 0.0))  // NaN too
-    throw InputError("time_limit: expected seconds >= 0 (0: none)");
-  if (!(spec.ompl_time_s > 0.0 && std::isfinite(spec.ompl_time_s)))
-    throw InputError("ompl_time: expected seconds > 0");
   for (const std::string& p : spec.planners) {
-    PlanOptions probe;
+    PlanOptions probe = spec.options;
     probe.planner = p;
-    make_planner(probe);  // rejects unknown names before any work
+    try {
+      make_planner(probe);  // rejects unknown names, bad options, missing policies before any work
+    } catch (const OptionError& e) {
+      if (e.field() == "planner") throw OptionError("planners", e.message());
+      throw OptionError("options." + e.field(), e.message());
+    }
   }
 }
 
@@ -221,7 +212,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
       warm_up(suite.scenarios[i], run_options(spec, spec.planners.front(), i, suite.scenarios[i]),
               spec.planners);
     }
-    for (int n = next++; n < to_run; n = next++) {
+    for (int n = next++; n < to_run && !stop_requested(); n = next++) {
       const int t = todo[n];
       const int i = mine[t / planners];
       const std::string& p = spec.planners[t % planners];
@@ -246,6 +237,7 @@ nlohmann::json run_bench(const BenchSpec& spec,
   work();
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  if (stop_requested()) throw Interrupted("bench: stopped before its runs were done");
   json runs = json::array();
   for (json& r : records) runs.push_back(std::move(r));
   const double wall = seconds_since(t0);
@@ -292,18 +284,16 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   });
   json s;
   s["suite"] = spec.suite;
-  s["seed"] = spec.seed;
-  s["ipopt"] = json::object();
-  for (const auto& [k, v] : spec.ipopt) s["ipopt"][k] = v;
-  s["marl_inflation"] = spec.marl_inflation;
-  s["marl_inflation_top"] = spec.marl_inflation_top;
-  s["hybrid_start"] = spec.hybrid_start;
-  s["hybrid_handover"] = spec.hybrid_handover;
-  s["marl_route"] = spec.marl_route;
-  s["certificate_screening"] = spec.certificate_screening;
-  s["linear_solver"] = spec.linear_solver;
-  s["time_limit_s"] = spec.time_limit_s;
-  s["ompl_time_s"] = spec.ompl_time_s;
+  s["seed"] = spec.options.seed;
+  // every option by key; the earlier flat keys too (time limits in seconds)
+  const json options = options_json(spec.options);
+  s["options"] = options;
+  for (const char* key :
+       {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start", "hybrid_handover",
+        "marl_route", "certificate_screening", "linear_solver"})
+    s[key] = options.at(key);
+  s["time_limit_s"] = spec.options.time_limit_s;
+  s["ompl_time_s"] = spec.options.sampler.time_limit;
   s["warmup"] = spec.warmup;
   std::set<int> cases;
   for (const json& r : runs) cases.insert(r["index"].get<int>());
@@ -464,7 +454,8 @@ void write_ompl_log(const std::string& path, const json& s) {
       f << (*r)["scenario"].get<std::string>() << "; " << ((*r)["success"].get<bool>() ? 1 : 0)
         << "; " << status << "; " << (*r)["planning_time_s"] << "; " << (*r)["path_length_m"]
         << "; " << (*r)["path_length_ratio"] << "; " << (*r)["planned_path_length_m"] << "; "
-        << (*r)["final_error_m"] << "; " << (*r)["min_clearance_m"] << "; "
+        << (*r)["final_error_m"] << "; "
+        << ((*r)["min_clearance_m"].is_null() ? "inf" : (*r)["min_clearance_m"].dump()) << "; "
         << (r->contains("solver") ? (*r)["solver"]["iterations"].get<int>() : -1) << "; "
         << (dec ? (*r)["decision_time_s"]["mean"].dump() : "nan") << "; "
         << (dec ? (*r)["decision_time_s"]["max"].dump() : "nan") << "; "
@@ -526,28 +517,28 @@ json merge_summaries(const std::vector<json>& shards) {
   BenchSpec spec;
   const json& first = shards.front();  // (at(): a key missing from a file is an exception)
   spec.suite = first.at("suite");
-  spec.seed = first.at("seed");
+  spec.options.seed = first.at("seed");
   spec.planners = first.at("planner_order").get<std::vector<std::string>>();
-  const json ipopt = first.value("ipopt", json::object());  // kept alive for the loop
-  for (const auto& [k, v] : ipopt.items()) spec.ipopt.emplace_back(k, v.get<std::string>());
-  spec.marl_inflation = shards.front().value("marl_inflation", 0.0);
-  spec.marl_inflation_top = shards.front().value("marl_inflation_top", spec.marl_inflation);
-  // shards written before the key existed ran the primal start
-  spec.hybrid_start = shards.front().value("hybrid_start", std::string("primal"));
-  // shards written before the key existed ran the rollout without a handover
-  spec.hybrid_handover = shards.front().value("hybrid_handover", -1.0);
-  // shards written before the key existed ran marl without a route
-  spec.marl_route = shards.front().value("marl_route", std::string("none"));
-  // shards written before the key existed certified every body
-  spec.certificate_screening = shards.front().value("certificate_screening", 0.0);
-  // shards written before the key existed ran MUMPS
-  spec.linear_solver = shards.front().value("linear_solver", std::string("mumps"));
-  // shards written before the key existed had no time limit
-  spec.time_limit_s = shards.front().value("time_limit_s", 0.0);
-  // shards written before the key existed gave OMPL the default
-  spec.ompl_time_s = shards.front().value("ompl_time_s", sampling::SamplerOptions().time_limit);
+  PlanOptions& o = spec.options;
+  if (first.contains("options")) {
+    apply_options_json(o, first.at("options"));
+  } else {  // shards written before "options" existed
+    const json ipopt = first.value("ipopt", json::object());  // kept alive for the loop
+    for (const auto& [k, v] : ipopt.items())
+      o.optimizer.ipopt.emplace_back(k, v.get<std::string>());
+    o.learned.inflation = first.value("marl_inflation", 0.0);
+    o.learned.inflation_top = first.value("marl_inflation_top", o.learned.inflation);
+    // (each default below: how shards ran before their key existed)
+    o.hybrid.start = first.value("hybrid_start", std::string("primal"));
+    o.hybrid.handover = first.value("hybrid_handover", -1.0);
+    o.marl.route = first.value("marl_route", std::string("none"));
+    o.optimizer.certificate_screening = first.value("certificate_screening", 0.0);
+    o.optimizer.linear_solver = first.value("linear_solver", std::string("mumps"));
+    o.time_limit_s = first.value("time_limit_s", 0.0);
+    o.sampler.time_limit = first.value("ompl_time_s", sampling::SamplerOptions().time_limit);
+  }
   // shards written before the key existed timed their first runs cold
-  spec.warmup = shards.front().value("warmup", false);
+  spec.warmup = first.value("warmup", false);
   json runs = json::array();
   double wall = 0;
   for (const json& s : shards) {
@@ -556,7 +547,7 @@ json merge_summaries(const std::vector<json>& shards) {
       throw InputError("bench merge: shards come from different suites, seeds or planner lists");
     for (const char* key : {"ipopt", "marl_inflation", "marl_inflation_top", "hybrid_start",
                             "hybrid_handover", "marl_route", "certificate_screening",
-                            "linear_solver", "time_limit_s", "ompl_time_s", "warmup"})
+                            "linear_solver", "time_limit_s", "ompl_time_s", "warmup", "options"})
       if (s.value(key, json()) != shards.front().value(key, json()))
         throw InputError(std::string("bench merge: shards were run with different '") + key +
                          "' settings");

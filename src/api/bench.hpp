@@ -8,13 +8,20 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/api.hpp"
+#include "ctap/api/api.hpp"
 
 namespace ctap {
 
 // [s] bench's default time limit per run (PlanOptions::time_limit_s): far above any run of the
 // generated suites, so that one bad case cannot stall a suite.
 inline constexpr double kBenchTimeLimit = 60.0;
+
+// The options of a bench run by default: PlanOptions' own, with kBenchTimeLimit.
+inline PlanOptions bench_options() {
+  PlanOptions o;
+  o.time_limit_s = kBenchTimeLimit;
+  return o;
+}
 
 struct BenchSpec {
   // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
@@ -23,26 +30,14 @@ struct BenchSpec {
   // sampling::generate_forest_suite), or a suite file
   std::string suite = "paper";
   int count = 100;  // paper suite size
-  std::uint64_t seed = 1;
   std::vector<std::string> planners{"auto", "opt"};
   int shard = 1, shards = 1;  // run the cases i with i % shards == shard - 1
-  // Ipopt options for every optimizer planner (name, value), e.g. {"mu_init", "0.01"}
-  std::vector<std::pair<std::string, std::string>> ipopt;
-  // learned planners' obstacle margins (PlanOptions)
-  double marl_inflation = kDefaultObstacleInflation;
-  double marl_inflation_top = kDefaultObstacleInflationTop;
-  std::string marl_route = kDefaultMarlRoute;         // PlanOptions
-  std::string hybrid_start = kDefaultHybridStart;     // PlanOptions
-  double hybrid_handover = kHybridHandoverClearance;  // PlanOptions
-  double certificate_screening = optim::OptimizerOptions().certificate_screening;
-  std::string linear_solver = optim::OptimizerOptions().linear_solver;  // inside Ipopt
+  // Every run's options, `planner` aside; `options.seed` is the generated suite's seed too
+  PlanOptions options = bench_options();
   int jobs = 1;  // runs at once, in threads; the results do not depend on it
   // Each thread first plans the first case once with every planner, untimed (warm_up), so that
   // no planner's first run carries the process's start-up
   bool warmup = true;
-  double time_limit_s = kBenchTimeLimit;  // per run (0: none)
-  // [s] OMPL's budget in the sampling planners (SamplerOptions::time_limit)
-  double ompl_time_s = sampling::SamplerOptions().time_limit;
   // scenarios given directly (the library's callers), run instead of `suite`, which names them
   std::optional<Suite> scenarios;
   // called with every finished run (case index, its scenario, the result with trajectories),
@@ -50,16 +45,17 @@ struct BenchSpec {
   std::function<void(int, const Scenario&, const PlanResult&)> on_result;
 };
 
-// Throws InputError naming the field (count, jobs, planners, ...) and what was expected when a
-// value is out of its range; run_bench calls it first, so the command line and Python alike get
-// the same answer.
+// Throws InputError naming the field (count, jobs, planners, or as PlanOptions::validate does,
+// options.*) and what was expected when a value is out of its range; run_bench calls it first,
+// so the command line and Python alike get the same answer.
 void validate(const BenchSpec& spec);
 
 // N of a "clutterN" suite name (at most 4 digits), else nullopt.
 std::optional<int> clutter_boxes(const std::string& suite);
 // The suite's scenarios (every one, before sharding).
 Suite bench_suite(const BenchSpec& spec);
-// The simulation settings of case `index` of the suite (failures, sensor noise).
+// The simulation settings of case `index` of the suite: the options' own, with the failure or
+// sensor noise of the "failure" and "noise" suites.
 SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot);
 
 // One run as a JSON record: the result without trajectories, plus "index" (case number in the

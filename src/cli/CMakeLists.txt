@@ -6,3 +6,7 @@ set_target_properties(ctap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_
 target_link_libraries(ctap PRIVATE ctap_blas_first ctap::ctap ctap::render CLI11::CLI11 nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} ctap_warnings)
 # `ctap train` loads the trainer module from beside the executable
 add_dependencies(ctap ctap_train_module)
+# (its own headers, "cli/...", are not the library's: src/ on the include path of its users only)
+add_library(ctap_cli_headers INTERFACE)
+target_include_directories(ctap_cli_headers INTERFACE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(ctap PRIVATE ctap_cli_headers)

@@ -6,11 +6,11 @@
 #include <memory>
 #include <sstream>
 
-#include "api/bench.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
-#include "render/html.hpp"
-#include "render/report.hpp"
+#include "ctap/api/bench.hpp"
+#include "ctap/render/html.hpp"
+#include "ctap/render/report.hpp"
 
 namespace ctap::cli {
 
@@ -85,7 +85,8 @@ void add_bench(CLI::App& app) {
   struct Args {
     BenchSpec spec;
     std::string planners = "auto,opt,ompl", out = "bench-out", shard;
-    std::vector<std::string> merge_in, ipopt;
+    std::vector<std::string> merge_in;
+    std::unique_ptr<OptionFlags> flags;
     std::string merge_out = "bench-out";
     bool resume = false, html = false;
   };
@@ -97,15 +98,10 @@ void add_bench(CLI::App& app) {
       "forest-paper (the paper's team in pole forests) | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of a generated suite (default 100)")
       ->check(CLI::Range(1, 100000));
-  cmd->add_option("--seed", a->spec.seed, "Seed of the paper suite and the planners (default 1)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners (default auto,opt,ompl)");
   cmd->add_option("--out", a->out, "Output folder (default bench-out)");
   cmd->add_flag("--html", a->html,
                 "Also write each run's 3D viewer page to OUT/viewer/ (report.html links them)");
-  cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
-  cmd->add_option("--linear-solver", a->spec.linear_solver, kLinearSolverHelp)
-      ->check(CLI::IsMember(optim::linear_solver_names()))
-      ->capture_default_str();
   cmd->add_option("--jobs", a->spec.jobs,
                   "Runs at once, in threads (default 1); results do not depend on it")
       ->check(CLI::Range(1, 256));
@@ -113,30 +109,7 @@ void add_bench(CLI::App& app) {
                 "Time every planner's first run cold: without this, each thread first plans the "
                 "first case once with every planner, untimed (at most 1 s each), so that the "
                 "process's start-up falls on no planner's figures");
-  cmd->add_option("--marl-inflation", a->spec.marl_inflation, kInflationHelp)
-      ->capture_default_str();
-  cmd->add_option("--marl-inflation-top", a->spec.marl_inflation_top, kInflationTopHelp)
-      ->capture_default_str();
-  cmd->add_option("--marl-route", a->spec.marl_route, kMarlRouteHelp)
-      ->check(CLI::IsMember(marl_route_names()))
-      ->capture_default_str();
-  cmd->add_option("--hybrid-start", a->spec.hybrid_start, kHybridStartHelp)
-      ->check(CLI::IsMember(hybrid_start_names()))
-      ->capture_default_str();
-  cmd->add_option("--hybrid-handover", a->spec.hybrid_handover, kHybridHandoverHelp)
-      ->capture_default_str();
-  cmd->add_option("--certificate-screening", a->spec.certificate_screening,
-                  kCertificateScreeningHelp)
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--time-limit", a->spec.time_limit_s,
-                  "Wall-clock seconds per run (0: none); a run that reaches it ends with status "
-                  "time_limit")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--ompl-time", a->spec.ompl_time_s, kOmplTimeHelp)
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  a->flags = std::make_unique<OptionFlags>(cmd, &a->spec.options);
   cmd->add_option("--shard", a->shard,
                   "Run shard I of N (I/N, 1-based; output in OUT/shard-I) or 'mpi' under mpirun");
   cmd->add_flag("--resume", a->resume,
@@ -166,9 +139,9 @@ void add_bench(CLI::App& app) {
   cmd->callback([a, merge] {
     if (merge->parsed()) return;
     BenchSpec& spec = a->spec;
+    a->flags->apply();
     spec.planners = planner_list(a->planners, "--planners");
     if (!a->shard.empty()) parse_shard(a->shard, spec);
-    spec.ipopt = ipopt_pairs(a->ipopt);
     // shards write beside each other, for `ctap bench merge OUT/shard-*`
     const std::string out =
         spec.shards > 1 ? a->out + "/shard-" + std::to_string(spec.shard) : a->out;
@@ -184,13 +157,18 @@ void add_bench(CLI::App& app) {
       };
     }
     std::unique_ptr<Progress> bar;
-    const nlohmann::json summary = run_bench(
-        spec,
-        [&](int done, int total, const std::string& what) {
-          if (!bar) bar = std::make_unique<Progress>("bench " + spec.suite, total);
-          bar->update(done, what);
-        },
-        BenchJournal{out + "/cases", a->resume});
+    nlohmann::json summary;
+    try {
+      summary = run_bench(
+          spec,
+          [&](int done, int total, const std::string& what) {
+            if (!bar) bar = std::make_unique<Progress>("bench " + spec.suite, total);
+            bar->update(done, what);
+          },
+          BenchJournal{out + "/cases", a->resume});
+    } catch (const OptionError& e) {  // (an option that does not fit a scenario's team)
+      throw a->flags->named(e);
+    }
     write_bench_outputs(out, summary);
     // the report links the viewer pages that exist (a resumed run's earlier runs may have none)
     write_text_file_atomic(out + "/report.html",

@@ -7,10 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
-#include "model/coltrans.hpp"
-#include "model/lower_bound.hpp"
-#include "model/scenario.hpp"
-#include "sampling/forest.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/sampling/forest.hpp"
 
 namespace ctap::cli {
 

@@ -8,31 +8,44 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/api.hpp"
 #include "cli/commands.hpp"
-#include "render/html.hpp"
-#include "render/render.hpp"
-#include "render/svg.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/render/html.hpp"
+#include "ctap/render/render.hpp"
+#include "ctap/render/svg.hpp"
 
 namespace ctap::cli {
+
+namespace {
+
+// [m] to 3 decimals, or "-" where there is nothing to clear
+std::string clearance_text(double m) {
+  if (m >= kNoClearance) return "-";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << m;
+  return os.str();
+}
+
+}  // namespace
 
 void add_compare(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "compare", "Every planner on one scenario: a table on stdout, results and pictures in DIR");
   struct Args {
     std::string scenario, out = "compare-out",
-                          planners = "auto,opt,opt-route,opt-ompl,ompl,marl,hybrid", policy;
-    std::uint64_t seed = 1;
+                          planners = "auto,opt,opt-route,opt-ompl,ompl,marl,hybrid";
     bool no_png = false;
+    PlanOptions options;
+    std::unique_ptr<OptionFlags> flags;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
   cmd->add_option("--out", a->out, "Output folder (default compare-out)");
   cmd->add_option("--planners", a->planners, "Comma-separated planners");
-  cmd->add_option("--policy", a->policy, "Policy for marl and hybrid (default: the shipped one)");
-  cmd->add_option("--seed", a->seed, "Seed (default 1)");
   cmd->add_flag("--no-png", a->no_png, "Skip the MuJoCo frames");
+  a->flags = std::make_unique<OptionFlags>(cmd, &a->options);
   cmd->callback([a] {
+    a->flags->apply();
     const std::vector<std::string> names = planner_list(a->planners, "--planners");
     make_output_folder(a->out, "--out");
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
@@ -41,9 +54,7 @@ void add_compare(CLI::App& app) {
     std::ostringstream table;  // the table again, as HTML beside the viewer
     table << "<table><tr><th>planner</th><th>status</th><th>time [s]</th><th>path [m]</th>"
              "<th>path / bound</th><th>T / rating</th></tr>";
-    PlanOptions base;
-    base.seed = a->seed;
-    base.policy = a->policy;
+    const PlanOptions& base = a->options;
     warm_up(s, base, names);  // so that the first planner's time is not the process's start-up
     std::cout << std::left << std::setw(10) << "planner" << std::setw(10) << "success"
               << std::setw(14) << "status" << std::right << std::setw(12) << "time [s]"
@@ -76,8 +87,9 @@ void add_compare(CLI::App& app) {
       std::cout << std::left << std::setw(10) << name << std::setw(10) << (r.success ? "yes" : "NO")
                 << std::setw(14) << to_string(r.status) << std::right << std::fixed
                 << std::setprecision(3) << std::setw(12) << r.planning_time_s << std::setw(11)
-                << r.path_length_m << std::setw(9) << ratio << std::setw(12) << r.min_clearance_m
-                << std::setw(11) << loaded << "  " << r.note << "\n";
+                << r.path_length_m << std::setw(9) << ratio << std::setw(12)
+                << clearance_text(r.min_clearance_m) << std::setw(11) << loaded << "  " << r.note
+                << "\n";
       table << std::fixed << std::setprecision(3) << "<tr><td>" << html_escape(name) << "</td><td"
             << (r.success ? "" : " class=\"bad\"") << ">" << to_string(r.status) << "</td><td>"
             << r.planning_time_s << "</td><td>" << r.path_length_m << "</td><td>" << ratio

@@ -4,7 +4,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 // Small dense problems on two cores: BLAS threads only contend (with each other and with torch).
 void single_threaded_blas() {

@@ -12,11 +12,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/api.hpp"
 #include "cli/commands.hpp"
-#include "render/html.hpp"
-#include "render/render.hpp"
-#include "render/svg.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/render/html.hpp"
+#include "ctap/render/render.hpp"
+#include "ctap/render/svg.hpp"
 
 namespace ctap::cli {
 
@@ -61,8 +61,11 @@ void print_result(const PlanResult& r, std::ostream& os) {
     os << "  final error     " << r.final_error_m << " m";
     if (r.reach_time_s >= 0)
       os << ", reached at t = " << std::setprecision(1) << r.reach_time_s << " s";
-    os << std::setprecision(3) << "\n  min clearance   " << r.min_clearance_m << " m ("
-       << r.min_clearance_body << ")\n";
+    os << std::setprecision(3) << "\n  min clearance   ";
+    if (r.min_clearance_m >= kNoClearance)
+      os << "none to keep (no obstacles)\n";
+    else
+      os << r.min_clearance_m << " m (" << r.min_clearance_body << ")\n";
     if (!r.plan.empty())  // learned planners have no plan to track
       os << "  tracking        platform rms " << r.tracking.platform_rms << " m, max "
          << r.tracking.platform_max << " m\n";
@@ -85,57 +88,19 @@ void add_plan(CLI::App& app) {
                                  "Solve one scenario; the plan is executed in the MuJoCo "
                                  "simulation and judged there");
   struct Args {
-    std::string scenario, out, planner = "auto";
-    std::uint64_t seed = 1;
-    std::string svg, png, policy, tensions_svg, html, video;
+    std::string scenario, out;
+    std::string svg, png, tensions_svg, html, video;
     double video_fps = 25.0;
-    bool lbfgs = false;
-    std::vector<std::string> ipopt;
-    std::string linear_solver = optim::OptimizerOptions().linear_solver;
-    double inflation = kDefaultObstacleInflation, inflation_top = kDefaultObstacleInflationTop;
-    std::string hybrid_start = kDefaultHybridStart;
-    double hybrid_handover = kHybridHandoverClearance;
-    std::string marl_route = kDefaultMarlRoute;
-    double certificate_screening = optim::OptimizerOptions().certificate_screening;
-    double time_limit = 0.0;
-    double ompl_time = sampling::SamplerOptions().time_limit;
+    PlanOptions options;
+    std::unique_ptr<OptionFlags> flags;
   };
   auto a = std::make_shared<Args>();
   cmd->add_option("scenario", a->scenario, "Scenario file (default: the paper's real-world case)");
   std::string names;
   for (const auto& n : planner_names()) names += (names.empty() ? "" : "|") + n;
-  cmd->add_option("--planner", a->planner, "Planner: " + names + " (default auto)");
+  cmd->add_option("--planner", a->options.planner, "Planner: " + names + " (default auto)");
   cmd->add_option("--out", a->out, "Write the result (with trajectories) as JSON");
-  cmd->add_option("--seed", a->seed, "Seed for sampling planners and the simulation (default 1)");
-  cmd->add_option("--policy", a->policy,
-                  "Learned planners: policy file (default: the shipped one)");
-  cmd->add_flag("--lbfgs", a->lbfgs, "Optimizer: limited-memory Hessian instead of the exact one");
-  cmd->add_option("--ipopt", a->ipopt, kIpoptHelp);
-  cmd->add_option("--linear-solver", a->linear_solver, kLinearSolverHelp)
-      ->check(CLI::IsMember(optim::linear_solver_names()))
-      ->capture_default_str();
-  cmd->add_option("--marl-inflation", a->inflation, kInflationHelp)->capture_default_str();
-  cmd->add_option("--marl-inflation-top", a->inflation_top, kInflationTopHelp)
-      ->capture_default_str();
-  cmd->add_option("--marl-route", a->marl_route, kMarlRouteHelp)
-      ->check(CLI::IsMember(marl_route_names()))
-      ->capture_default_str();
-  cmd->add_option("--hybrid-start", a->hybrid_start, kHybridStartHelp)
-      ->check(CLI::IsMember(hybrid_start_names()))
-      ->capture_default_str();
-  cmd->add_option("--hybrid-handover", a->hybrid_handover, kHybridHandoverHelp)
-      ->capture_default_str();
-  cmd->add_option("--certificate-screening", a->certificate_screening, kCertificateScreeningHelp)
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  cmd->add_option("--time-limit", a->time_limit,
-                  "Wall-clock seconds from the command's start (0: none, the default): the "
-                  "planner stops by then with status time_limit and the best it has (not "
-                  "executed); marl and replan end their episode")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--ompl-time", a->ompl_time, kOmplTimeHelp)
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  a->flags = std::make_unique<OptionFlags>(cmd, &a->options);
   cmd->add_option("--svg", a->svg, "Draw top and side views of the executed path (SVG)");
   cmd->add_option("--png", a->png, "Render frames of the execution in MuJoCo (PNG, headless)");
   cmd->add_option("--html", a->html,
@@ -148,25 +113,22 @@ void add_plan(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--tensions-svg", a->tensions_svg,
                   "Chart each cable's executed and planned tension against its limit (SVG)");
-  cmd->callback([a] {
+  cmd->callback([a, cmd] {
+    a->flags->apply();
+    // every output checked before the planning that would fill it
+    for (const char* flag : {"--out", "--svg", "--png", "--html", "--video", "--tensions-svg"})
+      if (cmd->get_option(flag)->count() > 0)
+        check_output_file(cmd->get_option(flag)->as<std::string>(), flag);
     const Scenario s = a->scenario.empty() ? realworld_scenario() : load_scenario(a->scenario);
-    PlanOptions opt;
-    opt.planner = a->planner;
-    opt.seed = a->seed;
-    opt.optimizer.exact_hessian = !a->lbfgs;
-    opt.optimizer.ipopt = ipopt_pairs(a->ipopt);
-    opt.optimizer.linear_solver = a->linear_solver;
-    opt.policy = a->policy;
-    opt.marl_inflation = a->inflation;
-    opt.marl_inflation_top = a->inflation_top;
-    opt.hybrid_start = a->hybrid_start;
-    opt.hybrid_handover = a->hybrid_handover;
-    opt.marl_route = a->marl_route;
-    opt.optimizer.certificate_screening = a->certificate_screening;
+    PlanOptions opt = a->options;
     // the limit counts from the command's start: loading the libraries and the scenario too
-    opt.sampler.time_limit = a->ompl_time;
-    if (a->time_limit > 0) opt.time_limit_s = std::max(1e-6, a->time_limit - process_age_s());
-    const PlanResult r = solve(s, opt);
+    if (opt.time_limit_s > 0) opt.time_limit_s = std::max(1e-6, opt.time_limit_s - process_age_s());
+    PlanResult r;
+    try {
+      r = solve(s, opt);
+    } catch (const OptionError& e) {  // (an option that does not fit this scenario's team)
+      throw a->flags->named(e);
+    }
     print_result(r, std::cout);
     if (!a->svg.empty())
       write_text_file(a->svg, svg_views(s, {{r.planner + " (executed)", r.trajectory}}));

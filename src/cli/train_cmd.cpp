@@ -8,9 +8,9 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "model/scenario.hpp"
-#include "rl/matd3.hpp"
-#include "rl/train_module.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/matd3.hpp"
+#include "ctap/rl/train_module.hpp"
 
 namespace ctap::cli {
 

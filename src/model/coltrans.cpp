@@ -1,10 +1,10 @@
-#include "model/coltrans.hpp"
+#include "ctap/model/coltrans.hpp"
 
 #include <cmath>
 #include <filesystem>
 
-#include "model/json_reader.hpp"
-#include "model/yaml.hpp"
+#include "ctap/model/json_reader.hpp"
+#include "ctap/model/yaml.hpp"
 
 namespace ctap {
 

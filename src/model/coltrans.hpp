@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap {
 

@@ -1,9 +1,9 @@
-#include "model/configuration.hpp"
+#include "ctap/model/configuration.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "model/random.hpp"
+#include "ctap/model/random.hpp"
 
 namespace ctap {
 

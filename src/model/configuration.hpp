@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "model/obstacle.hpp"
-#include "model/robot.hpp"
-#include "model/statics.hpp"
+#include "ctap/model/obstacle.hpp"
+#include "ctap/model/robot.hpp"
+#include "ctap/model/statics.hpp"
 
 namespace ctap {
 
@@ -22,9 +22,10 @@ std::vector<double> winch_lengths(const RobotParams& robot, const Vec3& platform
 
 // The least (distance - radius) over the platform, every UAV and every cable against every
 // obstacle; negative is a collision. `body` names the offender ("platform", "uav 1",
-// "aerial cable 0", "ground cable 1").
+// "aerial cable 0", "ground cable 1"). kNoClearance where there are no obstacles.
+inline constexpr double kNoClearance = 1e9;
 struct Clearance {
-  double value = 1e9;
+  double value = kNoClearance;
   std::string body;
   int obstacle = -1;
 };

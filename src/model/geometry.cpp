@@ -1,4 +1,4 @@
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 #include <algorithm>
 #include <array>

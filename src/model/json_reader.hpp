@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/geometry.hpp"
-#include "model/scenario.hpp"
+#include "ctap/model/geometry.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap {
 

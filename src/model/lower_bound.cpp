@@ -1,6 +1,6 @@
-#include "model/lower_bound.hpp"
+#include "ctap/model/lower_bound.hpp"
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "model/obstacle.hpp"
+#include "ctap/model/obstacle.hpp"
 
 namespace ctap {
 

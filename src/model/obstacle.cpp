@@ -1,4 +1,4 @@
-#include "model/obstacle.hpp"
+#include "ctap/model/obstacle.hpp"
 
 #include <algorithm>
 #include <map>

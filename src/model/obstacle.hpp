@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 namespace ctap {
 

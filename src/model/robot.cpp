@@ -1,4 +1,4 @@
-#include "model/robot.hpp"
+#include "ctap/model/robot.hpp"
 
 #include <cmath>
 #include <stdexcept>

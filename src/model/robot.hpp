@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 namespace ctap {
 

@@ -1,8 +1,8 @@
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
-#include "model/coltrans.hpp"
-#include "model/json_reader.hpp"
-#include "model/statics.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/model/json_reader.hpp"
+#include "ctap/model/statics.hpp"
 
 #include <algorithm>
 #include <cmath>

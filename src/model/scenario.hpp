@@ -10,9 +10,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "model/configuration.hpp"
-#include "model/obstacle.hpp"
-#include "model/robot.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/obstacle.hpp"
+#include "ctap/model/robot.hpp"
 
 namespace ctap {
 

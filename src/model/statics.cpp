@@ -1,4 +1,4 @@
-#include "model/statics.hpp"
+#include "ctap/model/statics.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "model/robot.hpp"
+#include "ctap/model/robot.hpp"
 
 namespace ctap {
 

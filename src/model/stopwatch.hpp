@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace ctap {
 
@@ -12,7 +13,18 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// A moment on the steady clock by which work must stop; the default is none (never passes).
+// A request to stop all work in this process (Python's KeyboardInterrupt): while it is set, every
+// deadline counts as passed, so planners stop as at their time limits.
+void request_stop(bool stop);
+bool stop_requested();
+// Thrown by long work (a bench run) that stopped at a stop request before it was done.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A moment on the steady clock by which work must stop; the default is none (never passes but
+// while a stop is requested).
 class Deadline {
  public:
   using Clock = std::chrono::steady_clock;
@@ -25,10 +37,11 @@ class Deadline {
               std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
     return d;
   }
-  bool set() const { return at_ != Clock::time_point::max(); }
-  bool passed() const { return set() && Clock::now() >= at_; }
+  bool set() const { return at_ != Clock::time_point::max() || stop_requested(); }
+  bool passed() const { return stop_requested() || (set() && Clock::now() >= at_); }
   // [s] left (0 once passed; infinity when none)
   double remaining_s() const {
+    if (stop_requested()) return 0.0;
     if (!set()) return std::numeric_limits<double>::infinity();
     const double left = std::chrono::duration<double>(at_ - Clock::now()).count();
     return left > 0.0 ? left : 0.0;

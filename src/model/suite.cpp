@@ -4,9 +4,10 @@
 #include <cmath>
 #include <cstdio>
 
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "model/statics.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/model/stopwatch.hpp"
 
 namespace ctap {
 
@@ -76,6 +77,7 @@ Suite generate_paper_suite(int count, std::uint64_t seed) {
   Suite suite;
   suite.name = "paper";
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (stop_requested()) throw Interrupted(suite.name + " suite: stopped");
     Rng rng(Rng::derive(seed, attempt));
     if (auto s = random_case(rng, static_cast<int>(suite.scenarios.size()), CaseRanges{}))
       suite.scenarios.push_back(std::move(*s));
@@ -128,6 +130,7 @@ Suite generate_clutter_suite(int count, int boxes, std::uint64_t seed) {
   Suite suite;
   suite.name = "clutter" + std::to_string(boxes);
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (stop_requested()) throw Interrupted(suite.name + " suite: stopped");
     if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)
       throw InputError("clutter suite: no feasible start and target among " +
                        std::to_string(attempt) + " draws of " + std::to_string(boxes) + " boxes");
@@ -257,6 +260,7 @@ Suite generate_validation_suite(int count, std::uint64_t seed, const RobotParams
   SceneRanges ranges = validation_ranges();
   ranges.robot = robot;
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (stop_requested()) throw Interrupted(suite.name + " suite: stopped");
     if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)
       throw InputError("validation suite: no feasible case among " + std::to_string(attempt) +
                        " draws");

@@ -1,4 +1,4 @@
-#include "model/trajectory.hpp"
+#include "ctap/model/trajectory.hpp"
 
 #include <algorithm>
 #include <stdexcept>

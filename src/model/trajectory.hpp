@@ -4,9 +4,9 @@
 #include <string>
 #include <vector>
 
-#include "model/configuration.hpp"
-#include "model/obstacle.hpp"
-#include "model/robot.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/obstacle.hpp"
+#include "ctap/model/robot.hpp"
 
 namespace ctap {
 

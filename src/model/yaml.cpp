@@ -1,11 +1,11 @@
-#include "model/yaml.hpp"
+#include "ctap/model/yaml.hpp"
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap {
 

@@ -1,4 +1,4 @@
-#include "optim/blocks.hpp"
+#include "ctap/optim/blocks.hpp"
 
 #include <Eigen/Dense>
 

@@ -4,10 +4,10 @@
 #include <memory>
 #include <vector>
 
-#include "model/obstacle.hpp"
-#include "model/robot.hpp"
-#include "optim/layout.hpp"
-#include "optim/nlp.hpp"
+#include "ctap/model/obstacle.hpp"
+#include "ctap/model/robot.hpp"
+#include "ctap/optim/layout.hpp"
+#include "ctap/optim/nlp.hpp"
 
 namespace ctap::optim {
 

@@ -10,11 +10,11 @@
 #include <IpTNLP.hpp>
 #include <IpUtils.hpp>
 
-#include "optim/kkt_solver.hpp"
-#include "optim/multipliers.hpp"
-#include "optim/optimizer.hpp"
-#include "optim/redundancy.hpp"
-#include "optim/screening.hpp"
+#include "ctap/optim/kkt_solver.hpp"
+#include "ctap/optim/multipliers.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/optim/redundancy.hpp"
+#include "ctap/optim/screening.hpp"
 
 namespace ctap::optim {
 

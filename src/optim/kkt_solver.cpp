@@ -10,7 +10,7 @@
 //   A (doubles): the caller's nz values | C's values | Lx | D | workspace | pivot thresholds
 // where C is the permuted matrix P A Pᵀ, upper triangle, duplicates kept (LDL sums them).
 // Outside them, per thread: the last analyses (Analysis below).
-#include "optim/kkt_solver.hpp"
+#include "ctap/optim/kkt_solver.hpp"
 
 #include <algorithm>
 #include <climits>

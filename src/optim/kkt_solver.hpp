@@ -13,7 +13,7 @@
 // regularize further. The inertia is exact whenever the factorization completes (Sylvester).
 #pragma once
 
-#include "model/stopwatch.hpp"
+#include "ctap/model/stopwatch.hpp"
 
 namespace ctap::optim::kkt {
 

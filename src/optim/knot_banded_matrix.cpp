@@ -1,4 +1,4 @@
-#include "optim/knot_banded_matrix.hpp"
+#include "ctap/optim/knot_banded_matrix.hpp"
 
 #include <algorithm>
 #include <cmath>

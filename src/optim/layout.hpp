@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 namespace ctap::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/multipliers.hpp"
+#include "ctap/optim/multipliers.hpp"
 
 #include <algorithm>
 #include <vector>

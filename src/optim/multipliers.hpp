@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "optim/nlp.hpp"
-#include "optim/optimizer.hpp"
+#include "ctap/optim/nlp.hpp"
+#include "ctap/optim/optimizer.hpp"
 
 namespace ctap::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/nlp.hpp"
+#include "ctap/optim/nlp.hpp"
 
 #include <algorithm>
 

@@ -8,11 +8,11 @@
 
 #include <Eigen/Core>
 
-#include "model/scenario.hpp"
-#include "model/stopwatch.hpp"
-#include "model/trajectory.hpp"
-#include "optim/redundancy.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/optim/redundancy.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 

@@ -1,9 +1,9 @@
-#include "optim/outcome.hpp"
+#include "ctap/optim/outcome.hpp"
 
 #include <sstream>
 
-#include "model/statics.hpp"
-#include "optim/screening.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/optim/screening.hpp"
 
 namespace ctap::optim {
 

@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "optim/optimizer.hpp"
-#include "sim/result.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/sim/result.hpp"
 
 namespace ctap::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/redundancy.hpp"
+#include "ctap/optim/redundancy.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 
 #include <Eigen/Dense>
 
-#include "model/statics.hpp"
+#include "ctap/model/statics.hpp"
 
 namespace ctap::optim {
 

@@ -12,10 +12,10 @@
 
 #include <Eigen/Core>
 
-#include "model/geometry.hpp"
-#include "model/robot.hpp"
-#include "optim/knot_banded_matrix.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/geometry.hpp"
+#include "ctap/model/robot.hpp"
+#include "ctap/optim/knot_banded_matrix.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 

@@ -1,4 +1,4 @@
-#include "optim/screening.hpp"
+#include "ctap/optim/screening.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,9 +6,9 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/geometry.hpp"
-#include "model/stopwatch.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/geometry.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "optim/optimizer.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 

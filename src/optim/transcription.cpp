@@ -1,12 +1,12 @@
-#include "optim/transcription.hpp"
+#include "ctap/optim/transcription.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
 
-#include "model/lower_bound.hpp"
-#include "model/statics.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/model/statics.hpp"
 
 namespace ctap::optim {
 

@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "model/trajectory.hpp"
-#include "optim/blocks.hpp"
-#include "optim/layout.hpp"
-#include "optim/nlp.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/optim/blocks.hpp"
+#include "ctap/optim/layout.hpp"
+#include "ctap/optim/nlp.hpp"
 
 namespace ctap::optim {
 

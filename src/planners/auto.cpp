@@ -1,7 +1,7 @@
-#include "planners/auto.hpp"
+#include "ctap/planners/auto.hpp"
 
-#include "optim/outcome.hpp"
-#include "planners/opt_route.hpp"
+#include "ctap/optim/outcome.hpp"
+#include "ctap/planners/opt_route.hpp"
 
 namespace ctap {
 

@@ -6,10 +6,10 @@
 
 #include <string>
 
-#include "optim/optimizer.hpp"
-#include "planners/planner.hpp"
-#include "sampling/corridor.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/sampling/corridor.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "planners/planner.hpp"
-#include "rl/policy.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap {
 
@@ -15,9 +15,12 @@ class ByTeamPlanner : public Planner {
  public:
   void add(rl::Policy policy, std::unique_ptr<Planner> planner);
   std::string name() const override { return entries_.front().planner->name(); }
+  PlanOutcome plan(const Scenario& scenario) override;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override;
 
  private:
+  // the planner for the scenario's team
+  Planner& planner_for(const Scenario& scenario);
   struct Entry {
     rl::Policy policy;
     std::unique_ptr<Planner> planner;

@@ -1,23 +1,43 @@
-#include "planners/hybrid.hpp"
+#include "ctap/planners/hybrid.hpp"
 
 #include <iomanip>
 #include <sstream>
 
-#include "optim/outcome.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "rl/rollout.hpp"
-#include "sampling/route.hpp"
+#include "ctap/optim/outcome.hpp"
+#include "ctap/planners/detail/hybrid_start.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/sampling/route.hpp"
 
 namespace ctap {
+
+HybridPlanner::HybridPlanner(rl::Policy policy, LearnedOptions learned, HybridOptions hybrid,
+                             optim::OptimizerOptions optimizer, sampling::SamplerOptions sampler,
+                             double time_limit_s)
+    : policy_(std::move(policy)),
+      learned_(std::move(learned)),
+      hybrid_(std::move(hybrid)),
+      warm_(optimizer),
+      cold_(std::move(optimizer)),
+      sampler_(std::move(sampler)),
+      time_limit_s_(time_limit_s) {
+  // (estimated multipliers do not pay from the sampling planner's paths: the cold start stays)
+  if (hybrid_.start == "resolved") {
+    warm_ = hybrid_resolved_options(cold_);
+  } else if (hybrid_.start == "estimated") {
+    warm_.estimate_multipliers = true;
+    warm_.estimated_mu = kHybridEstimatedMu;
+  }
+}
 
 PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
   const Deadline deadline = Deadline::after(time_limit_s_);
   // a policy trained for another team: no rollout, the sampling seed instead
   const std::string other_team = rl::team_mismatch(policy_, scenario.robot);
-  const rl::Rollout ro = other_team.empty()
-                             ? rl::planning_rollout(policy_, scenario, sampler_.seed, inflation_,
-                                                    inflation_top_, deadline, handover_)
-                             : rl::Rollout{};
+  const rl::Rollout ro =
+      other_team.empty()
+          ? rl::planning_rollout(policy_, scenario, sampler_.seed, learned_.inflation,
+                                 learned_.inflation_top, deadline, hybrid_.handover)
+          : rl::Rollout{};
   if (ro.out_of_time) {
     PlanOutcome o;
     o.failure = PlanStatus::kTimeLimit;
@@ -71,10 +91,10 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
   } else if (!o.ok && ro.reached()) {
     // the agents' own plan, driven to the target: a handed-over rollout's straight tail is
     // the optimizer's to make feasible, so the episode is rolled out again without it
-    const rl::Rollout driven = ro.handed_over
-                                   ? rl::planning_rollout(policy_, scenario, sampler_.seed,
-                                                          inflation_, inflation_top_, deadline)
-                                   : ro;
+    const rl::Rollout driven =
+        ro.handed_over ? rl::planning_rollout(policy_, scenario, sampler_.seed, learned_.inflation,
+                                              learned_.inflation_top, deadline)
+                       : ro;
     if (!driven.last.reached) {
       if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
       return o;  // the optimizer's failure: the agents alone do not reach

@@ -1,9 +1,10 @@
-#include "planners/marl.hpp"
+#include "ctap/planners/marl.hpp"
 
 #include <algorithm>
 
-#include "model/lower_bound.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace ctap {
 
@@ -11,19 +12,45 @@ std::vector<std::string> marl_route_names() {
   return {"ompl", "none"};
 }
 
+EnvConfig MarlPlanner::episode(const Scenario& scenario, const Deadline& deadline,
+                               double& route_s) const {
+  EnvConfig env;
+  env.time_limit = kTimeLimit;
+  env.obstacle_inflation = learned_.inflation;
+  env.obstacle_inflation_top = learned_.inflation_top;
+  route_s = 0.0;
+  if (route_) env.route = route_(scenario, deadline, route_s);
+  return env;
+}
+
+PlanOutcome MarlPlanner::plan(const Scenario& scenario) {
+  const Deadline deadline = Deadline::after(time_limit_s_);
+  double route_s = 0.0;
+  EnvConfig env = episode(scenario, deadline, route_s);
+  env.backend = EnvBackend::kQuasiStatic;
+  const rl::Rollout ro = rl::rollout(policy_, scenario, env, false, seed_, deadline);
+  PlanOutcome o;
+  o.plan = ro.trajectory;
+  o.ok = ro.last.reached && !ro.last.collided && !ro.overload;
+  o.failure = ro.last.collided ? PlanStatus::kCollision
+              : ro.overload    ? PlanStatus::kOverload
+              : ro.out_of_time ? PlanStatus::kTimeLimit
+                               : PlanStatus::kTimeout;
+  o.initial_guess = "marl rollout";
+  if (route_ && env.route.empty())
+    o.note = "no platform route found: the agents headed for the target";
+  return o;
+}
+
 PlanResult MarlPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
-  EnvConfig env;
+  const Deadline deadline = Deadline::after(time_limit_s_);
+  double route_s = 0.0;
+  EnvConfig env = episode(scenario, deadline, route_s);
   env.backend = EnvBackend::kMuJoCo;
   env.sim = sim;
   env.observation_noise = sim.sensor_noise;
-  env.time_limit = options_.time_limit;
-  env.obstacle_inflation = options_.obstacle_inflation;
-  env.obstacle_inflation_top = options_.obstacle_inflation_top;
-  const Deadline deadline = Deadline::after(options_.wall_time_limit_s);
-  double route_s = 0.0;
-  if (options_.route) env.route = options_.route(scenario, deadline, route_s);
-  const bool no_route = options_.route && env.route.empty();
+  const bool no_route = route_ && env.route.empty();
   const rl::Rollout ro = rl::rollout(policy_, scenario, env, options_.threaded, sim.seed, deadline);
 
   PlanResult r;

@@ -2,43 +2,61 @@
 // alone from what it observes; the episode is the run that is judged.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include "model/stopwatch.hpp"
-#include "planners/planner.hpp"
-#include "rl/env.hpp"
-#include "rl/policy.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/planners/learned.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap {
 
-// The values of the marl planner's route: "ompl" (the default) or "none".
+// The values of MarlOptions::route.
 std::vector<std::string> marl_route_names();
-inline constexpr const char* kDefaultMarlRoute = "ompl";
 
 struct MarlOptions {
-  bool threaded = true;            // one thread per agent
-  double time_limit = 60.0;        // [s] simulated (the judge's limit)
-  double wall_time_limit_s = 0.0;  // [s] of wall time for the episode (<= 0: none; PlanOptions)
-  double obstacle_inflation = kDefaultObstacleInflation;  // sides and top, EnvConfig
-  double obstacle_inflation_top = kDefaultObstacleInflationTop;
-  // A platform route for the agents to follow (EnvConfig::route), made before the episode from
-  // the scenario by the given deadline, with the seconds it took; empty when it finds none (the
-  // agents then head for the target). Unset: no route.
-  std::function<std::vector<Vec3>(const Scenario&, const Deadline&, double& seconds)> route;
+  // The platform route the agents follow: "ompl" (the straight line where the platform and the
+  // winch cables pass clear, else the sampling planner's platform path, string-pulled; its time
+  // counts as planning time) or "none" (they head for the target).
+  std::string route = "ompl";
+  bool threaded = true;  // one thread per agent (false: in turn; the same decisions)
 };
 
 class MarlPlanner : public Planner {
  public:
-  MarlPlanner(rl::Policy policy, MarlOptions options = {})
-      : policy_(std::move(policy)), options_(options) {}
+  // Makes the platform route before the episode by the deadline, with the seconds it took; empty
+  // when there is none (the agents then head for the target).
+  using RouteMaker =
+      std::function<std::vector<Vec3>(const Scenario&, const Deadline&, double& seconds)>;
+  // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none);
+  // `route`: unset, no route; `seed`: of plan()'s rollout (solve() takes the simulation's)
+  MarlPlanner(rl::Policy policy, MarlOptions options, LearnedOptions learned,
+              double time_limit_s = 0.0, RouteMaker route = nullptr, std::uint64_t seed = 1)
+      : policy_(std::move(policy)),
+        options_(std::move(options)),
+        learned_(std::move(learned)),
+        time_limit_s_(time_limit_s),
+        route_(std::move(route)),
+        seed_(seed) {}
   std::string name() const override { return "marl"; }
+  // The agents rolled out in the quasi-static model, without noise: what they would do.
+  PlanOutcome plan(const Scenario& scenario) override;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override;
 
  private:
+  // the episode's environment: the agents' margins, the judge's limit, the route (its seconds)
+  EnvConfig episode(const Scenario& scenario, const Deadline& deadline, double& route_s) const;
+
   rl::Policy policy_;
   MarlOptions options_;
+  LearnedOptions learned_;
+  double time_limit_s_;
+  RouteMaker route_;
+  std::uint64_t seed_;
 };
 
 }  // namespace ctap

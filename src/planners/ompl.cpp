@@ -1,4 +1,4 @@
-#include "planners/ompl.hpp"
+#include "ctap/planners/ompl.hpp"
 
 namespace ctap {
 

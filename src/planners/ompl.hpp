@@ -2,8 +2,8 @@
 // shortcut), executed as planned.
 #pragma once
 
-#include "planners/planner.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap {
 

@@ -1,6 +1,6 @@
-#include "planners/opt.hpp"
+#include "ctap/planners/opt.hpp"
 
-#include "optim/outcome.hpp"
+#include "ctap/optim/outcome.hpp"
 
 namespace ctap {
 

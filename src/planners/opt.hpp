@@ -6,8 +6,8 @@
 #include <optional>
 #include <string>
 
-#include "optim/optimizer.hpp"
-#include "planners/planner.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/planners/planner.hpp"
 
 namespace ctap {
 

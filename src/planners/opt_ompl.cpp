@@ -1,4 +1,4 @@
-#include "planners/opt_ompl.hpp"
+#include "ctap/planners/opt_ompl.hpp"
 
 namespace ctap {
 

@@ -2,8 +2,8 @@
 // none), for scenes where the straight line runs through the obstacles.
 #pragma once
 
-#include "planners/opt.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/planners/opt.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap {
 

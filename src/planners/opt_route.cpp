@@ -1,6 +1,6 @@
-#include "planners/opt_route.hpp"
+#include "ctap/planners/opt_route.hpp"
 
-#include "optim/outcome.hpp"
+#include "ctap/optim/outcome.hpp"
 
 namespace ctap {
 

@@ -6,9 +6,9 @@
 
 #include <string>
 
-#include "optim/optimizer.hpp"
-#include "planners/planner.hpp"
-#include "sampling/corridor.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/sampling/corridor.hpp"
 
 namespace ctap {
 

@@ -1,12 +1,12 @@
-// The planner interface: every planner (one per file in this folder) plans a scenario and has its
-// plan executed and judged in the simulation.
+// The planner interface: every planner (one per file in this folder) plans a scenario, and has
+// its plan executed and judged in the simulation.
 #pragma once
 
 #include <chrono>
 #include <string>
 
-#include "model/stopwatch.hpp"
-#include "sim/result.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/sim/result.hpp"
 
 namespace ctap {
 
@@ -14,6 +14,8 @@ class Planner {
  public:
   virtual ~Planner() = default;
   virtual std::string name() const = 0;
+  // The plan alone, nothing executed. An online planner gives what it would do open loop.
+  virtual PlanOutcome plan(const Scenario& scenario) = 0;
   // Plan and execute in the simulation; the result is judged there.
   virtual PlanResult solve(const Scenario& scenario, const SimOptions& sim) = 0;
 };
@@ -23,7 +25,6 @@ class Planner {
 // of it (the optimizer's exact re-check of its plan and the acceleration limit too).
 class OfflinePlanner : public Planner {
  public:
-  virtual PlanOutcome plan(const Scenario& scenario) = 0;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
     if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
     const auto t0 = std::chrono::steady_clock::now();

@@ -1,14 +1,14 @@
-#include "planners/replan.hpp"
+#include "ctap/planners/replan.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 
-#include "model/lower_bound.hpp"
-#include "model/stopwatch.hpp"
-#include "optim/outcome.hpp"
-#include "optim/screening.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/optim/outcome.hpp"
+#include "ctap/optim/screening.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace ctap {
 
@@ -52,8 +52,25 @@ Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double fr
 
 }  // namespace
 
+PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
+  optim::OptimizerOptions first = optimizer_;
+  first.deadline = Deadline::after(time_limit_s_);
+  const Configuration start{scenario.start, scenario.start_aerial};
+  const Scenario now = local_problem(scenario, scenario.obstacles,
+                                     std::vector<Vec3>(scenario.obstacles.size(), Vec3::Zero()),
+                                     options_.horizon, start);
+  PlanOutcome o =
+      optim::to_outcome(now, optim::optimize_screened(now, first, std::nullopt, "straight line"));
+  if (o.ok || !policy_ || o.failure == PlanStatus::kTimeLimit) return o;
+  const rl::Rollout ro = rl::planning_rollout(*policy_, now, seed_, learned_.inflation,
+                                              learned_.inflation_top, first.deadline);
+  if (!ro.last.reached) return o;
+  return optim::to_outcome(now,
+                           optim::optimize_screened(now, first, ro.trajectory, "marl rollout"));
+}
+
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
-  const Deadline deadline = Deadline::after(options_.time_limit_s);  // the whole episode's
+  const Deadline deadline = Deadline::after(time_limit_s_);  // the whole episode's
   if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
   const RobotParams& robot = scenario.robot;
   Executor ex(scenario, sim);
@@ -82,9 +99,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
     if (!g && policy_ && guess_name == "marl rollout") {
-      const rl::Rollout ro =
-          rl::planning_rollout(*policy_, local, sim.seed, options_.obstacle_inflation,
-                               options_.obstacle_inflation_top, deadline);
+      const rl::Rollout ro = rl::planning_rollout(*policy_, local, sim.seed, learned_.inflation,
+                                                  learned_.inflation_top, deadline);
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }

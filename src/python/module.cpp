@@ -8,29 +8,83 @@
 #include <pybind11/stl.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <future>
 #include <memory>
 #include <sstream>
 
-#include "api/api.hpp"
-#include "api/bench.hpp"
-#include "model/coltrans.hpp"
-#include "rl/env.hpp"
-#include "rl/policy.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/api/bench.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace py = pybind11;
 
 namespace ctap {
 namespace {
 
-// nlohmann JSON <-> Python objects, through Python's json module (exact for numbers and strings)
+// nlohmann JSON -> Python objects, through Python's json module (exact for numbers and strings)
 py::object to_python(const nlohmann::json& j) {
   return py::module_::import("json").attr("loads")(j.dump());
 }
-nlohmann::json from_python(const py::handle& o, const std::string& source) {
-  const std::string text = py::module_::import("json").attr("dumps")(o).cast<std::string>();
-  return parse_json_text(text, source);
+
+std::string type_name(const py::handle& o) {
+  return py::str(py::type::handle_of(o).attr("__name__")).cast<std::string>();
+}
+
+// Python values -> JSON: dicts, lists, tuples, numbers, strings, None, numpy arrays and scalars
+// (by tolist()), paths (os.PathLike, as strings); InputError naming the key `where` otherwise,
+// and for numbers that are not finite (as the file formats reject them).
+nlohmann::json json_of(const py::handle& o, const std::string& where) {
+  if (o.is_none()) return nullptr;
+  if (py::isinstance<py::bool_>(o)) return o.cast<bool>();
+  if (py::isinstance<py::int_>(o)) {
+    try {
+      return o.cast<long long>();
+    } catch (const py::cast_error&) {
+      throw InputError(where + ": expected a number, got an integer too large for one");
+    }
+  }
+  if (py::isinstance<py::float_>(o)) {
+    const double v = o.cast<double>();
+    if (!std::isfinite(v))
+      throw InputError(where + ": expected a finite number, got " +
+                       py::repr(o).cast<std::string>());
+    return v;
+  }
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::isinstance<py::dict>(o)) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, v] : o.cast<py::dict>()) {
+      if (!py::isinstance<py::str>(k))
+        throw InputError(where + ": expected string keys, got " + py::repr(k).cast<std::string>());
+      const std::string key = k.cast<std::string>();
+      j[key] = json_of(v, where + "." + key);
+    }
+    return j;
+  }
+  if (py::isinstance<py::list>(o) || py::isinstance<py::tuple>(o)) {
+    nlohmann::json j = nlohmann::json::array();
+    size_t k = 0;
+    for (const py::handle& v : o) j.push_back(json_of(v, where + "[" + std::to_string(k++) + "]"));
+    return j;
+  }
+  if (py::hasattr(o, "__fspath__"))
+    return py::module_::import("os").attr("fspath")(o).cast<std::string>();
+  if (py::hasattr(o, "tolist") && py::hasattr(o, "dtype"))  // numpy arrays and scalars
+    return json_of(o.attr("tolist")(), where);
+  throw InputError(where + ": expected a number, string, list or dict, got " + type_name(o));
+}
+
+// A file name from a str or an os.PathLike.
+std::string path_of(const py::handle& o, const std::string& what) {
+  if (py::isinstance<py::str>(o)) return o.cast<std::string>();
+  if (py::hasattr(o, "__fspath__"))
+    return py::module_::import("os").attr("fspath")(o).cast<std::string>();
+  throw InputError(what + ": expected a file name (str or a path), got " + type_name(o));
 }
 
 std::string shape_of(const py::array& a) {
@@ -88,10 +142,135 @@ py::array_t<double> stack(const std::vector<std::vector<double>>& lists, py::ssi
   return a;
 }
 
+// A Scenario from a Scenario, a dict, JSON text, or a file (a str or a path).
 Scenario scenario_from(const py::handle& o) {
   if (py::isinstance<Scenario>(o)) return o.cast<Scenario>();
-  if (py::isinstance<py::str>(o)) return load_scenario(o.cast<std::string>());
-  return scenario_from_json(from_python(o, "scenario"), "scenario");
+  if (py::isinstance<py::str>(o)) {
+    const std::string text = o.cast<std::string>();
+    const size_t first = text.find_first_not_of(" \t\r\n");
+    if (first != std::string::npos && text[first] == '{')  // JSON text, not a file name
+      return scenario_from_json(parse_json_text(text, "scenario"), "scenario");
+    return load_scenario(text);
+  }
+  if (py::hasattr(o, "__fspath__")) return load_scenario(path_of(o, "scenario"));
+  return scenario_from_json(json_of(o, "scenario"), "scenario");
+}
+
+// The option of a Python keyword, or nullptr.
+const Option* option_by_key(const std::vector<Option>& table, const std::string& key) {
+  for (const Option& o : table)
+    if (key == o.key) return &o;
+  return nullptr;
+}
+
+// Sets an option from a Python value of its type (numpy scalars too); InputError naming the key.
+void set_from_python(const Option& o, const py::handle& v) {
+  const std::string key = o.key;
+  auto bad = [&](const std::string& expected) {
+    return InputError(key + ": expected " + expected + ", got " + py::repr(v).cast<std::string>());
+  };
+  const bool is_bool = py::isinstance<py::bool_>(v) || type_name(v) == "bool_";
+  if (std::holds_alternative<double*>(o.value)) {
+    if (is_bool || py::isinstance<py::str>(v) || !PyNumber_Check(v.ptr())) throw bad("a number");
+    *std::get<double*>(o.value) = py::float_(py::reinterpret_borrow<py::object>(v));
+  } else if (std::holds_alternative<int*>(o.value) ||
+             std::holds_alternative<std::uint64_t*>(o.value)) {
+    if (is_bool || !PyIndex_Check(v.ptr())) throw bad("an integer");
+    const py::object i = py::int_(py::reinterpret_borrow<py::object>(v));
+    const std::string text = py::str(i).cast<std::string>();
+    set_option(o, text);  // its range checked there
+  } else if (auto* b = std::get_if<bool*>(&o.value)) {
+    if (!is_bool) throw bad("True or False");
+    **b = PyObject_IsTrue(v.ptr()) == 1;
+  } else if (std::holds_alternative<std::string*>(o.value)) {
+    if (!py::isinstance<py::str>(v) && !py::hasattr(v, "__fspath__")) throw bad("a string");
+    set_option(o, path_of(v, key));
+  } else if (auto* ipopt = std::get_if<IpoptSettings*>(&o.value)) {
+    if (!py::isinstance<py::dict>(v))
+      throw bad("a dict of Ipopt options, e.g. {\"mu_init\": 0.01}");
+    (*ipopt)->clear();
+    for (const auto& [name, value] : v.cast<py::dict>())
+      (*ipopt)->emplace_back(py::str(name).cast<std::string>(), py::str(value).cast<std::string>());
+  }
+}
+
+// The error as Python names it: the option's keyword for the field (run_bench: options.FIELD).
+InputError keyed(const OptionError& e) {
+  std::string field = e.field();
+  if (field.rfind("options.", 0) == 0) field = field.substr(8);
+  PlanOptions defaults;
+  for (const Option& t : options_of(defaults))
+    if (field == t.field) field = t.key;
+  return InputError(field + ": " + e.message());
+}
+
+// PlanOptions from `base` and Python keywords (the option table's keys), validated; InputError
+// naming the keyword for a bad value or an unknown one (with the known ones).
+PlanOptions options_from(const py::kwargs& kwargs, PlanOptions base, const std::string& fn) {
+  const std::vector<Option> table = options_of(base);
+  try {
+    for (const auto& [k, v] : kwargs) {
+      const std::string key = py::str(k).cast<std::string>();
+      const Option* o = option_by_key(table, key);
+      if (!o) {
+        std::string keys;
+        for (const Option& t : table) keys += (keys.empty() ? "" : ", ") + std::string(t.key);
+        throw InputError(fn + ": no option '" + key + "' (the options: " + keys + ")");
+      }
+      set_from_python(*o, v);
+    }
+    base.validate();
+  } catch (const OptionError& e) {
+    throw keyed(e);
+  }
+  return base;
+}
+
+// A Python value of an option (what ctap.options() lists as its default).
+py::object python_value(const Option& o) {
+  struct Value {
+    py::object operator()(double* v) const { return py::float_(*v); }
+    py::object operator()(int* v) const { return py::int_(*v); }
+    py::object operator()(bool* v) const { return py::bool_(*v); }
+    py::object operator()(std::string* v) const { return py::str(*v); }
+    py::object operator()(std::uint64_t* v) const { return py::int_(*v); }
+    py::object operator()(IpoptSettings* v) const {
+      py::dict d;
+      for (const auto& [k, val] : *v) d[py::str(k)] = val;
+      return d;
+    }
+  };
+  return std::visit(Value{}, o.value);
+}
+
+// Runs f() on a worker thread while this one, holding the GIL between waits, watches for
+// Ctrl-C: on KeyboardInterrupt every deadline is made to pass (request_stop), the work ends as
+// at a time limit, and the interrupt is raised here.
+template <class F>
+auto interruptible(F f) -> decltype(f()) {
+  auto task = std::async(std::launch::async, [f = std::move(f)] {
+    try {
+      return f();
+    } catch (const OptionError& e) {
+      throw keyed(e);
+    }
+  });
+  for (;;) {
+    {
+      py::gil_scoped_release release;
+      if (task.wait_for(std::chrono::milliseconds(50)) == std::future_status::ready) break;
+    }
+    if (PyErr_CheckSignals() != 0) {
+      request_stop(true);
+      {
+        py::gil_scoped_release release;
+        task.wait();
+      }
+      request_stop(false);
+      throw py::error_already_set();
+    }
+  }
+  return task.get();
 }
 
 // A planning result that owns its scenario, for to_dict().
@@ -100,22 +279,11 @@ struct Result {
   Scenario scenario;
 };
 
-PlanOptions plan_options(const std::string& planner, std::uint64_t seed, double time_limit,
-                         const std::string& policy, const std::string& linear_solver,
-                         double ompl_time, const std::map<std::string, std::string>& ipopt,
-                         const std::string& marl_route, double certificate_screening) {
-  PlanOptions o;
-  o.marl_route = marl_route;
-  o.optimizer.certificate_screening = certificate_screening;
-  o.planner = planner;
-  o.seed = seed;
-  o.time_limit_s = time_limit;
-  o.policy = policy;
-  o.optimizer.linear_solver = linear_solver;
-  o.sampler.time_limit = ompl_time;
-  for (const auto& [k, v] : ipopt) o.optimizer.ipopt.emplace_back(k, v);
-  return o;
-}
+// A plan not yet executed (ctap.plan), with what ctap.judge needs to execute it.
+struct Plan {
+  PlanOutcome o;
+  PlanOptions options;  // as planned (planner, seed, the simulation's options)
+};
 
 // The PettingZoo-style parallel environment over numpy: observations, rewards, terminations,
 // truncations and infos as dicts keyed by agent name.
@@ -242,7 +410,7 @@ PYBIND11_MODULE(_ctap, m) {
       .def_static(
           "from_dict",
           [](const py::object& d) {
-            return scenario_from_json(from_python(d, "scenario"), "scenario");
+            return scenario_from_json(json_of(d, "scenario"), "scenario");
           },
           py::arg("d"), "A scenario from a dict in the file format of docs/scenario.md")
       .def_static(
@@ -309,8 +477,33 @@ PYBIND11_MODULE(_ctap, m) {
       .def_property_readonly("path_length_lower_bound_m",
                              [](const Result& r) { return r.r.path_length_lower_bound_m; })
       .def_property_readonly("final_error_m", [](const Result& r) { return r.r.final_error_m; })
-      .def_property_readonly("min_clearance_m", [](const Result& r) { return r.r.min_clearance_m; })
+      .def_property_readonly(
+          "min_clearance_m",
+          [](const Result& r) -> py::object {
+            if (r.r.min_clearance_m >= kNoClearance) return py::none();
+            return py::float_(r.r.min_clearance_m);
+          },
+          "[m] The least clearance over the run (None: no obstacles)")
       .def_property_readonly("iterations", [](const Result& r) { return r.r.iterations; })
+      .def_property_readonly(
+          "solver_time_s", [](const Result& r) { return r.r.solver_time_s; },
+          "[s] Of the planning time, inside the NLP solver (< 0: none)")
+      .def_property_readonly("seed", [](const Result& r) { return r.r.seed; })
+      .def_property_readonly(
+          "cables",
+          [](const Result& r) {
+            return to_python(
+                to_json(r.r, r.scenario, false).value("cables", nlohmann::json::array()));
+          },
+          "What each cable carried, as the judge saw it: name, rating_n, max_n (the highest mean "
+          "over a control period, what is judged), peak_n, mean_n, slack_fraction, rms_vs_plan_n")
+      .def_property_readonly(
+          "overload",
+          [](const Result& r) -> py::object {
+            if (!r.r.overload) return py::none();
+            return to_python(to_json(r.r, r.scenario, false).at("overload"));
+          },
+          "The first overload (cable, name, time_s, tension_n, limit_n), or None")
       .def_property_readonly("initial_guess", [](const Result& r) { return r.r.initial_guess; })
       .def_property_readonly("note", [](const Result& r) { return r.r.note; })
       .def_property_readonly(
@@ -330,11 +523,34 @@ PYBIND11_MODULE(_ctap, m) {
                "': " + to_string(r.r.status) + ">";
       });
 
+  py::class_<Plan>(m, "Plan", "A plan, not executed (ctap.plan); ctap.judge executes it")
+      .def_property_readonly("planner", [](const Plan& p) { return p.options.planner; })
+      .def_property_readonly(
+          "ok", [](const Plan& p) { return p.o.ok; }, "A plan exists")
+      .def_property_readonly(
+          "status",
+          [](const Plan& p) { return std::string(p.o.ok ? "planned" : to_string(p.o.failure)); },
+          "\"planned\", or why there is no plan (a status of Result)")
+      .def_property_readonly("planning_time_s", [](const Plan& p) { return p.o.planning_time_s; })
+      .def_property_readonly("iterations", [](const Plan& p) { return p.o.iterations; })
+      .def_property_readonly("solver_time_s", [](const Plan& p) { return p.o.solver_time_s; })
+      .def_property_readonly("initial_guess", [](const Plan& p) { return p.o.initial_guess; })
+      .def_property_readonly("note", [](const Plan& p) { return p.o.note; })
+      .def_property_readonly(
+          "trajectory", [](const Plan& p) -> const Trajectory& { return p.o.plan; },
+          py::return_value_policy::reference_internal, "The planned trajectory")
+      .def("__repr__", [](const Plan& p) {
+        return "<ctap.Plan " + p.options.planner + ": " +
+               (p.o.ok ? std::string("planned") : std::string(to_string(p.o.failure))) + ">";
+      });
+
   m.def("realworld", &realworld_scenario, "The paper's real-world case (the embedded default)");
-  m.def("load_scenario", &load_scenario, py::arg("path"),
-        "A scenario file (JSON), or a coltrans-planning problem (*.yaml)");
   m.def(
-      "load_suite", [](const std::string& path) { return load_scenarios(path).scenarios; },
+      "load_scenario", [](const py::object& path) { return load_scenario(path_of(path, "path")); },
+      py::arg("path"), "A scenario file (JSON), or a coltrans-planning problem (*.yaml)");
+  m.def(
+      "load_suite",
+      [](const py::object& path) { return load_scenarios(path_of(path, "path")).scenarios; },
       py::arg("path"), "The scenarios of a suite file (or of one scenario file)");
   m.def(
       "paper_suite",
@@ -354,39 +570,76 @@ PYBIND11_MODULE(_ctap, m) {
         "Every shipped policy, one per team; the learned planners take a scenario's team's");
 
   m.def(
-      "solve",
-      [](const py::object& scenario, const std::string& planner, std::uint64_t seed,
-         double time_limit, const std::string& policy, const std::string& linear_solver,
-         double ompl_time, const std::map<std::string, std::string>& ipopt,
-         const std::string& marl_route, double certificate_screening) {
-        auto out = std::make_unique<Result>();
-        out->scenario = scenario_from(scenario);
-        const PlanOptions o = plan_options(planner, seed, time_limit, policy, linear_solver,
-                                           ompl_time, ipopt, marl_route, certificate_screening);
-        py::gil_scoped_release release;
-        out->r = solve(out->scenario, o);
+      "options",
+      [] {
+        PlanOptions defaults;
+        py::list out;
+        for (const Option& o : options_of(defaults)) {
+          py::dict d;
+          d["key"] = o.key;
+          d["flag"] = o.flag;
+          d["field"] = o.field;
+          d["default"] = python_value(o);
+          d["help"] = o.help;
+          d["choices"] = o.choices;
+          out.append(d);
+        }
         return out;
       },
-      py::arg("scenario"), py::arg("planner") = "auto", py::arg("seed") = 1,
-      py::arg("time_limit") = 0.0, py::arg("policy") = "", py::arg("linear_solver") = "ldl",
-      py::arg("ompl_time") = sampling::SamplerOptions().time_limit,
-      py::arg("ipopt") = std::map<std::string, std::string>{},
-      py::arg("marl_route") = kDefaultMarlRoute,
-      py::arg("certificate_screening") = optim::OptimizerOptions().certificate_screening,
-      "Plan, execute in the simulation and judge (ctap plan). `scenario`: a Scenario, a dict or "
-      "a file path. `marl_route`: the platform route marl's agents follow, \"ompl\" or "
-      "\"none\" (ctap plan --marl-route). `certificate_screening`: [m] the optimizer solves "
-      "certify only the swept bodies this near their obstacles along their guess (0: every body; "
-      "ctap plan --certificate-screening).");
+      "Every option solve, plan, judge and bench take as keywords: its key, the command line's "
+      "flag, the C++ field (PlanOptions), its default, what it does and the values it may take");
+
+  m.def(
+      "solve",
+      [](const py::object& scenario, const std::string& planner, const py::kwargs& kwargs) {
+        auto out = std::make_unique<Result>();
+        out->scenario = scenario_from(scenario);
+        PlanOptions o = options_from(kwargs, PlanOptions{}, "solve");
+        o.planner = planner;
+        o.validate();
+        out->r = interruptible([&] { return solve(out->scenario, o); });
+        return out;
+      },
+      py::arg("scenario"), py::arg("planner") = "auto",
+      "Plan, execute in the simulation and judge (ctap plan). `scenario`: a Scenario, a dict, "
+      "JSON text or a file; every other keyword is an option (ctap.options()). Ctrl-C stops it.");
+
+  m.def(
+      "plan",
+      [](const py::object& scenario, const std::string& planner, const py::kwargs& kwargs) {
+        const Scenario s = scenario_from(scenario);
+        auto out = std::make_unique<Plan>();
+        out->options = options_from(kwargs, PlanOptions{}, "plan");
+        out->options.planner = planner;
+        out->options.validate();
+        out->o = interruptible([&] { return plan(s, out->options); });
+        return out;
+      },
+      py::arg("scenario"), py::arg("planner") = "auto",
+      "Plan without executing anything; ctap.judge(scenario, plan) executes and judges it. "
+      "marl and replan give what they would do open loop (their agents rolled out in the "
+      "quasi-static model; the first solve).");
+
+  m.def(
+      "judge",
+      [](const py::object& scenario, const Plan& p) {
+        auto out = std::make_unique<Result>();
+        out->scenario = scenario_from(scenario);
+        out->r = interruptible([&] { return judge(out->scenario, p.o, p.options); });
+        return out;
+      },
+      py::arg("scenario"), py::arg("plan"),
+      "Execute a plan (ctap.plan) in the simulation and judge it");
 
   m.def(
       "bench",
-      [](const py::object& suite, const std::vector<std::string>& planners, int count,
-         std::uint64_t seed, int jobs, double time_limit, double ompl_time, bool warmup,
-         const py::object& progress) {
+      [](const py::object& suite, const std::vector<std::string>& planners, int count, int jobs,
+         bool warmup, const py::object& progress, const py::kwargs& kwargs) {
         BenchSpec spec;
         if (py::isinstance<py::str>(suite)) {
           spec.suite = suite.cast<std::string>();
+        } else if (py::hasattr(suite, "__fspath__")) {
+          spec.suite = path_of(suite, "suite");
         } else {
           Suite s;
           s.name = "python";
@@ -396,34 +649,27 @@ PYBIND11_MODULE(_ctap, m) {
         }
         spec.planners = planners;
         spec.count = count;
-        spec.seed = seed;
         spec.jobs = jobs;
-        spec.time_limit_s = time_limit;
-        spec.ompl_time_s = ompl_time;
         spec.warmup = warmup;
+        spec.options = options_from(kwargs, bench_options(), "bench");
+        validate(spec);
         std::function<void(int, int, const std::string&)> report;
         if (!progress.is_none())
           report = [progress](int done, int total, const std::string& line) {
             py::gil_scoped_acquire hold;
             progress(done, total, line);
           };
-        nlohmann::json summary;
-        {
-          py::gil_scoped_release release;
-          summary = run_bench(spec, report);
-        }
+        const nlohmann::json summary = interruptible([&] { return run_bench(spec, report); });
         return to_python(summary);
       },
       py::arg("suite") = "paper", py::arg("planners") = std::vector<std::string>{"auto", "opt"},
-      py::arg("count") = 100, py::arg("seed") = 1, py::arg("jobs") = 1,
-      py::arg("time_limit") = kBenchTimeLimit,
-      py::arg("ompl_time") = sampling::SamplerOptions().time_limit, py::arg("warmup") = true,
+      py::arg("count") = 100, py::arg("jobs") = 1, py::arg("warmup") = true,
       py::arg("progress") = py::none(),
-      "Run a suite (a name as in ctap bench --suite, or a list of scenarios) with several "
-      "planners; the summary (docs/cli.md, Outputs) as a dict. `progress(done, total, line)` is "
-      "called "
-      "after each run. `warmup`: each thread first plans the first case once with every planner, "
-      "untimed (ctap bench without --no-warmup).");
+      "Run a suite (a name as in ctap bench --suite, a suite file, or a list of scenarios) with "
+      "several planners; the summary as a dict (that of `ctap bench`, summary.json). "
+      "`progress(done, total, line)` is called after each run. `warmup`: each thread first plans "
+      "the first case once with every planner, untimed. Every other keyword is an option "
+      "(ctap.options(); time_limit defaults to 60 s here). Ctrl-C stops it.");
 
   py::class_<rl::Policy>(m, "Policy", "The learned agents' actors (the .ctp runtime, no libtorch)")
       .def_static(

@@ -1,4 +1,4 @@
-#include "render/html.hpp"
+#include "ctap/render/html.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "render/viewer_js.hpp"
+#include "render/viewer_js.hpp"  // (generated into the build folder)
 
 namespace ctap {
 

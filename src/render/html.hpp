@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "sim/result.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/sim/result.hpp"
 
 namespace ctap {
 

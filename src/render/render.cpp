@@ -1,4 +1,4 @@
-#include "render/render.hpp"
+#include "ctap/render/render.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -18,7 +18,7 @@
 #include <mujoco/mujoco.h>
 #include <zlib.h>
 
-#include "sim/simulator.hpp"
+#include "ctap/sim/simulator.hpp"
 
 namespace ctap {
 

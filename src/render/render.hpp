@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "model/trajectory.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
 
 namespace ctap {
 

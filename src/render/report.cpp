@@ -1,4 +1,4 @@
-#include "render/report.hpp"
+#include "ctap/render/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "render/html.hpp"
+#include "ctap/render/html.hpp"
 
 namespace ctap {
 
@@ -163,7 +163,9 @@ td:first-child, th:first-child, td.l, th.l { text-align: left; } .bad { color: #
       << ">" << status << "</td><td>" << number(r.at("planning_time_s").get<double>())
       << "</td><td>" << number(r.at("path_length_m").get<double>(), 4) << "</td><td>"
       << number(r.at("path_length_ratio").get<double>(), 4) << "</td><td>"
-      << number(r.at("min_clearance_m").get<double>(), 3) << "</td><td>"
+      << (r.at("min_clearance_m").is_null() ? std::string("&ndash;")  // no obstacles
+                                            : number(r.at("min_clearance_m").get<double>(), 3))
+      << "</td><td>"
       << (r.contains("max_tension_ratio") ? number(r.at("max_tension_ratio").get<double>(), 3)
                                           : std::string("&ndash;"))  // not simulated
       << "</td><td>" << (link.empty() ? "" : "<a href=\"" + html_escape(link) + "\">view</a>")

@@ -1,4 +1,4 @@
-#include "render/svg.hpp"
+#include "ctap/render/svg.hpp"
 
 #include <algorithm>
 #include <cmath>

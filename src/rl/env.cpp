@@ -1,4 +1,4 @@
-#include "rl/env.hpp"
+#include "ctap/rl/env.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,8 +6,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "model/random.hpp"
-#include "model/statics.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/statics.hpp"
 
 namespace ctap {
 

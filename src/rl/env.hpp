@@ -15,9 +15,9 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "model/scenario.hpp"
-#include "rl/guide.hpp"
-#include "sim/simulator.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/guide.hpp"
+#include "ctap/sim/simulator.hpp"
 
 namespace ctap {
 

@@ -1,4 +1,4 @@
-#include "rl/guide.hpp"
+#include "ctap/rl/guide.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 
 #include <Eigen/Geometry>
 
-#include "model/geometry.hpp"
-#include "model/scenario.hpp"
-#include "rl/env.hpp"
+#include "ctap/model/geometry.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/env.hpp"
 
 namespace ctap {
 

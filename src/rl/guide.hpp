@@ -17,7 +17,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "model/robot.hpp"
+#include "ctap/model/robot.hpp"
 
 namespace ctap {
 

@@ -1,6 +1,6 @@
 // MATD3 (Ackermann et al. 2019): TD3's twin critics, target-policy smoothing and delayed updates,
 // with centralized critics over the global state and every agent's action.
-#include "rl/matd3.hpp"
+#include "ctap/rl/matd3.hpp"
 
 #include <torch/torch.h>
 
@@ -11,10 +11,10 @@
 #include <numeric>
 #include <set>
 
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "render/svg.hpp"
-#include "rl/policy.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/render/svg.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap::rl {
 

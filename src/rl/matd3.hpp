@@ -8,8 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rl/env.hpp"
-#include "rl/train_config.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/train_config.hpp"
 
 namespace ctap::rl {
 

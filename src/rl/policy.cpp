@@ -1,4 +1,4 @@
-#include "rl/policy.hpp"
+#include "ctap/rl/policy.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "rl/env.hpp"
-#include "rl/guide.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/guide.hpp"
 
 namespace ctap::rl {
 

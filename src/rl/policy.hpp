@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "model/robot.hpp"
+#include "ctap/model/robot.hpp"
 
 namespace ctap::rl {
 

@@ -1,12 +1,12 @@
-#include "rl/rollout.hpp"
+#include "ctap/rl/rollout.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 
-#include "model/configuration.hpp"
-#include "model/lower_bound.hpp"
-#include "rl/team.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/rl/team.hpp"
 
 namespace ctap::rl {
 

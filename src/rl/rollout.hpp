@@ -5,10 +5,10 @@
 #include <optional>
 #include <string>
 
-#include "model/stopwatch.hpp"
-#include "rl/env.hpp"
-#include "rl/policy.hpp"
-#include "sim/result.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/sim/result.hpp"
 
 namespace ctap::rl {
 

@@ -1,11 +1,11 @@
-#include "rl/team.hpp"
+#include "ctap/rl/team.hpp"
 
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 
-#include "rl/rollout.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace ctap::rl {
 

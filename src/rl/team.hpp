@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "rl/policy.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap::rl {
 

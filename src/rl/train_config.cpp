@@ -1,4 +1,4 @@
-#include "rl/train_config.hpp"
+#include "ctap/rl/train_config.hpp"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <tuple>
 #include <type_traits>
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap::rl {
 

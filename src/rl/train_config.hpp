@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "rl/env.hpp"
+#include "ctap/rl/env.hpp"
 
 namespace ctap::rl {
 

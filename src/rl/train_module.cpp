@@ -1,8 +1,8 @@
 // The trainer as a module that `ctap train` loads at run time (dlopen), so that libtorch is
 // mapped only into a process that trains: planning, checking and benchmarking start without it.
-#include "rl/train_module.hpp"
+#include "ctap/rl/train_module.hpp"
 
-#include "rl/matd3.hpp"
+#include "ctap/rl/matd3.hpp"
 
 extern "C" void ctap_train_entry(const ctap::rl::TrainConfig* config, const char* out_dir,
                                  int resume, const ctap::rl::TrainProgressFn* progress) {

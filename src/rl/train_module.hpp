@@ -5,7 +5,7 @@
 
 #include <functional>
 
-#include "rl/train_config.hpp"
+#include "ctap/rl/train_config.hpp"
 
 namespace ctap::rl {
 struct TrainProgress;

@@ -1,4 +1,4 @@
-#include "sampling/corridor.hpp"
+#include "ctap/sampling/corridor.hpp"
 
 #include <algorithm>
 #include <array>
@@ -9,7 +9,7 @@
 #include <queue>
 #include <sstream>
 
-#include "sampling/sampler.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap::sampling {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "model/stopwatch.hpp"
-#include "model/trajectory.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/model/trajectory.hpp"
 
 namespace ctap::sampling {
 

@@ -1,12 +1,13 @@
-#include "sampling/forest.hpp"
+#include "ctap/sampling/forest.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "model/coltrans.hpp"
-#include "model/random.hpp"
-#include "sampling/corridor.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/sampling/corridor.hpp"
 
 namespace ctap::sampling {
 
@@ -65,6 +66,7 @@ Suite generate_forest_suite(int count, std::uint64_t seed, const std::string& te
   suite.name = team == "paper" ? "forest-paper" : "forest";
   const bool uavs = team == "uavs";
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
+    if (stop_requested()) throw Interrupted(suite.name + " suite: stopped");
     if (attempt > 200u * static_cast<std::uint64_t>(count) + 200u)
       throw InputError("forest suite: no forest with a way through among " +
                        std::to_string(attempt) + " draws");

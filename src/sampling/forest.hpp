@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap::sampling {
 

@@ -1,7 +1,7 @@
 // Ceres projection of a configuration onto the feasible set.
 #include <ceres/ceres.h>
 
-#include "sampling/sampler.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap::sampling {
 

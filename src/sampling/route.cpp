@@ -1,9 +1,9 @@
-#include "sampling/route.hpp"
+#include "ctap/sampling/route.hpp"
 
 #include <algorithm>
 #include <chrono>
 
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 namespace ctap::sampling {
 

@@ -5,9 +5,9 @@
 
 #include <vector>
 
-#include "model/scenario.hpp"
-#include "model/trajectory.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap::sampling {
 

@@ -1,6 +1,6 @@
 // OMPL planning in the CTAP configuration space: platform position x (polar angle, azimuth) of
 // each UAV on its cable sphere.
-#include "sampling/sampler.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -18,8 +18,8 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 
-#include "model/random.hpp"
-#include "model/stopwatch.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/stopwatch.hpp"
 
 namespace ctap::sampling {
 

@@ -6,15 +6,20 @@
 #include <string>
 #include <vector>
 
-#include "model/configuration.hpp"
-#include "model/scenario.hpp"
-#include "model/stopwatch.hpp"
-#include "model/trajectory.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/stopwatch.hpp"
+#include "ctap/model/trajectory.hpp"
 
 namespace ctap::sampling {
 
+// The values of SamplerOptions::planner.
+inline std::vector<std::string> sampler_planner_names() {
+  return {"rrtconnect", "rrtstar", "prm"};
+}
+
 struct SamplerOptions {
-  std::string planner = "rrtconnect";  // rrtconnect | rrtstar | prm
+  std::string planner = "rrtconnect";  // OMPL's: rrtconnect | rrtstar | prm
   double time_limit = 2.0;             // [s] for the OMPL solve
   std::uint64_t seed = 1;
   int goal_placements = 4;         // UAV placements tried at the target

@@ -1,11 +1,11 @@
-#include "sim/result.hpp"
+#include "ctap/sim/result.hpp"
 
 #include <cmath>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
-#include "model/lower_bound.hpp"
+#include "ctap/model/lower_bound.hpp"
 
 namespace ctap {
 
@@ -258,6 +258,7 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   json j;
   j["planner"] = r.planner;
   j["scenario"] = to_json(s);
+  j["seed"] = r.seed;
   j["success"] = r.success;
   j["status"] = to_string(r.status);
   j["planning_time_s"] = r.planning_time_s;
@@ -267,7 +268,8 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   j["planned_path_length_m"] = r.planned_path_length_m;
   j["path_length_lower_bound_m"] = r.path_length_lower_bound_m;
   j["final_error_m"] = r.final_error_m;
-  j["min_clearance_m"] = r.min_clearance_m;
+  // (null: no obstacles to clear)
+  j["min_clearance_m"] = r.min_clearance_m >= kNoClearance ? json() : json(r.min_clearance_m);
   j["min_clearance_body"] = r.min_clearance_body;
   j["reach_time_s"] = r.reach_time_s;
   if (r.iterations >= 0 || !r.solver_status.empty()) {

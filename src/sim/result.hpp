@@ -1,15 +1,16 @@
 // What planners hand over, and the judged result of a run (docs/cli.md, "Outputs").
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "model/scenario.hpp"
-#include "model/trajectory.hpp"
-#include "sim/simulator.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/sim/simulator.hpp"
 
 namespace ctap {
 
@@ -86,6 +87,7 @@ class CableMonitor {
 struct PlanResult {
   std::string planner;
   std::string scenario_name;
+  std::uint64_t seed = 1;  // of the run (PlanOptions::seed)
   bool success = false;
   PlanStatus status = PlanStatus::kSolverFailed;
   double planning_time_s = 0.0;
@@ -94,7 +96,7 @@ struct PlanResult {
   double planned_path_length_m = 0.0;
   double path_length_lower_bound_m = 0.0;
   double final_error_m = 0.0;
-  double min_clearance_m = 0.0;
+  double min_clearance_m = 0.0;  // (kNoClearance: nothing to clear, no obstacles)
   std::string min_clearance_body;
   double reach_time_s = -1.0;  // simulated time of first reaching the target
   int iterations = -1;

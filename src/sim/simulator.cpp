@@ -1,4 +1,4 @@
-#include "sim/simulator.hpp"
+#include "ctap/sim/simulator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "model/statics.hpp"
+#include "ctap/model/statics.hpp"
 
 namespace ctap {
 

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "model/configuration.hpp"
-#include "model/scenario.hpp"
-#include "model/trajectory.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
 
 struct mjModel_;
 struct mjData_;

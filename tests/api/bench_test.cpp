@@ -1,4 +1,4 @@
-#include "api/bench.hpp"
+#include "ctap/api/bench.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,7 +47,7 @@ TEST(Bench, TwoJobsGiveTheResultsOfOne) {
   BenchSpec spec;
   spec.count = 6;
   spec.planners = {"opt", "ompl", "hybrid", "marl"};
-  spec.linear_solver = "ldl";
+  spec.options.optimizer.linear_solver = "ldl";
   const nlohmann::json one = run_bench(spec);
   spec.jobs = 2;
   const nlohmann::json two = run_bench(spec);
@@ -99,7 +99,7 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   BenchSpec a, b;
   a.planners = b.planners = {"ompl"};
   a.count = b.count = 1;
-  b.seed = 2;
+  b.options.seed = 2;
   EXPECT_THROW(merge_summaries({run_bench(a), run_bench(b)}), InputError);
   // same cases, different settings
   const nlohmann::json sa = run_bench(a);
@@ -115,9 +115,13 @@ TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   sb = sa;
   sb["ipopt"]["mu_init"] = "0.01";
   EXPECT_THROW(merge_summaries({sa, sb}), InputError);
+  sb = sa;
+  sb["options"]["replan_period"] = 0.25;
+  EXPECT_THROW(merge_summaries({sa, sb}), InputError);
   EXPECT_NO_THROW(merge_summaries({sa, sa}));
   // a shard from before the setting was recorded ran the primal start
   nlohmann::json old = sa;
+  old.erase("options");  // (shards before every option was recorded under "options")
   old.erase("hybrid_start");
   EXPECT_EQ(merge_summaries({old})["hybrid_start"], "primal");
   // ... and marl without a route

@@ -3,13 +3,13 @@
 
 #include <gtest/gtest.h>
 
-#include "api/api.hpp"
-#include "model/coltrans.hpp"
-#include "model/lower_bound.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "rl/policy.hpp"
-#include "rl/rollout.hpp"
-#include "sampling/corridor.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/model/lower_bound.hpp"
+#include "ctap/planners/detail/hybrid_start.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/sampling/corridor.hpp"
 
 namespace ctap {
 namespace {
@@ -143,7 +143,7 @@ TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
   rl::save_policy(rl::random_policy(RobotParams{}, {32, 32}, 7), path);
   const Scenario s = realworld_scenario();
   PlanOptions opt;
-  opt.policy = path;
+  opt.learned.policy = path;
   opt.planner = "marl";
   const PlanResult m = solve(s, opt);
   EXPECT_FALSE(m.success);
@@ -160,7 +160,7 @@ TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
 TEST(Planners, MissingPolicyIsBadInputNamingTheFile) {
   PlanOptions opt;
   opt.planner = "marl";
-  opt.policy = "/nonexistent/policy.ctp";
+  opt.learned.policy = "/nonexistent/policy.ctp";
   try {
     make_planner(opt);
     FAIL() << "accepted";
@@ -182,11 +182,11 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
   const Scenario s = generate_paper_suite(3, 1).scenarios[2];
   PlanOptions opt;
   opt.planner = "hybrid";
-  EXPECT_EQ(opt.hybrid_start, "resolved");
+  EXPECT_EQ(opt.hybrid.start, "resolved");
   EXPECT_EQ(hybrid_start_names().size(), 3u);
   int previous = 0, first = 0;
   for (const std::string& start : hybrid_start_names()) {
-    opt.hybrid_start = start;
+    opt.hybrid.start = start;
     const PlanResult r = solve(s, opt);
     expect_judged_success(r, s);
     // the resolve straightens the rollout itself (here handed over at the start); the other
@@ -207,7 +207,7 @@ TEST(Planners, HybridSolvesAPaperCaseWithEveryWarmStart) {
     if (first == 0) first = r.iterations;
     previous = r.iterations;
   }
-  opt.hybrid_start = "dual";
+  opt.hybrid.start = "dual";
   EXPECT_THROW(make_planner(opt), InputError);
 }
 
@@ -236,12 +236,12 @@ TEST(Planners, HybridHandsTheStraightRestOfTheWayToTheOptimizer) {
   const Scenario s = generate_validation_suite(8, 1).scenarios[5];
   PlanOptions opt;
   opt.planner = "hybrid";
-  EXPECT_EQ(opt.hybrid_handover, kHybridHandoverClearance);
+  EXPECT_EQ(opt.hybrid.handover, HybridOptions().handover);
   const PlanResult handed = solve(s, opt);
   expect_judged_success(handed, s);
   EXPECT_EQ(handed.initial_guess.rfind("marl rollout, straight on from 6.0 s (", 0), 0u)
       << handed.initial_guess;
-  opt.hybrid_handover = -1.0;
+  opt.hybrid.handover = -1.0;
   const PlanResult driven = solve(s, opt);
   expect_judged_success(driven, s);
   EXPECT_EQ(driven.initial_guess.rfind("marl rollout (", 0), 0u) << driven.initial_guess;
@@ -254,7 +254,7 @@ TEST(Planners, HybridPullsARolloutsLongDetourStraight) {
   const Scenario s = realworld_scenario();
   const rl::Rollout ro =
       rl::planning_rollout(rl::load_policy(default_policy_path()), s, 1, kDefaultObstacleInflation,
-                           kDefaultObstacleInflationTop, {}, kHybridHandoverClearance);
+                           kDefaultObstacleInflationTop, {}, HybridOptions().handover);
   ASSERT_TRUE(ro.reached());
   bool pulled = false;
   const Trajectory guess = hybrid_resolved_guess(s, ro.trajectory, &pulled);
@@ -286,8 +286,8 @@ TEST(Planners, HybridRollsOutAgainWithoutTheHandoverWhereTheSolveFails) {
   EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 6.0 s", 0), 0u)
       << r.initial_guess;
   const rl::Rollout driven =
-      rl::planning_rollout(rl::load_policy(default_policy_path()), s, opt.seed, opt.marl_inflation,
-                           opt.marl_inflation_top);
+      rl::planning_rollout(rl::load_policy(default_policy_path()), s, opt.seed,
+                           opt.learned.inflation, opt.learned.inflation_top);
   ASSERT_TRUE(driven.last.reached);
   ASSERT_FALSE(driven.handed_over);
   // the plan is the driven rollout (its start and stop brought to rest): it ends where the
@@ -308,12 +308,12 @@ TEST(Planners, MarlFollowsAPlatformRoute) {
   const PlanResult routed = solve(s, o);
   expect_judged_success(routed, s);
   EXPECT_EQ(routed.note.find("no platform route"), std::string::npos) << routed.note;
-  o.marl_route = "none";
+  o.marl.route = "none";
   const PlanResult direct = solve(s, o);
   EXPECT_EQ(direct.status, PlanStatus::kCollision) << to_string(direct.status);
   // the route's planning counts: more than the agents' decisions alone
   EXPECT_GT(routed.planning_time_s, direct.planning_time_s);
-  o.marl_route = "rrt";
+  o.marl.route = "rrt";
   EXPECT_THROW(make_planner(o), InputError);
 }
 
@@ -322,12 +322,12 @@ TEST(Planners, BadObstacleInflationIsBadInput) {
     PlanOptions opt;
     opt.planner = planner;
     for (double m : {-0.01, 1.0, std::nan("")}) {
-      opt.marl_inflation = m;
+      opt.learned.inflation = m;
       EXPECT_THROW(make_planner(opt), InputError) << planner << " " << m;
-      opt.marl_inflation = 0.0;
-      opt.marl_inflation_top = m;
+      opt.learned.inflation = 0.0;
+      opt.learned.inflation_top = m;
       EXPECT_THROW(make_planner(opt), InputError) << planner << " " << m;
-      opt.marl_inflation_top = 0.0;
+      opt.learned.inflation_top = 0.0;
     }
     EXPECT_NO_THROW(make_planner(opt)) << planner;
   }

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include "api/api.hpp"
-#include "model/stopwatch.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/stopwatch.hpp"
 
 namespace ctap {
 namespace {

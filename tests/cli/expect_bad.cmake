@@ -1,10 +1,14 @@
 # expect_bad(EXPECTED ARGS...): `ctap ARGS...` exits with status 2 and prints one line on stderr
-# that contains EXPECTED; the line is left in `bad_stderr`. (CTAP: the ctap executable.)
+# that contains EXPECTED, and nothing on stdout (no planning was done and reported first); the
+# line is left in `bad_stderr`. (CTAP: the ctap executable.)
 function(expect_bad expected)
   execute_process(COMMAND ${CTAP} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   string(JOIN " " args ${ARGN})
   if(NOT rc EQUAL 2)
     message(FATAL_ERROR "ctap ${args}: exit status ${rc}, expected 2\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  if(NOT out STREQUAL "")
+    message(FATAL_ERROR "ctap ${args}: printed on stdout before failing:\n${out}")
   endif()
   string(STRIP "${err}" err)
   string(FIND "${err}" "\n" newline)

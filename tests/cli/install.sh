@@ -21,6 +21,25 @@ grep -q "^success 1" <<<"$out"
 # the policy comes from the install tree, not from the source tree
 grep -q "^policy $tmp/prefix/share/ctap/data/policy/policy.ctp$" <<<"$out"
 export PKG_CONFIG_PATH="$tmp/prefix/lib/pkgconfig"
+# include/ alone on the include path: every public header as <ctap/...>, and each one compiles
+# from there (no header includes one that is not installed)
+cflags=$(pkg-config --cflags ctap)
+if grep -q "include/ctap" <<<"$cflags"; then
+  echo "pkg-config --cflags ctap names include/ctap: $cflags" >&2
+  exit 1
+fi
+(cd "$tmp/prefix/include" && find ctap -name '*.hpp' | sort | sed 's/.*/#include <&>/') >"$tmp/all.cpp"
+test "$(wc -l <"$tmp/all.cpp")" -gt 40
+# shellcheck disable=SC2086
+g++ -std=c++17 -fsyntax-only $cflags "$tmp/all.cpp"
+# the facade's own example, as its header gives it, compiles as C++17
+{
+  echo '#include <iostream>'
+  sed -n 's@^//   @@p' "$tmp/prefix/include/ctap/api/api.hpp"
+} | awk '/^#include/ {print; next} {body = body $0 "\n"} END {printf "int main() {\n%s}\n", body}' \
+  >"$tmp/example.cpp"
+# shellcheck disable=SC2086
+g++ -std=c++17 -fsyntax-only -Wall -Werror $cflags "$tmp/example.cpp"
 # shellcheck disable=SC2046
 g++ -std=c++17 -O1 "$src/examples/library/main.cpp" -o "$tmp/plan_pc" $(pkg-config --cflags --libs ctap)
 "$tmp/plan_pc" | grep -q "^success 1"

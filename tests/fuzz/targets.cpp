@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/coltrans.hpp"
-#include "model/scenario.hpp"
-#include "model/yaml.hpp"
-#include "rl/policy.hpp"
-#include "rl/train_config.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/yaml.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/train_config.hpp"
 
 namespace ctap::fuzz {
 

@@ -1,12 +1,12 @@
 // The coltrans-planning importer and the YAML it reads.
-#include "model/coltrans.hpp"
+#include "ctap/model/coltrans.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/statics.hpp"
-#include "model/yaml.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/model/yaml.hpp"
 
 namespace ctap {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/geometry.hpp"
+#include "ctap/model/geometry.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include <limits>
 #include <vector>
 
-#include "model/obstacle.hpp"
-#include "model/random.hpp"
+#include "ctap/model/obstacle.hpp"
+#include "ctap/model/random.hpp"
 
 namespace ctap {
 namespace {

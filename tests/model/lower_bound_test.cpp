@@ -1,4 +1,4 @@
-#include "model/lower_bound.hpp"
+#include "ctap/model/lower_bound.hpp"
 
 #include <gtest/gtest.h>
 

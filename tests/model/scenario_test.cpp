@@ -1,4 +1,4 @@
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "model/lower_bound.hpp"
+#include "ctap/model/lower_bound.hpp"
 
 namespace ctap {
 namespace {

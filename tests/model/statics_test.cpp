@@ -1,9 +1,9 @@
-#include "model/statics.hpp"
+#include "ctap/model/statics.hpp"
 
 #include <gtest/gtest.h>
 
-#include "model/configuration.hpp"
-#include "model/random.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/random.hpp"
 
 namespace ctap {
 namespace {

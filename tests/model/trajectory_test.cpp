@@ -1,8 +1,8 @@
-#include "model/trajectory.hpp"
+#include "ctap/model/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
-#include "model/scenario.hpp"
+#include "ctap/model/scenario.hpp"
 
 namespace ctap {
 namespace {
@@ -66,8 +66,8 @@ TEST(Trajectory, InterpolatesAndRejectsInconsistentLists) {
 
 #include <fstream>
 
-#include "render/render.hpp"
-#include "render/svg.hpp"
+#include "ctap/render/render.hpp"
+#include "ctap/render/svg.hpp"
 
 namespace ctap {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <Eigen/Dense>
 
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 namespace {

@@ -1,6 +1,6 @@
 // The KKT solver's MA27 contract, called as Ipopt 3.11 calls it (Ma27TSolverInterface), checked
 // against dense linear algebra.
-#include "optim/kkt_solver.hpp"
+#include "ctap/optim/kkt_solver.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,14 +1,14 @@
-#include "optim/optimizer.hpp"
+#include "ctap/optim/optimizer.hpp"
 
 #include <gtest/gtest.h>
 
 #include <thread>
 #include <vector>
 
-#include "model/geometry.hpp"
-#include "model/scenario.hpp"
-#include "optim/multipliers.hpp"
-#include "optim/transcription.hpp"
+#include "ctap/model/geometry.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/optim/multipliers.hpp"
+#include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
 namespace {

@@ -1,4 +1,4 @@
-#include "optim/redundancy.hpp"
+#include "ctap/optim/redundancy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,16 +7,16 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include "api/api.hpp"
-#include "model/scenario.hpp"
-#include "model/statics.hpp"
-#include "optim/multipliers.hpp"
-#include "optim/optimizer.hpp"
-#include "planners/detail/hybrid_start.hpp"
-#include "rl/env.hpp"
-#include "rl/policy.hpp"
-#include "rl/rollout.hpp"
-#include "sampling/sampler.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/optim/multipliers.hpp"
+#include "ctap/optim/optimizer.hpp"
+#include "ctap/planners/detail/hybrid_start.hpp"
+#include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 namespace ctap::optim {
 namespace {

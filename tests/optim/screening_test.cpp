@@ -1,13 +1,13 @@
 // Obstacle screening (optim/screening.hpp): the NLP holds the obstacles near the path, the plan
 // clears them all.
-#include "optim/screening.hpp"
+#include "ctap/optim/screening.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "api/api.hpp"
+#include "ctap/api/api.hpp"
 
 namespace ctap::optim {
 namespace {

@@ -60,7 +60,7 @@ def test_marl_follows_its_platform_route_unless_told_not_to():
     # the route (the sampling planner's, the box being in the way) is planning time too
     assert routed.planning_time_s > direct.planning_time_s
     assert not np.array_equal(routed.trajectory.platform[-1], direct.trajectory.platform[-1])
-    with pytest.raises(ValueError, match="--marl-route"):
+    with pytest.raises(ValueError, match="^marl_route: expected one of ompl, none"):
         ctap.solve(ctap.realworld(), planner="marl", marl_route="rrt")
 
 
@@ -72,7 +72,7 @@ def test_optimizer_solves_certify_bodies_near_their_guess_unless_told_otherwise(
         assert screened.success and whole.success, planner
         assert "certified" in screened.initial_guess, planner
         assert "certified" not in whole.initial_guess, planner
-    with pytest.raises(ValueError, match="--certificate-screening"):
+    with pytest.raises(ValueError, match="^certificate_screening: expected a distance"):
         ctap.solve(s, planner="hybrid", certificate_screening=-1.0)
 
 
@@ -87,7 +87,7 @@ def test_bad_input_raises_value_error_with_the_command_line_message(tmp_path):
     assert isinstance(e.value, ctap.InputError)
     with pytest.raises(ValueError, match="target: expected a point inside the workspace"):
         ctap.Scenario.from_dict({"start": [0, 0, 0.5], "target": [9, 0, 0.8]})
-    with pytest.raises(ValueError, match="--planner: expected one of"):
+    with pytest.raises(ValueError, match="^planner: expected one of"):
         ctap.solve(ctap.realworld(), planner="nope")
     with pytest.raises(ValueError, match="robot.platform_mass: expected a positive number"):
         ctap.Scenario.from_dict({"robot": {"platform_mass": -1}, "start": [0, 0, 0.5],
@@ -241,3 +241,153 @@ def test_python_refuses_what_the_command_line_refuses():
             ctap.solve(cases[0], planner="ompl", ompl_time=t)
         with pytest.raises(ValueError, match="ompl_time: expected seconds > 0"):
             ctap.bench(cases, planners=["ompl"], ompl_time=t)
+
+
+# --- options: one table for the library, the command line and Python ---------------------------
+
+def _default_text(value):
+    """A default as the command line's help prints it."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return "inf" if value == float("inf") else f"{value:g}"
+    return str(value)
+
+
+def test_every_option_is_a_flag_of_each_command_with_the_same_default():
+    options = ctap.options()
+    assert len({o["key"] for o in options}) == len(options) > 15
+    for command in ["plan", "bench", "compare"]:
+        out = subprocess.run([CTAP_EXE, command, "--help"], capture_output=True, text=True,
+                             check=True).stdout
+        # each flag's entry: its line and the lines wrapped under it
+        entries = {}
+        for line in out.splitlines():
+            if line.startswith("  -"):
+                flag = line.split()[0].split(",")[-1]
+                entries[flag] = line
+            elif line.startswith("   ") and entries:
+                entries[flag] += " " + line.strip()
+        for o in options:
+            assert o["flag"] in entries, (command, o["flag"])
+            if isinstance(o["default"], (dict, bool)) or o["default"] == "":
+                continue
+            default = o["default"]
+            if command == "bench" and o["key"] == "time_limit":
+                default = 60.0  # bench's own default, as in ctap.bench
+            entry = " ".join(entries[o["flag"]].split())
+            assert entry.endswith(f"(default {_default_text(default)})"), (command, entry)
+
+
+def test_options_are_checked_and_reach_the_run():
+    s = ctap.realworld()
+    r = ctap.solve(s, planner="opt", seed=np.uint64(3), certificate_screening=np.float64(0.3),
+                   max_iterations=300, ipopt={"mu_init": 0.1})
+    assert r.success and r.seed == 3
+    assert r.to_dict(with_trajectory=False)["seed"] == 3
+    with pytest.raises(ValueError, match="^solve: no option 'nope' \\(the options: seed, "):
+        ctap.solve(s, nope=1)
+    with pytest.raises(ValueError, match="^time_limit: expected seconds >= 0"):
+        ctap.solve(s, time_limit=float("nan"))
+    with pytest.raises(ValueError, match="^seed: expected an integer in"):
+        ctap.solve(s, seed=-1)
+    with pytest.raises(ValueError, match="^max_iterations: expected an integer"):
+        ctap.solve(s, max_iterations=2.5)
+    with pytest.raises(ValueError, match="^exact_hessian: expected True or False"):
+        ctap.solve(s, exact_hessian=1)
+    with pytest.raises(ValueError, match="^failed_actuator: expected -1 \\(none\\) or an actuator"):
+        ctap.solve(s, planner="opt", failed_actuator=9)
+    with pytest.raises(ValueError, match="^replan_period: expected seconds in"):
+        ctap.bench([s], planners=["opt"], replan_period=-1)
+
+
+def test_scenarios_come_as_numpy_dicts_paths_or_json_text(tmp_path):
+    d = ctap.realworld().to_dict()
+    d["start"] = np.array(d["start"])
+    d["target"] = [np.float64(v) for v in d["target"]]
+    assert ctap.solve(d, planner="opt").success
+    path = tmp_path / "case.json"
+    path.write_text(json.dumps(ctap.realworld().to_dict()))
+    assert ctap.load_scenario(path).name == ctap.realworld().name
+    assert ctap.solve(path, planner="opt").success
+    assert ctap.solve(path.read_text(), planner="opt").success
+    assert len(ctap.load_suite(path)) == 1
+    d["target"][0] = float("nan")
+    with pytest.raises(ValueError, match="^scenario.target\\[0\\]: expected a finite number"):
+        ctap.Scenario.from_dict(d)
+    with pytest.raises(ValueError, match="scenario.robot: expected a number, string, list or dict"):
+        ctap.Scenario.from_dict({"robot": object()})
+
+
+def test_plan_apart_from_judge():
+    s = ctap.realworld()
+    p = ctap.plan(s, planner="opt")
+    assert p.ok and p.status == "planned" and p.planner == "opt"
+    assert p.iterations > 0 and p.planning_time_s > 0 and len(p.trajectory) > 1
+    r = ctap.judge(s, p)
+    assert r.success and r.planner == "opt"
+    assert r.solver_time_s > 0 and r.overload is None
+    names = [c["name"] for c in r.cables]
+    assert names == ["aerial0", "aerial1", "ground0", "ground1"]
+    assert all(c["max_n"] <= 1.1 * c["rating_n"] for c in r.cables)
+    assert r.path_length_m == pytest.approx(ctap.solve(s, planner="opt").path_length_m)
+    empty = s.to_dict()
+    empty["obstacles"] = []
+    assert ctap.solve(empty, planner="opt").min_clearance_m is None
+
+
+def test_ctrl_c_stops_a_long_call():
+    import signal
+    import time
+
+    for count in [100000, 400]:  # stopped while the suite is made; while it runs
+        timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+        t0 = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            ctap.bench("paper", planners=["ompl", "opt"], count=count, warmup=False)
+        assert time.monotonic() - t0 < 5.0, count
+    # the stop is over: the next call plans as usual
+    assert ctap.solve(ctap.realworld(), planner="opt").success
+
+
+def test_the_stubs_match_the_module():
+    import ast
+    import inspect
+    import re
+
+    stub = ast.parse(open(os.path.join(SOURCE, "src", "python", "ctap", "_ctap.pyi")).read())
+    module = ctap._ctap
+    public = {n for n in dir(module) if not n.startswith("_")}
+    stubbed = {node.name: node for node in stub.body
+               if isinstance(node, (ast.FunctionDef, ast.ClassDef))}
+    assert public <= set(stubbed), public - set(stubbed)
+    for name in public:
+        obj = getattr(module, name)
+        node = stubbed[name]
+        if inspect.isclass(obj):
+            if issubclass(obj, BaseException):
+                continue
+            members = {m.name for m in node.body if isinstance(m, ast.FunctionDef)}
+            members |= {m.target.id for m in node.body if isinstance(m, ast.AnnAssign)}
+            mine = {m for m in dir(obj) if not m.startswith("_")}
+            assert mine <= members, (name, mine - members)
+            continue
+        # pybind's signature line: name(a: T, b: T = v, **kwargs) -> R
+        sig = obj.__doc__.splitlines()[0]
+        params = [p.strip().split(":")[0].split("=")[0].strip()
+                  for p in re.split(r",(?![^\[]*\])", sig[sig.index("(") + 1:sig.rindex(")")])
+                  if p.strip()]
+        wanted = [p for p in params if not p.startswith("*")]
+        got = [a.arg for a in node.args.args]
+        assert got == wanted, (name, got, wanted)
+        assert ("**kwargs" in params) == (node.args.kwarg is not None), name
+    options = next(n for n in stub.body if isinstance(n, ast.ClassDef) and n.name == "Options")
+    keys = [m.target.id for m in options.body if isinstance(m, ast.AnnAssign)]
+    assert keys == [o["key"] for o in ctap.options()]
+
+
+def test_the_docs_name_every_option():
+    cli = open(os.path.join(SOURCE, "docs", "cli.md")).read()
+    for o in ctap.options():
+        assert f"| `{o['flag']}` | `{o['key']}` | `{o['field']}` |" in cli, o["key"]

@@ -1,5 +1,5 @@
 // The HTML viewer's page: self-contained, the scene's data complete for any team.
-#include "render/html.hpp"
+#include "ctap/render/html.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/api.hpp"
-#include "api/bench.hpp"
-#include "render/report.hpp"
+#include "ctap/api/api.hpp"
+#include "ctap/api/bench.hpp"
+#include "ctap/render/report.hpp"
 
 namespace ctap {
 namespace {

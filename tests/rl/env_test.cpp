@@ -1,4 +1,4 @@
-#include "rl/env.hpp"
+#include "ctap/rl/env.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-#include "rl/guide.hpp"
+#include "ctap/rl/guide.hpp"
 
 #include <gtest/gtest.h>
 
-#include "model/scenario.hpp"
-#include "rl/env.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/env.hpp"
 
 namespace ctap {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "model/configuration.hpp"
-#include "model/scenario.hpp"
-#include "rl/policy.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/model/configuration.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/policy.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace ctap::rl {
 namespace {

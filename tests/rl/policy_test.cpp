@@ -1,15 +1,15 @@
-#include "rl/policy.hpp"
+#include "ctap/rl/policy.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "model/random.hpp"
-#include "model/scenario.hpp"
-#include "rl/matd3.hpp"
-#include "rl/rollout.hpp"
-#include "rl/team.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/matd3.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/rl/team.hpp"
 
 namespace ctap::rl {
 namespace {

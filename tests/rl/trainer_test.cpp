@@ -1,12 +1,12 @@
-#include "rl/matd3.hpp"
+#include "ctap/rl/matd3.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "model/scenario.hpp"
-#include "rl/policy.hpp"
+#include "ctap/model/scenario.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap::rl {
 namespace {
@@ -181,8 +181,8 @@ TEST(Trainer, InitFromAnotherRunStartsFromItsNetworks) {
 }  // namespace
 }  // namespace ctap::rl
 
-#include "model/random.hpp"
-#include "rl/rollout.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/rl/rollout.hpp"
 
 namespace ctap::rl {
 namespace {

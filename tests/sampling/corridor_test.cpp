@@ -1,9 +1,9 @@
 // The route seed (sampling/corridor.hpp) and the forest generator (sampling/forest.hpp).
 #include <gtest/gtest.h>
 
-#include "model/coltrans.hpp"
-#include "sampling/corridor.hpp"
-#include "sampling/forest.hpp"
+#include "ctap/model/coltrans.hpp"
+#include "ctap/sampling/corridor.hpp"
+#include "ctap/sampling/forest.hpp"
 
 namespace ctap::sampling {
 namespace {

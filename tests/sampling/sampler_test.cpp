@@ -1,9 +1,9 @@
-#include "sampling/sampler.hpp"
+#include "ctap/sampling/sampler.hpp"
 
 #include <gtest/gtest.h>
 
-#include "model/random.hpp"
-#include "sampling/route.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/sampling/route.hpp"
 
 namespace ctap::sampling {
 namespace {

@@ -1,11 +1,11 @@
-#include "sim/simulator.hpp"
+#include "ctap/sim/simulator.hpp"
 
 #include <gtest/gtest.h>
 
-#include "model/random.hpp"
-#include "model/statics.hpp"
-#include "planners/planner.hpp"
-#include "sim/result.hpp"
+#include "ctap/model/random.hpp"
+#include "ctap/model/statics.hpp"
+#include "ctap/planners/planner.hpp"
+#include "ctap/sim/result.hpp"
 
 #include <algorithm>
 #include <chrono>

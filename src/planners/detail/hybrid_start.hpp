@@ -3,8 +3,8 @@
 // says how each was chosen.
 #pragma once
 
-#include "model/trajectory.hpp"
-#include "optim/optimizer.hpp"
+#include "ctap/model/trajectory.hpp"
+#include "ctap/optim/optimizer.hpp"
 
 namespace ctap {
 

@@ -3,8 +3,12 @@
 Plan a case, executed and judged in the MuJoCo simulation::
 
     import ctap
-    r = ctap.solve(ctap.realworld(), planner="auto")
+    r = ctap.solve(ctap.realworld(), planner="auto", time_limit=2.0)
     print(r.success, r.status, r.trajectory.platform.shape)
+
+``ctap.plan`` plans without executing; ``ctap.judge`` executes and judges such a plan. Every
+keyword beyond the planner is an option, the same as the command line's flags
+(``ctap.options()`` lists them with their defaults).
 
 Scenarios come from ``ctap.realworld()``, ``ctap.load_scenario(path)`` (JSON, or a
 coltrans-planning ``*.yaml``), ``ctap.Scenario.from_dict(d)`` and the generators
@@ -17,6 +21,7 @@ they were trained in (PettingZoo's parallel API). Bad input raises ``ctap.InputE
 from ._ctap import (
     InputError,
     MultiAgentEnv,
+    Plan,
     Policy,
     Result,
     Scenario,
@@ -24,9 +29,12 @@ from ._ctap import (
     bench,
     clutter_suite,
     default_policy_path,
+    judge,
     load_scenario,
     load_suite,
+    options,
     paper_suite,
+    plan,
     planner_names,
     realworld,
     shipped_policy_paths,
@@ -100,6 +108,7 @@ __all__ = [
     "Box",
     "InputError",
     "MultiAgentEnv",
+    "Plan",
     "Policy",
     "Result",
     "Scenario",
@@ -107,9 +116,12 @@ __all__ = [
     "bench",
     "clutter_suite",
     "default_policy_path",
+    "judge",
     "load_scenario",
     "load_suite",
+    "options",
     "paper_suite",
+    "plan",
     "planner_names",
     "shipped_policy_paths",
     "realworld",

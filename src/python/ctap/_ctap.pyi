@@ -1,11 +1,39 @@
 """Type stubs of ctap's compiled module (src/python/module.cpp)."""
 
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+import os
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Unpack
 
-ScenarioLike = Union["Scenario", Mapping[str, Any], str]
+# a Scenario, a dict of the file format, JSON text, or a file
+ScenarioLike = Union["Scenario", Mapping[str, Any], str, os.PathLike[str]]
+
+class Options(TypedDict, total=False):
+    """The options solve, plan, judge and bench take as keywords (ctap.options() gives each
+    one's default, flag and meaning)."""
+
+    seed: int
+    time_limit: float
+    exact_hessian: bool
+    max_iterations: int
+    certificate_screening: float
+    linear_solver: str
+    ipopt: Mapping[str, Union[str, float, int]]
+    ompl_time: float
+    ompl_planner: str
+    policy: Union[str, os.PathLike[str]]
+    marl_inflation: float
+    marl_inflation_top: float
+    marl_route: str
+    hybrid_start: str
+    hybrid_handover: float
+    replan_period: float
+    replan_horizon: float
+    sensor_noise: float
+    failed_actuator: int
+    failure_time: float
 
 class InputError(ValueError): ...
 
@@ -56,9 +84,17 @@ class Result:
     @property
     def final_error_m(self) -> float: ...
     @property
-    def min_clearance_m(self) -> float: ...
+    def min_clearance_m(self) -> Optional[float]: ...  # None: no obstacles
     @property
     def iterations(self) -> int: ...
+    @property
+    def solver_time_s(self) -> float: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def cables(self) -> List[Dict[str, Any]]: ...
+    @property
+    def overload(self) -> Optional[Dict[str, Any]]: ...
     @property
     def initial_guess(self) -> str: ...
     @property
@@ -68,6 +104,26 @@ class Result:
     @property
     def plan(self) -> Trajectory: ...
     def to_dict(self, with_trajectory: bool = True) -> Dict[str, Any]: ...
+
+class Plan:
+    @property
+    def planner(self) -> str: ...
+    @property
+    def ok(self) -> bool: ...
+    @property
+    def status(self) -> str: ...
+    @property
+    def planning_time_s(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def solver_time_s(self) -> float: ...
+    @property
+    def initial_guess(self) -> str: ...
+    @property
+    def note(self) -> str: ...
+    @property
+    def trajectory(self) -> Trajectory: ...
 
 class Policy:
     agents: List[str]
@@ -112,32 +168,23 @@ class MultiAgentEnv:
     def state(self) -> npt.NDArray[np.float32]: ...
 
 def realworld() -> Scenario: ...
-def load_scenario(path: str) -> Scenario: ...
-def load_suite(path: str) -> List[Scenario]: ...
+def load_scenario(path: Union[str, os.PathLike[str]]) -> Scenario: ...
+def load_suite(path: Union[str, os.PathLike[str]]) -> List[Scenario]: ...
 def paper_suite(count: int = 100, seed: int = 1) -> List[Scenario]: ...
 def clutter_suite(count: int = 10, boxes: int = 16, seed: int = 1) -> List[Scenario]: ...
 def planner_names() -> List[str]: ...
 def default_policy_path() -> str: ...
 def shipped_policy_paths() -> List[str]: ...
-def solve(
-    scenario: ScenarioLike,
-    planner: str = "auto",
-    seed: int = 1,
-    time_limit: float = 0.0,
-    policy: str = "",
-    linear_solver: str = "ldl",
-    ompl_time: float = 2.0,
-    ipopt: Mapping[str, str] = ...,
-    marl_route: str = "ompl",
-    certificate_screening: float = 0.15,
-) -> Result: ...
+def options() -> List[Dict[str, Any]]: ...
+def solve(scenario: ScenarioLike, planner: str = "auto", **options: Unpack[Options]) -> Result: ...
+def plan(scenario: ScenarioLike, planner: str = "auto", **options: Unpack[Options]) -> Plan: ...
+def judge(scenario: ScenarioLike, plan: Plan) -> Result: ...
 def bench(
-    suite: Union[str, Sequence[ScenarioLike]] = "paper",
+    suite: Union[str, os.PathLike[str], Sequence[ScenarioLike]] = "paper",
     planners: Sequence[str] = ("auto", "opt"),
     count: int = 100,
-    seed: int = 1,
     jobs: int = 1,
-    time_limit: float = 60.0,
-    ompl_time: float = 2.0,
+    warmup: bool = True,
     progress: Optional[Callable[[int, int, str], None]] = None,
+    **options: Unpack[Options],
 ) -> Dict[str, Any]: ...
