@@ -98,7 +98,8 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   if (options.planner == "auto")
     return std::make_unique<AutoPlanner>(options.optimizer, options.route, sampler, limit);
   if (options.planner == "opt")
-    return std::make_unique<OptimizationPlanner>(options.optimizer, nullptr, "opt", limit);
+    return std::make_unique<OptimizationPlanner>(options.optimizer, nullptr, Guess::kStraightLine,
+                                                 "opt", limit);
   if (options.planner == "opt-route")
     return std::make_unique<RoutePlanner>(options.optimizer, options.route, limit);
   if (options.planner == "opt-ompl")

@@ -74,9 +74,10 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
 }
 
 PlanOutcome plan_from(const Scenario& scenario, const OptimizerOptions& options,
-                      const std::optional<Trajectory>& guess, const std::string& guess_name) {
-  const OptimizerResult r = optimize_with_restart(scenario, options, guess, guess_name);
+                      const std::optional<Trajectory>& guess, Guess kind) {
+  const OptimizerResult r = optimize_with_restart(scenario, options, guess, to_string(kind));
   PlanOutcome o = to_outcome(scenario, r);
+  o.guess = kind;
   // the transcription's knots fix the path and its speeds, not how velocities change at them:
   // start and stop at rest, and turn no faster than the actuators can
   if (o.ok) o.plan = limit_acceleration(scenario.robot, o.plan);

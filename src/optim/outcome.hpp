@@ -17,10 +17,11 @@ OptimizerResult optimize_with_restart(const Scenario& scenario, const OptimizerO
                                       const std::optional<Trajectory>& guess,
                                       const std::string& guess_name);
 
-// optimize_with_restart from `guess` as a planner outcome (to_outcome), its plan made to start
-// and stop at rest within the actuators' accelerations when it is ok (limit_acceleration).
+// optimize_with_restart from `guess` (made as `kind` says; nullopt: the straight line) as a
+// planner outcome (to_outcome), its plan made to start and stop at rest within the actuators'
+// accelerations when it is ok (limit_acceleration).
 PlanOutcome plan_from(const Scenario& scenario, const OptimizerOptions& options,
-                      const std::optional<Trajectory>& guess, const std::string& guess_name);
+                      const std::optional<Trajectory>& guess, Guess kind);
 
 // The solver result as a planner outcome, re-checked: the plan's knots and the swept motion
 // between them (forward statics of the interpolated actuators) must clear every obstacle with the

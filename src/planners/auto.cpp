@@ -12,8 +12,10 @@ std::string why(const PlanOutcome& o) {
   return o.initial_guess + " failed (" + (o.note.empty() ? o.solver_status : o.note) + ")";
 }
 
-PlanOutcome noted(PlanOutcome o, const std::string& before) {
+// `o`, after the attempts `before` (what failed, for people, and their guesses)
+PlanOutcome after(PlanOutcome o, const std::string& before, const std::vector<Guess>& tried) {
   if (!before.empty()) o.note = o.note.empty() ? before : before + "; " + o.note;
+  o.fell_back_from.insert(o.fell_back_from.begin(), tried.begin(), tried.end());
   return o;
 }
 
@@ -24,31 +26,35 @@ PlanOutcome AutoPlanner::plan(const Scenario& scenario) {
   optim::OptimizerOptions options = options_;
   options.deadline = deadline;
   std::string note;
-  bool tried_line = false;
+  std::vector<Guess> tried;
+  auto failed = [&](const PlanOutcome& o) {
+    note = note.empty() ? why(o) : note + "; " + why(o);
+    tried.push_back(o.guess);
+  };
   if (sampling::straight_line_clear(scenario)) {
-    PlanOutcome o = optim::plan_from(scenario, options, std::nullopt, "straight line");
+    PlanOutcome o = optim::plan_from(scenario, options, std::nullopt, Guess::kStraightLine);
     if (o.ok || o.failure == PlanStatus::kTimeLimit) return o;
-    note = why(o);
-    tried_line = true;
+    failed(o);
   }
   bool no_way = false;
   PlanOutcome o = plan_from_route(scenario, options, corridor_, deadline, &no_way);
-  if (o.ok || o.failure == PlanStatus::kTimeLimit) return noted(o, note);
-  if (no_way) return noted(o, note);  // the route search showed there is no way through
-  note = note.empty() ? why(o) : note + "; " + why(o);
-  if (!tried_line) {
-    o = optim::plan_from(scenario, options, std::nullopt, "straight line");
-    if (o.ok || o.failure == PlanStatus::kTimeLimit) return noted(o, note);
-    note += "; " + why(o);
+  // (no way: the route search showed there is none)
+  if (o.ok || o.failure == PlanStatus::kTimeLimit || no_way) return after(o, note, tried);
+  failed(o);
+  if (tried.front() != Guess::kStraightLine) {
+    o = optim::plan_from(scenario, options, std::nullopt, Guess::kStraightLine);
+    if (o.ok || o.failure == PlanStatus::kTimeLimit) return after(o, note, tried);
+    failed(o);
   }
   sampling::SamplerOptions sampler = sampler_;
   sampler.deadline = deadline;
   const sampling::SamplerResult sr = sampling::sample_path(scenario, sampler);
   if (!sr.solved) {
     if (sr.out_of_time) o.failure = PlanStatus::kTimeLimit;
-    return noted(o, note + "; the sampling planner found no path");
+    tried.pop_back();  // (o's own guess: it stays o.guess)
+    return after(o, note + "; the sampling planner found no path", tried);
   }
-  return noted(optim::plan_from(scenario, options, sr.trajectory, "ompl"), note);
+  return after(optim::plan_from(scenario, options, sr.trajectory, Guess::kSampling), note, tried);
 }
 
 }  // namespace ctap

@@ -41,6 +41,7 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
   if (ro.out_of_time) {
     PlanOutcome o;
     o.failure = PlanStatus::kTimeLimit;
+    o.guess = Guess::kRollout;
     o.plan = ro.trajectory;  // as far as it got
     o.initial_guess = "marl rollout";
     o.note = "the learned rollout stopped at the time limit";
@@ -84,6 +85,10 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
   const optim::OptimizerResult r =
       optim::optimize_with_restart(scenario, ro.reached() ? warm : cold, guess, guess_name);
   PlanOutcome o = optim::to_outcome(scenario, r);
+  // (without a rollout: the sampling planner's path, else the straight line the solve takes)
+  o.guess = ro.reached() ? Guess::kRollout : guess ? Guess::kSampling : Guess::kStraightLine;
+  if (!ro.reached()) o.fell_back_from.push_back(Guess::kRollout);
+  if (!ro.reached() && !guess) o.fell_back_from.push_back(Guess::kSampling);
   if (r.deadline_passed) {
     // the best it has: the learned plan when the rollout reached, else Ipopt's iterate
     if (ro.reached()) o.plan = ro.trajectory;
@@ -102,6 +107,8 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
     const std::string why = o.note.empty() ? o.solver_status : o.note;
     o = PlanOutcome{};
     o.ok = true;
+    o.unrefined = true;
+    o.guess = Guess::kRollout;
     o.plan = driven.trajectory;
     o.iterations = r.iterations;
     o.solver_time_s = r.ipopt_time_s;

@@ -8,17 +8,18 @@ PlanOutcome OptimizationPlanner::plan(const Scenario& scenario) {
   optim::OptimizerOptions options = options_;
   options.deadline = Deadline::after(time_limit_s_);
   std::optional<Trajectory> guess;
-  std::string guess_name = "straight line";
-  std::string note;
+  Guess kind = kind_;
   if (guess_) {
-    guess = guess_(scenario, options.deadline, guess_name);
-    if (!guess) {
-      note = guess_name + " gave no initial guess; fell back to the straight line";
-      guess_name = "straight line";
-    }
+    guess = guess_(scenario, options.deadline);
+    if (!guess) kind = Guess::kStraightLine;
   }
-  PlanOutcome o = optim::plan_from(scenario, options, guess, guess_name);
-  if (!note.empty()) o.note = o.note.empty() ? note : note + "; " + o.note;
+  PlanOutcome o = optim::plan_from(scenario, options, guess, kind);
+  if (kind != kind_) {
+    o.fell_back_from.push_back(kind_);
+    const std::string note =
+        std::string(to_string(kind_)) + " gave no initial guess; fell back to the straight line";
+    o.note = o.note.empty() ? note : note + "; " + o.note;
+  }
   return o;
 }
 

@@ -5,8 +5,7 @@ namespace ctap {
 namespace {
 
 GuessProvider sampling_guess(sampling::SamplerOptions sampler) {
-  return [sampler](const Scenario& s, const Deadline& deadline, std::string& name) {
-    name = "ompl";
+  return [sampler](const Scenario& s, const Deadline& deadline) {
     sampling::SamplerOptions o = sampler;
     o.deadline = deadline;
     const sampling::SamplerResult r = sampling::sample_path(s, o);
@@ -18,7 +17,7 @@ GuessProvider sampling_guess(sampling::SamplerOptions sampler) {
 
 OptOmplPlanner::OptOmplPlanner(optim::OptimizerOptions options, sampling::SamplerOptions sampler,
                                double time_limit_s)
-    : OptimizationPlanner(std::move(options), sampling_guess(std::move(sampler)), "opt-ompl",
-                          time_limit_s) {}
+    : OptimizationPlanner(std::move(options), sampling_guess(std::move(sampler)), Guess::kSampling,
+                          "opt-ompl", time_limit_s) {}
 
 }  // namespace ctap

@@ -27,10 +27,11 @@ PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions op
     PlanOutcome o;
     o.failure = seed.out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kInfeasible;
     o.initial_guess = "route";
+    o.guess = Guess::kRoute;
     o.note = seed.reason;
     return o;
   }
-  PlanOutcome o = optim::plan_from(scenario, options, seed.guess, "route");
+  PlanOutcome o = optim::plan_from(scenario, options, seed.guess, Guess::kRoute);
   if (seed.placements_invalid > 0) {
     const std::string why = "the route seed has " + std::to_string(seed.placements_invalid) +
                             " waypoints without a valid formation";
@@ -48,7 +49,8 @@ PlanOutcome RoutePlanner::plan(const Scenario& scenario) {
   const std::string why = o.note;
   optim::OptimizerOptions options = options_;
   options.deadline = deadline;
-  o = optim::plan_from(scenario, options, std::nullopt, "straight line");
+  o = optim::plan_from(scenario, options, std::nullopt, Guess::kStraightLine);
+  o.fell_back_from.push_back(Guess::kRoute);
   o.note = o.note.empty() ? why + "; solved from the straight line" : why + "; " + o.note;
   return o;
 }

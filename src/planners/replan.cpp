@@ -61,12 +61,15 @@ PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
                                      options_.horizon, start);
   PlanOutcome o =
       optim::to_outcome(now, optim::optimize_screened(now, first, std::nullopt, "straight line"));
+  o.guess = Guess::kStraightLine;
   if (o.ok || !policy_ || o.failure == PlanStatus::kTimeLimit) return o;
   const rl::Rollout ro = rl::planning_rollout(*policy_, now, seed_, learned_.inflation,
                                               learned_.inflation_top, first.deadline);
   if (!ro.last.reached) return o;
-  return optim::to_outcome(now,
-                           optim::optimize_screened(now, first, ro.trajectory, "marl rollout"));
+  o = optim::to_outcome(now, optim::optimize_screened(now, first, ro.trajectory, "marl rollout"));
+  o.guess = Guess::kRollout;
+  o.fell_back_from = {Guess::kStraightLine};
+  return o;
 }
 
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
@@ -121,8 +124,11 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // the first plan: from the start, obstacles where they are (their motion not yet seen)
   const Configuration start{scenario.start, scenario.start_aerial};
   std::optional<Trajectory> plan = plan_from(first, start, std::nullopt, "straight line");
-  if (!plan && policy_ && !out_of_time)
+  Guess first_guess = Guess::kStraightLine;
+  if (!plan && policy_ && !out_of_time) {
     plan = plan_from(first, start, std::nullopt, "marl rollout");
+    first_guess = Guess::kRollout;
+  }
   PlanResult r;
   if (!plan) {
     r.scenario_name = scenario.name;
@@ -169,6 +175,8 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   r.solver_time_s = ipopt_total;
   r.iterations = iterations;
   r.initial_guess = "previous plan";
+  r.guess = first_guess;  // (of the first plan; each re-solve starts from the previous plan)
+  if (first_guess == Guess::kRollout) r.fell_back_from = {Guess::kStraightLine};
   char note[200];
   std::snprintf(note, sizeof note,
                 "%d solves every %.2f s of motion (%d failed, previous plan kept), solve time mean "

@@ -273,6 +273,12 @@ auto interruptible(F f) -> decltype(f()) {
   return task.get();
 }
 
+std::vector<std::string> guess_names(const std::vector<Guess>& guesses) {
+  std::vector<std::string> out;
+  for (Guess g : guesses) out.emplace_back(to_string(g));
+  return out;
+}
+
 // A planning result that owns its scenario, for to_dict().
 struct Result {
   PlanResult r;
@@ -505,6 +511,15 @@ PYBIND11_MODULE(_ctap, m) {
           },
           "The first overload (cable, name, time_s, tension_n, limit_n), or None")
       .def_property_readonly("initial_guess", [](const Result& r) { return r.r.initial_guess; })
+      .def_property_readonly(
+          "guess", [](const Result& r) { return std::string(to_string(r.r.guess)); },
+          "How the plan's initial guess was made: none, straight line, route, ompl, marl rollout")
+      .def_property_readonly(
+          "fell_back_from", [](const Result& r) { return guess_names(r.r.fell_back_from); },
+          "The guesses tried first, in order, that gave no guess or no plan")
+      .def_property_readonly(
+          "unrefined", [](const Result& r) { return r.r.unrefined; },
+          "hybrid: the optimizer failed and the agents' rollout is the plan")
       .def_property_readonly("note", [](const Result& r) { return r.r.note; })
       .def_property_readonly(
           "trajectory", [](const Result& r) -> const Trajectory& { return r.r.trajectory; },
@@ -535,6 +550,11 @@ PYBIND11_MODULE(_ctap, m) {
       .def_property_readonly("iterations", [](const Plan& p) { return p.o.iterations; })
       .def_property_readonly("solver_time_s", [](const Plan& p) { return p.o.solver_time_s; })
       .def_property_readonly("initial_guess", [](const Plan& p) { return p.o.initial_guess; })
+      .def_property_readonly("guess",
+                             [](const Plan& p) { return std::string(to_string(p.o.guess)); })
+      .def_property_readonly("fell_back_from",
+                             [](const Plan& p) { return guess_names(p.o.fell_back_from); })
+      .def_property_readonly("unrefined", [](const Plan& p) { return p.o.unrefined; })
       .def_property_readonly("note", [](const Plan& p) { return p.o.note; })
       .def_property_readonly(
           "trajectory", [](const Plan& p) -> const Trajectory& { return p.o.plan; },

@@ -9,6 +9,24 @@
 
 namespace ctap {
 
+const char* to_string(Guess g) {
+  switch (g) {
+    case Guess::kNone:
+      return "none";
+    case Guess::kStraightLine:
+      return "straight line";
+    case Guess::kRoute:
+      return "route";
+    case Guess::kSampling:
+      return "ompl";
+    case Guess::kRollout:
+      return "marl rollout";
+    case Guess::kPreviousPlan:
+      return "previous plan";
+  }
+  return "?";
+}
+
 const char* to_string(PlanStatus s) {
   switch (s) {
     case PlanStatus::kReached:
@@ -230,6 +248,9 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
   r.iterations = outcome.iterations;
   r.solver_time_s = outcome.solver_time_s;
   r.solver_status = outcome.solver_status;
+  r.guess = outcome.guess;
+  r.fell_back_from = outcome.fell_back_from;
+  r.unrefined = outcome.unrefined;
   r.initial_guess = outcome.initial_guess;
   r.note = outcome.note;
   r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
@@ -277,6 +298,12 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
     if (r.solver_time_s >= 0.0) j["solver"]["time_s"] = r.solver_time_s;
   }
   if (!r.initial_guess.empty()) j["initial_guess"] = r.initial_guess;
+  j["guess"] = to_string(r.guess);
+  if (!r.fell_back_from.empty()) {
+    j["fell_back_from"] = json::array();
+    for (Guess g : r.fell_back_from) j["fell_back_from"].push_back(to_string(g));
+  }
+  if (r.unrefined) j["unrefined"] = true;
   if (!r.note.empty()) j["note"] = r.note;
   j["tracking"] = {{"platform_rms_m", r.tracking.platform_rms},
                    {"platform_max_m", r.tracking.platform_max},

@@ -30,7 +30,18 @@ enum class PlanStatus {
 };
 const char* to_string(PlanStatus s);
 
-// What an offline planner hands over before anything is executed.
+// How a plan's initial guess was made.
+enum class Guess {
+  kNone,          // no guess: a planner without the optimizer (ompl, marl), or none was reached
+  kStraightLine,  // the start's formation carried along the straight line
+  kRoute,         // the route seed (sampling/corridor.hpp)
+  kSampling,      // the sampling planner's path
+  kRollout,       // the learned agents' rollout
+  kPreviousPlan,  // replan: the rest of the plan being executed
+};
+const char* to_string(Guess g);  // "none", "straight line", "route", "ompl", "marl rollout", ...
+
+// What a planner hands over before anything is executed.
 struct PlanOutcome {
   bool ok = false;                                 // a plan exists
   PlanStatus failure = PlanStatus::kSolverFailed;  // why not, when !ok
@@ -40,8 +51,11 @@ struct PlanOutcome {
   int iterations = -1;          // optimizer iterations (-1: not an optimizer)
   double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
-  std::string initial_guess;
-  std::string note;  // fallbacks taken, etc.
+  Guess guess = Guess::kNone;         // how the plan's initial guess was made
+  std::vector<Guess> fell_back_from;  // guesses tried first, in order: none, or no plan from it
+  bool unrefined = false;     // hybrid: the optimizer failed; the agents' rollout is the plan
+  std::string initial_guess;  // the guess and its solve, for people
+  std::string note;           // fallbacks taken, etc., for people
 };
 
 struct Tracking {
@@ -102,6 +116,9 @@ struct PlanResult {
   int iterations = -1;
   double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
+  Guess guess = Guess::kNone;  // as PlanOutcome has them
+  std::vector<Guess> fell_back_from;
+  bool unrefined = false;
   std::string initial_guess;
   std::string note;
   Tracking tracking;

@@ -102,6 +102,8 @@ TEST(Planners, OptimizerSeededBySamplingSolvesTheRealWorldCase) {
   opt.planner = "opt-ompl";
   const PlanResult r = solve(s, opt);
   expect_judged_success(r, s);
+  EXPECT_EQ(r.guess, Guess::kSampling);
+  EXPECT_TRUE(r.fell_back_from.empty());
   EXPECT_EQ(r.initial_guess.rfind("ompl (certified ", 0), 0u) << r.initial_guess;
 }
 
@@ -153,8 +155,8 @@ TEST(Planners, LearnedPlannersRunWithAnyPolicyAndHybridFallsBack) {
   opt.planner = "hybrid";
   const PlanResult h = solve(s, opt);
   expect_judged_success(h, s);
-  EXPECT_EQ(h.initial_guess.rfind("ompl (certified ", 0), 0u) << h.initial_guess;
-  EXPECT_NE(h.note.find("fell back to the sampling seed"), std::string::npos) << h.note;
+  EXPECT_EQ(h.guess, Guess::kSampling);
+  EXPECT_EQ(h.fell_back_from, std::vector<Guess>{Guess::kRollout});
 }
 
 TEST(Planners, MissingPolicyIsBadInputNamingTheFile) {
@@ -282,7 +284,8 @@ TEST(Planners, HybridRollsOutAgainWithoutTheHandoverWhereTheSolveFails) {
   opt.planner = "hybrid";
   opt.optimizer.max_iterations = 1;
   const PlanResult r = solve(s, opt);
-  EXPECT_NE(r.note.find("unrefined: the optimizer failed"), std::string::npos) << r.note;
+  EXPECT_TRUE(r.unrefined) << r.note;
+  EXPECT_EQ(r.guess, Guess::kRollout);
   EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 6.0 s", 0), 0u)
       << r.initial_guess;
   const rl::Rollout driven =
@@ -362,7 +365,8 @@ TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
   const PlanResult r = solve(s, o);
   expect_judged_success(r, s);
   EXPECT_NE(r.note.find("the policy is for another team"), std::string::npos) << r.note;
-  EXPECT_EQ(r.initial_guess.rfind("ompl", 0), 0u) << r.initial_guess;
+  EXPECT_EQ(r.guess, Guess::kSampling);
+  EXPECT_EQ(r.fell_back_from, std::vector<Guess>{Guess::kRollout});
   o.planner = "marl";
   try {
     solve(s, o);
@@ -384,8 +388,8 @@ TEST(Planners, LearnedPlannersTakeThePolicyOfTheScenariosTeam) {
   o.planner = "hybrid";
   const PlanResult r = solve(s, o);
   expect_judged_success(r, s);
-  EXPECT_EQ(r.initial_guess.rfind("marl rollout", 0), 0u) << r.initial_guess;
-  EXPECT_EQ(r.note.find("another team"), std::string::npos) << r.note;
+  EXPECT_EQ(r.guess, Guess::kRollout);
+  EXPECT_TRUE(r.fell_back_from.empty());
   // the paper's team still gets the paper's policy
   const Scenario paper = generate_paper_suite(3, 1).scenarios[1];
   o.planner = "marl";
@@ -417,6 +421,17 @@ TEST(Planners, ColtransProblemsArePlannedAndJudged) {
   expect_planned_and_judged(dir + "empty_3robots.yaml", "hybrid");
 }
 
+// The sampling seed gives nothing within its budget: opt-ompl says it fell back, in types.
+TEST(Planners, OptOmplFallsBackToTheStraightLineWhenSamplingFindsNothing) {
+  PlanOptions o;
+  o.planner = "opt-ompl";
+  o.sampler.time_limit = 1e-6;
+  const PlanOutcome p = plan(realworld_scenario(), o);
+  EXPECT_EQ(p.guess, Guess::kStraightLine);
+  EXPECT_EQ(p.fell_back_from, std::vector<Guess>{Guess::kSampling});
+  EXPECT_STREQ(to_string(p.fell_back_from.front()), "ompl");
+}
+
 }  // namespace
 }  // namespace ctap
 
@@ -433,7 +448,8 @@ TEST(Planners, TheDefaultPlannerSolvesAForestTheStraightLineCannotCross) {
   const PlanResult r = solve(s);
   EXPECT_EQ(r.planner, "auto");
   expect_judged_success(r, s);
-  EXPECT_EQ(r.initial_guess.rfind("route", 0), 0u) << r.initial_guess;
+  EXPECT_EQ(r.guess, Guess::kRoute);
+  EXPECT_EQ(r.fell_back_from, std::vector<Guess>{}) << "the straight line is not tried";
   PlanOptions named;
   named.planner = "opt-route";
   expect_judged_success(solve(s, named), s);
@@ -453,6 +469,8 @@ TEST(Planners, AForestWithEveryGapTooNarrowEndsInfeasibleWithTheGap) {
     EXPECT_FALSE(r.success);
     EXPECT_EQ(r.status, PlanStatus::kInfeasible) << name << " " << to_string(r.status);
     EXPECT_EQ(r.iterations, -1) << name;
+    EXPECT_EQ(r.guess, Guess::kRoute) << name;
+    EXPECT_TRUE(r.fell_back_from.empty()) << name;
     EXPECT_NE(r.note.find("too narrow"), std::string::npos) << r.note;
   }
 }
@@ -463,6 +481,7 @@ TEST(Planners, TheDefaultPlannerTakesTheStraightLineWhereItIsClear) {
   ASSERT_TRUE(sampling::straight_line_clear(s));
   const PlanResult r = solve(s);
   expect_judged_success(r, s);
+  EXPECT_EQ(r.guess, Guess::kStraightLine);
   EXPECT_EQ(r.initial_guess, "straight line");
   PlanOptions opt;
   opt.planner = "opt";

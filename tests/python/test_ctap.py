@@ -323,6 +323,9 @@ def test_plan_apart_from_judge():
     s = ctap.realworld()
     p = ctap.plan(s, planner="opt")
     assert p.ok and p.status == "planned" and p.planner == "opt"
+    assert p.guess == "straight line" and p.fell_back_from == [] and not p.unrefined
+    fallback = ctap.plan(s, planner="opt-ompl", ompl_time=1e-6)
+    assert fallback.guess == "straight line" and fallback.fell_back_from == ["ompl"]
     assert p.iterations > 0 and p.planning_time_s > 0 and len(p.trajectory) > 1
     r = ctap.judge(s, p)
     assert r.success and r.planner == "opt"
