@@ -34,6 +34,8 @@ gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
 
 # the command line, end to end (exit codes and messages)
 add_test(NAME cli.check_realworld COMMAND ctap check)
+add_test(NAME cli.version COMMAND ctap --version)
+set_tests_properties(cli.version PROPERTIES PASS_REGULAR_EXPRESSION "^ctap ${PROJECT_VERSION}\n$")
 # the defaults run without arguments: plan (auto, the default planner) and compare
 add_test(NAME cli.plan_default COMMAND ctap plan --out ${CMAKE_CURRENT_BINARY_DIR}/plan-default.json)
 set_tests_properties(cli.plan_default PROPERTIES PASS_REGULAR_EXPRESSION "planner auto on realworld: SUCCESS")
@@ -105,5 +107,6 @@ add_test(NAME docs.scenario_example
 add_test(NAME cli.plan_video COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
          -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/video.cmake)
 # a scenario with no solution: a status, exit 0, no crash
-add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/no_solution.json --planner opt)
+# (a target under a low ceiling: its placements exist, no way reaches them)
+add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/low_ceiling.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")

@@ -47,7 +47,7 @@ nlohmann::json check_scenario(const Scenario& s) {
 
 void print_report(const Scenario& s, const nlohmann::json& j) {
   const RobotParams& robot = s.robot;
-  std::cout << "scenario " << s.name << ": valid (" << robot.n_aerial() << " UAVs, "
+  std::cout << "scenario " << s.name << ": well-formed (" << robot.n_aerial() << " UAVs, "
             << robot.n_ground() << " winches, " << s.obstacles.size() << " obstacles)\n";
   std::cout << "start  " << fmt(s.start) << ": "
             << (j["start_feasible"].get<bool>() ? "feasible" : "infeasible") << " ("
@@ -115,6 +115,14 @@ void add_check(CLI::App& app) {
     } else if (is_suite_file) {
       std::cout << feasible << " of " << suite.scenarios.size()
                 << " scenarios feasible (start and target)\n";
+    }
+    // one scenario that no planner can start or end: bad input, after the report
+    if (!is_suite_file && feasible == 0) {
+      const nlohmann::json& j = reports.front();
+      const std::string file = path->empty() ? "realworld" : *path;
+      if (!j["start_feasible"].get<bool>())
+        throw InputError(file + ": start: infeasible: " + j["start_reason"].get<std::string>());
+      throw InputError(file + ": target: infeasible: no valid UAV placement found there");
     }
   });
 }

@@ -15,6 +15,7 @@ void single_threaded_blas() {
 int main(int argc, char** argv) {
   single_threaded_blas();
   CLI::App app{"ctap: motion planning for cable-towed aerial platforms"};
+  app.set_version_flag("--version", "ctap " CTAP_VERSION);
   app.require_subcommand(1);
   ctap::cli::add_check(app);
   ctap::cli::add_suite(app);

@@ -99,8 +99,39 @@ json parse_json_text(const std::string& text, const std::string& source) {
   if (text.size() > kMaxInputBytes)
     throw InputError(source + ": " + std::to_string(text.size()) + " bytes; at most " +
                      std::to_string(kMaxInputBytes) + " are read");
+  // a key given twice in one object is bad input (the parser would keep the last silently)
+  struct Frame {
+    bool object = false;
+    std::set<std::string> keys;
+    std::string key;
+    int index = -1;
+  };
+  std::vector<Frame> frames;
+  auto path = [&frames](const std::string& key) {
+    std::string p;
+    for (size_t k = 0; k + 1 < frames.size(); ++k)
+      p += frames[k].object ? (p.empty() ? "" : ".") + frames[k].key
+                            : "[" + std::to_string(frames[k].index) + "]";
+    return p.empty() ? key : p + "." + key;
+  };
+  const json::parser_callback_t once = [&](int, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    const bool element = event == E::object_start || event == E::array_start || event == E::value;
+    if (element && !frames.empty() && !frames.back().object) ++frames.back().index;
+    if (event == E::object_start || event == E::array_start) {
+      frames.push_back({event == E::object_start, {}, "", -1});
+    } else if (event == E::object_end || event == E::array_end) {
+      frames.pop_back();
+    } else if (event == E::key) {
+      const std::string key = parsed.get<std::string>();
+      if (!frames.back().keys.insert(key).second)
+        throw InputError(source + ": " + path(key) + ": expected once, given twice");
+      frames.back().key = key;
+    }
+    return true;
+  };
   try {
-    return json::parse(quote_non_finite_tokens(text, source));
+    return json::parse(quote_non_finite_tokens(text, source), once);
   } catch (const json::parse_error& e) {
     // e.byte is the position of the error; report it as line and column
     size_t line = 1, col = 1;
@@ -235,6 +266,10 @@ Scenario realworld_scenario() {
 }
 
 Scenario scenario_from_json(const json& j, const std::string& source) {
+  if (j.is_object() && j.contains("scenarios"))
+    throw InputError(source +
+                     ": scenarios: expected one scenario, got a suite file (run it with ctap "
+                     "bench --suite FILE, check it with ctap check FILE)");
   const JsonReader r(j, source, "");
   r.require_object(
       {"name", "robot", "obstacles", "start", "start_aerial", "target", "obstacle_velocity"});

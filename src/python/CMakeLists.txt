@@ -9,6 +9,7 @@ set_target_properties(ctap_python PROPERTIES OUTPUT_NAME _ctap LIBRARY_OUTPUT_DI
                                              INSTALL_RPATH "$ORIGIN/../../..")
 # the BLAS that serves Ipopt is the one the ctap command uses (CMakeLists.txt, ctap_blas_first)
 target_link_libraries(ctap_python PRIVATE ctap_blas_first ctap::ctap ctap_warnings)
+target_compile_definitions(ctap_python PRIVATE CTAP_VERSION="${PROJECT_VERSION}")
 set(ctap_python_files __init__.py _ctap.pyi py.typed)
 foreach(f IN LISTS ctap_python_files)
   configure_file(ctap/${f} ${ctap_python_dir}/${f} COPYONLY)

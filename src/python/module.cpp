@@ -410,6 +410,7 @@ class PyEnv {
 PYBIND11_MODULE(_ctap, m) {
   using namespace ctap;
   m.doc() = "ctap: motion planning for cable-towed aerial platforms";
+  m.attr("__version__") = CTAP_VERSION;
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
 
   py::class_<Scenario>(m, "Scenario", "A planning problem: robot, obstacles, start and target")

@@ -11,7 +11,25 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
 
   // --- renderer, camera, lights, ground
   const view = document.getElementById("view");
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  // a browser without WebGL (none, or turned off) gets a message where the 3D view would be
+  let renderer = null;
+  try {
+    const probe = document.createElement("canvas");
+    if (probe.getContext("webgl2") || probe.getContext("webgl"))
+      renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    renderer = null;
+  }
+  if (!renderer) {
+    view.innerHTML =
+      '<div style="padding:2em;font:16px sans-serif;max-width:40em">' +
+      "<b>No 3D view: this browser offers no WebGL</b> (it may be turned off, or hardware " +
+      "acceleration disabled). Open the page in a browser with WebGL, or draw the run with " +
+      "<code>ctap plan --svg FILE</code> (top and side views) or <code>--png FILE</code>.</div>";
+    document.title += " (no WebGL)";
+    document.body.dataset.webgl = "none";
+    return;
+  }
   renderer.setPixelRatio(window.devicePixelRatio || 1);
   view.appendChild(renderer.domElement);
   const scene = new THREE.Scene();

@@ -124,17 +124,18 @@ TEST(Planners, ReplanningAvoidsAMovingObstacleThatTheOneShotPlanHits) {
 }
 
 TEST(Planners, NoSolutionEndsWithAStatusNotASuccess) {
-  // the +x winch cable to this target must pass through the wall
+  // the +x winch cable to this target must pass through the wall: no UAV placement there is
+  // valid, which every planner finds before planning
   const Scenario s = load_scenario(kData + "no_solution.json");
-  for (const std::string planner : {"opt", "ompl"}) {
+  for (const std::string planner : {"opt", "ompl", "auto"}) {
     PlanOptions opt;
     opt.planner = planner;
-    opt.optimizer.max_cpu_time = 5.0;
     const PlanResult r = solve(s, opt);
     EXPECT_FALSE(r.success) << planner;
-    EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kSolverFailed)
-        << planner << ": " << to_string(r.status);
-    EXPECT_LT(r.planning_time_s, 8.0) << planner;
+    EXPECT_EQ(r.status, PlanStatus::kInfeasibleTarget) << planner << ": " << to_string(r.status);
+    EXPECT_EQ(r.iterations, -1) << planner;
+    EXPECT_NE(r.note.find("no valid UAV placement found at the target"), std::string::npos)
+        << r.note;
   }
 }
 

@@ -46,3 +46,6 @@ string(FIND "${err}" "--out: expected a file name, got an empty one" at)
 if(NOT rc EQUAL 2 OR at EQUAL -1 OR NOT out STREQUAL "")
   message(FATAL_ERROR "ctap plan --out '': exit status ${rc}, stderr: ${err}")
 endif()
+# a suite file where one scenario is expected
+execute_process(COMMAND ${CTAP} suite --count 1 --out ${OUT}/bad-flags-suite.json OUTPUT_QUIET)
+expect_bad("scenarios: expected one scenario, got a suite file" plan ${OUT}/bad-flags-suite.json)

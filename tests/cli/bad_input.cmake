@@ -18,6 +18,8 @@ set(cases
   "deep_nesting.json|malformed JSON at line 1: nested deeper than 64 levels"
   "too_many_obstacles.json|obstacles: expected a list of obstacles, at most 1000 of them, got 1001"
   "one_cable.json|ground_anchors: expected at least two cables in all"
+  "duplicate_key.json|duplicate_key.json: robot: expected once, given twice"
+  "duplicate_nested_key.json|obstacles[0].size: expected once, given twice"
   "coltrans_numofcables.yaml|cables.lengths: expected 3 numbers (one length per cable, numofcables = 3)"
   "coltrans_missing_key.yaml|payload.goal: missing key"
   "coltrans_cylinder.yaml|environment.obstacles[0].type: expected box"
@@ -46,4 +48,19 @@ endforeach()
 execute_process(COMMAND ${CTAP} check ${DATA}/does-not-exist.json RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "missing file: exit status ${rc}, expected 2")
+endif()
+# a well-formed scenario no planner can end: `check` reports it, then exits 2 naming the target;
+# a planner ends infeasible_target at once
+execute_process(COMMAND ${CTAP} check ${DATA}/no_placement_at_target.json RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${err}" "target: infeasible: no valid UAV placement found there" at)
+string(FIND "${out}" "target [0.900, -1.096, 0.853]: infeasible" report)
+if(NOT rc EQUAL 2 OR at EQUAL -1 OR report EQUAL -1)
+  message(FATAL_ERROR "ctap check no_placement_at_target.json: exit ${rc}\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CTAP} plan ${DATA}/no_placement_at_target.json --planner opt
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+string(FIND "${out}" "FAILURE (infeasible_target)" at)
+if(NOT rc EQUAL 0 OR at EQUAL -1)
+  message(FATAL_ERROR "ctap plan no_placement_at_target.json: exit ${rc}\n${out}")
 endif()

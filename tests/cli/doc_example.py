@@ -14,6 +14,6 @@ with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
 r = subprocess.run([ctap, "check", f.name], capture_output=True, text=True)
 print(r.stdout, r.stderr)
 assert r.returncode == 0, f"ctap check exited {r.returncode}"
-assert ": valid (" in r.stdout
+assert ": well-formed (" in r.stdout
 assert "start " in r.stdout and "feasible (ok)" in r.stdout
 assert re.search(r"target .*: feasible", r.stdout)

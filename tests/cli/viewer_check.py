@@ -67,7 +67,7 @@ class Browser:
     own state (frames drawn, script done) with a deadline, instead of a virtual-time budget whose
     frame count depends on how loaded the machine is."""
 
-    def __init__(self, chromium, profile):
+    def __init__(self, chromium, profile, flags=()):
         to_read, self.to_write = os.pipe()
         self.from_read, from_write = os.pipe()
 
@@ -78,7 +78,7 @@ class Browser:
 
         self.proc = subprocess.Popen(
             [chromium, "--headless", "--no-sandbox", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
-             "--remote-debugging-pipe", f"--user-data-dir={profile}", "--no-first-run", "about:blank"],
+             "--remote-debugging-pipe", f"--user-data-dir={profile}", "--no-first-run", *flags, "about:blank"],
             preexec_fn=child, close_fds=False, start_new_session=True, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL)
         os.close(to_read)
@@ -243,6 +243,15 @@ def main():
             print(f"viewer: {len(html)} bytes, {frames} frames, clock {clock} s, "
                   f"view pixel variance {variance:.0f}, no console errors")
             check_report(ctap, out, browser)
+        finally:
+            browser.close()
+    # a browser without WebGL: a message where the 3D view would be, not a blank canvas
+    with tempfile.TemporaryDirectory(ignore_cleanup_errors=True) as profile:
+        browser = Browser(chromium, profile, ["--disable-webgl", "--disable-3d-apis"])
+        try:
+            session, dom = browse(browser, page, "document.body.dataset.webgl === 'none'")
+            assert "No 3D view: this browser offers no WebGL" in dom
+            print("viewer without WebGL: says so")
         finally:
             browser.close()
 

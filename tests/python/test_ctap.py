@@ -394,3 +394,8 @@ def test_the_docs_name_every_option():
     cli = open(os.path.join(SOURCE, "docs", "cli.md")).read()
     for o in ctap.options():
         assert f"| `{o['flag']}` | `{o['key']}` | `{o['field']}` |" in cli, o["key"]
+
+
+def test_the_version_is_the_command_lines():
+    out = subprocess.run([CTAP_EXE, "--version"], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "ctap " + ctap.__version__

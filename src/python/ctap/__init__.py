@@ -18,7 +18,8 @@ they were trained in (PettingZoo's parallel API). Bad input raises ``ctap.InputE
 ``ValueError``) with the command line's message.
 """
 
-from ._ctap import (
+from ._ctap import (  # (__version__: the build's, as `ctap --version` says)
+    __version__,
     InputError,
     MultiAgentEnv,
     Plan,
@@ -41,7 +42,6 @@ from ._ctap import (
     solve,
 )
 
-__version__ = "0.1.0"
 
 
 class Box:

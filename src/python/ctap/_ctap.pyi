@@ -35,6 +35,8 @@ class Options(TypedDict, total=False):
     failed_actuator: int
     failure_time: float
 
+__version__: str
+
 class InputError(ValueError): ...
 
 class Scenario:
