@@ -40,8 +40,7 @@ struct RobotParams {
   BodyRadii planning{0.08, 0.20, 0.03};   // what planners keep to: physical plus a margin
   // planners keep tensions within this fraction of each rating (the optimizer's bounds, the
   // sampling planner's states): executed tensions wander around the planned ones, and a plan
-  // that rides at a rating overloads. 0.9 chosen on the validation suites (seeds 2 and 3) among
-  // 1.0, 0.95, 0.9: equal successes, the largest margin to the overload limit
+  // that rides at a rating overloads
   double planning_tension_fraction = 0.9;
   double min_uav_distance = 0.5;                           // between any two UAVs [m]
   double min_height_platform = 0.1;                        // [m]

@@ -17,59 +17,48 @@
 namespace ctap::optim {
 
 struct OptimizerOptions {
-  TranscriptionOptions transcription;
-  bool exact_hessian = true;  // false: Ipopt's limited-memory quasi-Newton
-  double tolerance = 1e-6;
-  double acceptable_tolerance = 1e-4;
+  TranscriptionOptions transcription;  // knots, cost weights, certificates
+  bool exact_hessian = true;           // false: Ipopt's limited-memory quasi-Newton
+  double tolerance = 1e-6;             // Ipopt's tol
+  double acceptable_tolerance = 1e-4;  // Ipopt's acceptable_tol
   int max_iterations = 400;
-  double max_cpu_time = 10.0;  // [s] of the solving thread's CPU time: bounded on hopeless problems
-  // Stop by this moment with kTimeLimit and the iterate reached (PlanOptions::time_limit_s): no
-  // iteration is begun that would end after it, judged by the longest of the recent ones.
+  double max_cpu_time = 10.0;  // [s] of the solving thread's CPU time
+  // Stop by this moment with kTimeLimit and the iterate reached: no iteration is begun that would
+  // end after it, judged by the longest of the recent ones.
   Deadline deadline;
-  // Barrier start and bound-multiplier start. The warm-start study (benchmarks/README.md): a
-  // mu-based start (z = mu / slack) with mu 1e-4 lowers the suite's median but raises its mean
-  // and tail and the real-world case's time, so Ipopt's defaults stay.
-  double mu_init = 0.1;
-  bool mu_based_bound_multipliers = false;     // true: z = mu / slack instead of 1
-  std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
-  std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
-  // Ipopt's fast_step_computation: no residual check or iterative refinement after each KKT
-  // solve. Off by default: from cold starts it can run to the iteration limit where the careful
-  // steps report infeasibility (benchmarks/README.md, "The KKT solver inside Ipopt").
-  bool fast_step_computation = false;
-  bool warm_start_multipliers = false;  // use `Multipliers` given to optimize()
-  // A guess without multipliers started warm: its certificates centred, multipliers estimated
-  // (optim/multipliers.hpp) and Ipopt started at barrier `estimated_mu` from them.
-  bool estimate_multipliers = false;
-  double estimated_mu = 1e-5;
-  // > 0: a guess whose estimate leaves a KKT residual (max |grad L|) above this starts at Ipopt's
-  // defaults instead (the estimate pays only near an optimum; benchmarks/README.md) ...
-  double estimate_max_residual = 0.0;
-  // ... or, > 0, from multipliers re-estimated at this barrier there (further from the barrier
-  // path's end than estimated_mu)
-  double estimate_fallback_mu = 0.0;
-  // A guess's UAV placements, tensions, T and (redundancy.move_platform) platform path re-chosen
-  // for the transcription's cost (optim/redundancy.hpp) before the start; not applied to a whole
-  // initial point x0.
-  bool resolve_redundancy = false;
-  RedundancyOptions redundancy;
-  // [m] > 0: certify only the swept bodies within this clearance (beyond their margins) of their
-  // obstacle at the guess's knots (TrajOpt's collision checking distance, for certificates);
-  // when a solution brings a body left out nearer than its margin, the guess is solved again
-  // with the bodies near that solution certified too, and a third time (or after a failed solve)
-  // with all. 0: every body. The default was chosen on the selection seeds (benchmarks/README.md,
-  // "Certificate screening").
+  // [m] Certify only the swept bodies this near their obstacle (beyond their margins) at the
+  // guess's knots; where a solution brings a body left out nearer than its margin, solve again
+  // with the bodies near that solution too, and a third time (or after a failed solve) with all.
+  // 0: every body.
   double certificate_screening = 0.15;
-  // The KKT solver inside Ipopt: "ldl" (AMD + LDL over MA27's contract, optim/kkt_solver.hpp;
-  // about 4 × faster here, and safe in threads) or "mumps" (Debian's sequential MUMPS, whose
-  // solves in different threads take turns). Both succeed on the same cases of every suite
-  // (benchmarks/README.md).
+  // The KKT solver inside Ipopt: "ldl" (AMD + LDL, optim/kkt_solver.hpp; safe in threads) or
+  // "mumps" (Debian's sequential MUMPS, whose solves in different threads take turns).
   std::string linear_solver = "ldl";
   // Any other Ipopt option by name, applied last ("name", "value"); an unknown name or a value of
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;
   int print_level = 0;
   bool derivative_test = false;  // Ipopt's second-order derivative checker (slow)
+
+  // How Ipopt starts. Defaults: Ipopt's own start from the guess's point.
+  double mu_init = 0.1;                        // the first barrier
+  bool mu_based_bound_multipliers = false;     // bound multipliers mu / slack instead of 1
+  std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
+  std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
+  bool fast_step_computation = false;          // no residual check or refinement per KKT solve
+  bool warm_start_multipliers = false;         // start from the `Multipliers` given to optimize()
+  // A guess started warm: its certificates centred, multipliers estimated (optim/multipliers.hpp)
+  // and Ipopt started at barrier `estimated_mu` from them ...
+  bool estimate_multipliers = false;
+  double estimated_mu = 1e-5;
+  // ... unless that leaves a KKT residual (max |grad L|) over this (> 0), where it starts from
+  // multipliers estimated at barrier `estimate_fallback_mu` (> 0), or at Ipopt's defaults (0).
+  double estimate_max_residual = 0.0;
+  double estimate_fallback_mu = 0.0;
+  // A guess's UAV placements, tensions, T and platform path re-chosen for the transcription's
+  // cost first (optim/redundancy.hpp); not applied to a whole initial point x0.
+  bool resolve_redundancy = false;
+  RedundancyOptions redundancy;
 };
 
 // The values of OptimizerOptions::linear_solver.

@@ -1,7 +1,7 @@
 // Resolving the actuation redundancy of a guess before the solve. Along a platform path a
 // CTAP's UAVs can still move on their cable spheres and its tensions along the equilibrium's
-// null space; a learned rollout resolves that freedom its own way, the optimizer another
-// (benchmarks/README.md, "Warm starts"). This pass re-chooses the UAV placements, tensions and T
+// null space; a learned rollout resolves that freedom its own way, the optimizer another. This
+// pass re-chooses the UAV placements, tensions and T
 // (and, by default, nudges the platform path) to minimise the transcription's own cost, with its
 // constraints as penalties, so that a warm start with estimated multipliers begins near the
 // optimizer's choice. A cheap Gauss-Newton pass, not a solve: Ipopt makes the result exact.
@@ -38,12 +38,10 @@ struct RedundancyOptions {
   // max_iterations steps each): a fixed plane lets a body slide along an obstacle's face but not
   // round its edge.
   int plane_rounds = 3;
-  int max_iterations = 10;  // Levenberg-Marquardt steps per round
-  // Penalise UAV pairs nearer than the transcription's separation. Off by default: as a wall it
-  // keeps UAVs from passing near each other on their way to the optimum's placement (the paper
-  // suite's OMPL paths: 13 of the 100 resolved starts took more Ipopt iterations with it, most
-  // of them 11-26 more); resolve_redundancy turns it on for a second pass from the guess where
-  // the first ran two UAVs together (benchmarks/README.md, "Warm starts").
+  int max_iterations = 10;  // steps per round
+  // Penalise UAV pairs nearer than the transcription's separation (a wall that keeps UAVs from
+  // passing each other; resolve_redundancy turns it on for a second pass where the first ran two
+  // UAVs together).
   bool separation = false;
 };
 
@@ -144,8 +142,7 @@ class RedundancyProblem {
   double uav_step_per_second_, winch_step_per_second_;  // per interval, per second of T
   // [1/m], [1/N]. The tensions' is soft: at the optimum a cable or two sit at a bound, where a
   // Gauss-Newton step (whose model has no row for a bound its tension is inside) runs them a
-  // little out; a stiff penalty rejects those steps, and the solve settles the bounds anyway
-  // (benchmarks/README.md, "Warm starts").
+  // little out; a stiff penalty rejects those steps, and the solve settles the bounds anyway.
   double speed_penalty_ = 30.0, plane_penalty_ = 100.0, tension_penalty_ = 3.0;
   double separation_penalty_ = plane_penalty_;  // [1/m]: as the planes', both keep bodies apart
   double T_min_, T_max_;
