@@ -14,3 +14,7 @@ target_link_libraries(ctap_soak PRIVATE ctap_blas_first ctap::ctap ctap::rl CLI1
 # the hybrid with the optimum as its learned guess: how fast a perfect learned warm start could be
 add_executable(ctap_oracle_guess oracle_guess.cpp)
 target_link_libraries(ctap_oracle_guess PRIVATE ctap_blas_first ctap::ctap ctap::rl CLI11::CLI11 ctap_cli_headers ctap_warnings)
+
+# other ways through a forest (route seeds avoiding the earlier ones), each solved
+add_executable(ctap_route_candidates route_candidates.cpp)
+target_link_libraries(ctap_route_candidates PRIVATE ctap_blas_first ctap::ctap CLI11::CLI11 ctap_cli_headers ctap_warnings)

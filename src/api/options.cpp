@@ -63,6 +63,8 @@ void PlanOptions::validate() const {
   check_choice("optimizer.linear_solver", optimizer.linear_solver, optim::linear_solver_names());
   check_range("sampler.time_limit", sampler.time_limit, 0.0, false, kInf, false, "seconds > 0");
   check_choice("sampler.planner", sampler.planner, sampling::sampler_planner_names());
+  if (route.ways < 1 || route.ways > 8)
+    throw OptionError("route.ways", "expected 1 to 8 ways, got " + std::to_string(route.ways));
   check_range("learned.inflation", learned.inflation, 0.0, true, 1.0, false,
               "a margin in [0, 1) m");
   check_range("learned.inflation_top", learned.inflation_top, 0.0, true, 1.0, false,
@@ -121,6 +123,10 @@ std::vector<Option> options_of(PlanOptions& o) {
       entry("sampler.planner", "ompl_planner", "--ompl-planner",
             "Sampling planners: OMPL's planner", &o.sampler.planner, false,
             sampling::sampler_planner_names()),
+      entry("route.ways", "route_ways", "--route-ways",
+            "opt-route and auto: ways through solved at once on threads (the shortest, then each "
+            "next avoiding those before); the one solved in the fewest iterations is kept",
+            &o.route.ways),
       entry("learned.policy", "policy", "--policy",
             "Learned planners: the policy file (default: the shipped one trained for the team)",
             &o.learned.policy),

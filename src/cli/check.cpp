@@ -62,8 +62,10 @@ void print_report(const Scenario& s, const nlohmann::json& j) {
     std::cout << "\n";
   }
   std::cout << "target " << fmt(s.target) << ": "
-            << (j["target_feasible"].get<bool>() ? "feasible (a valid UAV placement exists)"
-                                                 : "infeasible (no valid UAV placement found)")
+            << (j["target_feasible"].get<bool>()
+                    ? "feasible (a valid UAV placement exists)"
+                    : "DOUBTFUL: no valid UAV placement found among 4000 seeded tries (UAVs within "
+                      "75 degrees of vertical); a planner may still find one, or end infeasible")
             << "\n";
   std::cout << "path length lower bound " << j["path_length_lower_bound_m"].get<double>()
             << " m (straight line " << j["straight_line_m"].get<double>() << " m)\n";
@@ -116,13 +118,11 @@ void add_check(CLI::App& app) {
       std::cout << feasible << " of " << suite.scenarios.size()
                 << " scenarios feasible (start and target)\n";
     }
-    // one scenario that no planner can start or end: bad input, after the report
-    if (!is_suite_file && feasible == 0) {
-      const nlohmann::json& j = reports.front();
+    // one scenario whose start no planner can use: bad input, after the report
+    if (!is_suite_file && !reports.front()["start_feasible"].get<bool>()) {
       const std::string file = path->empty() ? "realworld" : *path;
-      if (!j["start_feasible"].get<bool>())
-        throw InputError(file + ": start: infeasible: " + j["start_reason"].get<std::string>());
-      throw InputError(file + ": target: infeasible: no valid UAV placement found there");
+      throw InputError(
+          file + ": start: infeasible: " + reports.front()["start_reason"].get<std::string>());
     }
   });
 }

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <chrono>
 #include <ctime>
+#include <functional>
 #include <mutex>
 #include <sstream>
 
@@ -35,6 +36,8 @@ const char* to_string(SolveStatus s) {
       return "time_limit";
     case SolveStatus::kFailed:
       return "failed";
+    case SolveStatus::kStopped:
+      return "stopped";
   }
   return "failed";
 }
@@ -193,6 +196,10 @@ class Adapter : public Ipopt::TNLP {
                              Number, Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
+    if (proceed_ && !proceed_(iter)) {
+      stopped_ = true;
+      return false;
+    }
     if (iter == 0 && nlp_.n > 0)
       g_setup_s_per_variable = seconds_since(created_) / static_cast<double>(nlp_.n);
     // Ipopt 3.11's max_cpu_time counts the whole process's CPU time, so solves running in
@@ -241,7 +248,8 @@ class Adapter : public Ipopt::TNLP {
   Deadline deadline_;
   std::chrono::steady_clock::time_point created_ = std::chrono::steady_clock::now(), last_;
   double recent_s_ = 0.0;  // [s] the recent iterations' length
-  bool out_of_time_ = false, deadline_passed_ = false;
+  bool out_of_time_ = false, deadline_passed_ = false, stopped_ = false;
+  std::function<bool(int)> proceed_;  // OptimizerOptions::proceed
 };
 
 // Sets an Ipopt option given as text, typed by Ipopt's registry; bad names and values are input
@@ -298,8 +306,14 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
                            const Multipliers* multipliers, const Eigen::VectorXd* x_start,
                            const std::vector<char>& certified = {}) {
   const auto t_start = std::chrono::steady_clock::now();
-  const Transcription tr(scenario, options.transcription, certified);
   OptimizerResult result;
+  if (options.proceed && !options.proceed(0)) {  // (stopped before its setup)
+    result.status = SolveStatus::kStopped;
+    result.ipopt_status = "Stopped (OptimizerOptions::proceed)";
+    result.initial_guess = guess ? guess_name : "straight line";
+    return result;
+  }
+  const Transcription tr(scenario, options.transcription, certified);
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
   const bool whole_point = x_start && x_start->size() == tr.nlp().n;
@@ -383,6 +397,7 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
                                                  : estimated ? &estimate.multipliers
                                                              : nullptr,
                                                  options.max_cpu_time, options.deadline);
+  adapter->proceed_ = options.proceed;
   result.variables = tr.nlp().n;
   result.constraints = tr.nlp().rows();
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new_application(options);
@@ -468,7 +483,11 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   result.ipopt_status =
       result.deadline_passed ? "Maximum_WallTime_Exceeded" : ipopt_name(adapter->status_);
   result.iterations = adapter->iterations_;
-  switch (adapter->status_) {
+  if (adapter->stopped_) result.ipopt_status = "Stopped (OptimizerOptions::proceed)";
+  switch (adapter->stopped_ ? Ipopt::USER_REQUESTED_STOP : adapter->status_) {
+    case Ipopt::USER_REQUESTED_STOP:
+      result.status = adapter->stopped_ ? SolveStatus::kStopped : SolveStatus::kFailed;
+      break;
     case Ipopt::SUCCESS:
       result.status = SolveStatus::kSolved;
       break;
@@ -539,7 +558,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     r.ipopt_clock_reads += sum.ipopt_clock_reads;
     r.solve_time_s = seconds_since(t_start);
     const int violations = r.x.size() > 0 ? uncertified_violations(whole, certified, r.x) : 0;
-    if ((violations == 0 && r.ok()) || all || r.deadline_passed) {
+    if ((violations == 0 && r.ok()) || all || r.deadline_passed ||
+        r.status == SolveStatus::kStopped) {
       std::ostringstream note;
       note << " (certified " << count << " of " << certified.size() << " swept bodies"
            << (round > 1 ? ", " + std::to_string(round) + " solves)" : ")");

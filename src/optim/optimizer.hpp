@@ -1,6 +1,7 @@
 // The centralized optimizer: direct transcription solved with Ipopt (no Ipopt types here).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -26,6 +27,10 @@ struct OptimizerOptions {
   // Stop by this moment with kTimeLimit and the iterate reached: no iteration is begun that would
   // end after it, judged by the longest of the recent ones.
   Deadline deadline;
+  // Asked before each solve's setup (0) and at each Ipopt iteration (0, 1, ...) whether to go on;
+  // false stops the solve with status kStopped (unset: always on). Solves racing each other stop
+  // the losers.
+  std::function<bool(int iteration)> proceed;
   // [m] Certify only the swept bodies this near their obstacle (beyond their margins) at the
   // guess's knots; where a solution brings a body left out nearer than its margin, solve again
   // with the bodies near that solution too, and a third time (or after a failed solve) with all.
@@ -66,7 +71,16 @@ inline std::vector<std::string> linear_solver_names() {
   return {"ldl", "mumps"};
 }
 
-enum class SolveStatus { kSolved, kAcceptable, kInfeasible, kIterationLimit, kTimeLimit, kFailed };
+// kStopped: OptimizerOptions::proceed said no
+enum class SolveStatus {
+  kSolved,
+  kAcceptable,
+  kInfeasible,
+  kIterationLimit,
+  kTimeLimit,
+  kFailed,
+  kStopped
+};
 const char* to_string(SolveStatus s);
 
 // Multipliers of a solve, for warm-starting the next one on the same transcription.

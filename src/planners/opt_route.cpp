@@ -1,5 +1,12 @@
 #include "ctap/planners/opt_route.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <condition_variable>
+#include <limits>
+#include <mutex>
+#include <thread>
+
 #include "ctap/optim/outcome.hpp"
 
 namespace ctap {
@@ -12,17 +19,53 @@ namespace {
 // on forest seed 2: docs/tuning.md)
 constexpr double kRouteCertificateScreening = 0.3;
 
+// Ipopt iterations a way runs alone before the next way through joins it (and that way's
+// handicap): most ways are solved within it, and only the hard ones pay for a second
+constexpr int kRouteWayStagger = 40;
+
 }  // namespace
 
-PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions options,
-                            sampling::CorridorOptions corridor, const Deadline& deadline,
-                            bool* no_way) {
-  corridor.deadline = deadline;
-  options.deadline = deadline;
+namespace {
+
+// Whether `route` goes anywhere farther than `radius` from every earlier way's route.
+bool another_way(const std::vector<Vec3>& route,
+                 const std::vector<sampling::CorridorResult>& before, double radius) {
+  for (const Vec3& p : route) {
+    bool near = false;
+    for (const sampling::CorridorResult& b : before)
+      near = near || sampling::distance_to_route(b.route, p) <= radius;
+    if (!near) return true;
+  }
+  return before.empty();
+}
+
+}  // namespace
+
+std::vector<sampling::CorridorResult> route_candidates(const Scenario& scenario,
+                                                       sampling::CorridorOptions corridor) {
+  std::vector<sampling::CorridorResult> out;
+  corridor.avoid.clear();
+  for (int k = 0; k < std::max(1, corridor.ways); ++k) {
+    sampling::CorridorResult r = sampling::corridor_guess(scenario, corridor);
+    if (!r.found) {
+      if (out.empty()) out.push_back(std::move(r));  // (the first one's reason)
+      break;
+    }
+    if (!another_way(r.route, out, corridor.avoid_radius)) break;
+    corridor.avoid.push_back(r.route);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+int raced_iterations(int way, int iterations) {
+  return way * kRouteWayStagger + iterations;
+}
+
+PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions options,
+                        const sampling::CorridorResult& seed) {
   if (options.certificate_screening > 0.0)
     options.certificate_screening = kRouteCertificateScreening;
-  const sampling::CorridorResult seed = sampling::corridor_guess(scenario, corridor);
-  if (no_way) *no_way = seed.no_way;
   if (!seed.found) {
     PlanOutcome o;
     o.failure = seed.out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kInfeasible;
@@ -36,6 +79,81 @@ PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions op
     const std::string why = "the route seed has " + std::to_string(seed.placements_invalid) +
                             " waypoints without a valid formation";
     o.note = o.note.empty() ? why : why + "; " + o.note;
+  }
+  return o;
+}
+
+PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions options,
+                            sampling::CorridorOptions corridor, const Deadline& deadline,
+                            bool* no_way) {
+  corridor.deadline = deadline;
+  options.deadline = deadline;
+  corridor.avoid.clear();
+  std::vector<sampling::CorridorResult> seeds;
+  const int ways = std::max(1, corridor.ways);
+  seeds.reserve(ways);
+  seeds.push_back(sampling::corridor_guess(scenario, corridor));
+  if (no_way) *no_way = seeds.front().no_way;
+  if (!seeds.front().found || ways == 1) return solve_route(scenario, options, seeds.front());
+  // Way k joins once way k - 1 has taken kRouteWayStagger iterations without a plan (or ended
+  // without one), and races with a handicap of k x kRouteWayStagger iterations: a solve stops once
+  // its handicapped count exceeds that of a way already solved. The way with the fewest (the
+  // first of them on a tie) is never stopped, and none that could have won is left out, so the
+  // answer is that of route_candidates' ways solved one by one (solve_route), whatever the timing.
+  std::atomic<int> fewest{std::numeric_limits<int>::max()};
+  std::vector<PlanOutcome> outcomes(ways);
+  std::vector<int> used(ways, 0);  // each way's iterations so far, over all its solves
+  std::mutex m;
+  std::condition_variable cv;
+  int ready = 0;  // the last way whose successor may start
+  auto solve = [&](int k) {
+    optim::OptimizerOptions o = options;
+    const int handicap = k * kRouteWayStagger;
+    o.proceed = [&, k, handicap](int iteration) {
+      if (iteration > 0 && ++used[k] == kRouteWayStagger) {
+        const std::lock_guard<std::mutex> lock(m);
+        ready = std::max(ready, k + 1);
+        cv.notify_all();
+      }
+      return handicap + used[k] <= fewest.load();
+    };
+    outcomes[k] = solve_route(scenario, o, seeds[k]);
+    if (outcomes[k].ok) {
+      const int mine = handicap + outcomes[k].iterations;
+      int now = fewest.load();
+      while (mine < now && !fewest.compare_exchange_weak(now, mine)) {
+      }
+    }
+    const std::lock_guard<std::mutex> lock(m);
+    ready = std::max(ready, k + 1);
+    cv.notify_all();
+  };
+  std::vector<std::thread> threads;
+  threads.emplace_back(solve, 0);
+  for (int k = 1; k < ways; ++k) {
+    {
+      std::unique_lock<std::mutex> lock(m);
+      cv.wait(lock, [&] { return ready >= k; });
+    }
+    // (a way whose handicap alone reaches a plan's count cannot win)
+    if (fewest.load() <= k * kRouteWayStagger) break;
+    corridor.avoid.push_back(seeds.back().route);
+    sampling::CorridorResult r = sampling::corridor_guess(scenario, corridor);
+    if (!r.found || !another_way(r.route, seeds, corridor.avoid_radius)) break;
+    seeds.push_back(std::move(r));  // (reserved: the running solves' seeds stay where they are)
+    threads.emplace_back(solve, k);
+  }
+  for (std::thread& t : threads) t.join();
+  const int n = static_cast<int>(seeds.size());
+  int best = -1;
+  auto count = [&](int k) { return raced_iterations(k, outcomes[k].iterations); };
+  for (int k = 0; k < n; ++k)
+    if (outcomes[k].ok && (best < 0 || count(k) < count(best))) best = k;
+  PlanOutcome o = outcomes[best < 0 ? 0 : best];
+  if (n > 1) {
+    const std::string way =
+        "way " + std::to_string((best < 0 ? 0 : best) + 1) + " of " + std::to_string(n) + " raced";
+    o.note = o.note.empty() ? way : way + "; " + o.note;
   }
   return o;
 }

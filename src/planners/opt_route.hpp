@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "ctap/optim/optimizer.hpp"
 #include "ctap/planners/planner.hpp"
@@ -12,9 +13,25 @@
 
 namespace ctap {
 
-// The route seed solved by the optimizer by `deadline` (the seed's search included). Without a
-// seed: `infeasible` with the search's reason, and `*no_way` (when given) says whether the search
-// showed there is no way (else it was inconclusive or out of time).
+// The route seeds of up to `corridor.ways` ways through: the shortest, then each next one found
+// with the ways before it made costly, kept where it leaves them. Where there is none: one
+// result, not found, with the search's reason.
+std::vector<sampling::CorridorResult> route_candidates(const Scenario& scenario,
+                                                       sampling::CorridorOptions corridor);
+
+// What ways race on: way k's Ipopt iterations, plus a handicap of k times the iterations a way
+// runs alone before the next joins it.
+int raced_iterations(int way, int iterations);
+
+// One route seed solved by the optimizer (its certificate screening widened for a route seed).
+PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions options,
+                        const sampling::CorridorResult& seed);
+
+// The route seeds solved by the optimizer by `deadline` (the search included), the ways raced on
+// threads (each next one joining once the one before has run a while without a plan); the
+// outcome of the one with the fewest raced_iterations, as solving them one by one would pick it.
+// Without a seed: `infeasible` with the search's reason, and `*no_way` (when given) says whether
+// the search showed there is no way (else it was inconclusive or out of time).
 PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions options,
                             sampling::CorridorOptions corridor, const Deadline& deadline,
                             bool* no_way = nullptr);

@@ -151,6 +151,21 @@ class Grid {
   std::vector<float> excess_;
 };
 
+}  // namespace
+
+double distance_to_route(const std::vector<Vec3>& route, const Vec3& p) {
+  double d = route.empty() ? 1e9 : (route.front() - p).norm();
+  for (size_t k = 0; k + 1 < route.size(); ++k) {
+    const Vec3 s = route[k + 1] - route[k];
+    const double t =
+        s.squaredNorm() > 0 ? std::clamp((p - route[k]).dot(s) / s.squaredNorm(), 0.0, 1.0) : 0.0;
+    d = std::min(d, (route[k] + t * s - p).norm());
+  }
+  return d;
+}
+
+namespace {
+
 // What a cell's excess must be to pass: 0, or near the start (target) no less than the start's
 // (target's) own less a cell, within `reach` of it: a start beside a pole is the scenario's, and
 // the way out of it may not go nearer.
@@ -168,8 +183,15 @@ struct Need {
 // A* from the start's cell to the target's over cells whose excess meets `need`: the shortest
 // way (an optimizer's solution hugs its margins too, and starts nearest it from the same side of
 // every obstacle). Empty when there is none.
-std::vector<int> search(Grid& grid, const Scenario& s, const Need& need, const Deadline& deadline,
-                        bool* out_of_time) {
+std::vector<int> search(Grid& grid, const Scenario& s, const Need& need,
+                        const CorridorOptions& options, bool* out_of_time) {
+  const Deadline& deadline = options.deadline;
+  // the cost of a step into p: its length, times avoid_factor near the route to avoid
+  auto weight = [&](const Vec3& p) {
+    for (const std::vector<Vec3>& route : options.avoid)
+      if (distance_to_route(route, p) < options.avoid_radius) return options.avoid_factor;
+    return 1.0;
+  };
   const int start = grid.nearest(s.start), goal = grid.nearest(s.target);
   const Vec3 goal_p = grid.point(goal);
   std::vector<float> g(grid.size(), std::numeric_limits<float>::infinity());
@@ -193,7 +215,7 @@ std::vector<int> search(Grid& grid, const Scenario& s, const Need& need, const D
     }
     grid.for_each_neighbour(i, [&](int j, double len) {
       if (closed[j] || !passable(j)) return;
-      const float gj = g[i] + static_cast<float>(len);
+      const float gj = g[i] + static_cast<float>(len * weight(grid.point(j)));
       if (gj < g[j]) {
         g[j] = gj;
         parent[j] = i;
@@ -354,7 +376,7 @@ CorridorResult corridor_guess(const Scenario& scenario, const CorridorOptions& o
                     route_excess(scenario, scenario.start) - grid.cell(),
                     route_excess(scenario, scenario.target) - grid.cell(), reach};
     bool out_of_time = false;
-    cells = search(grid, scenario, need, options.deadline, &out_of_time);
+    cells = search(grid, scenario, need, options, &out_of_time);
     if (!cells.empty()) break;
     result.out_of_time = out_of_time;
     if (out_of_time) {

@@ -18,6 +18,15 @@ struct CorridorOptions {
   double waypoint_spacing = 0.05;  // [m] between the formation's placements along the route
   double speed_margin = 0.85;      // time-parameterisation at this fraction of the limits
   bool place_formation = true;     // false: the route alone (no guess)
+  // Ways solved at once by opt-route and auto: the shortest, then each next one searched with the
+  // routes before it made costly (`avoid`), kept where it takes another way.
+  int ways = 2;
+  // Another way: steps within `avoid_radius` of these routes' segments (a route per list, from
+  // earlier searches) cost `avoid_factor` times their length, so the search takes a different
+  // way where one exists.
+  std::vector<std::vector<Vec3>> avoid;
+  double avoid_radius = 0.15;  // [m]
+  double avoid_factor = 4.0;
   Deadline deadline;
 };
 
@@ -34,6 +43,9 @@ struct CorridorResult {
   double time_s = 0.0;
   bool out_of_time = false;
 };
+
+// [m] The distance from p to a route (a polyline).
+double distance_to_route(const std::vector<Vec3>& route, const Vec3& p);
 
 // The excess clearance of the platform at p, in metres beyond what the team needs there (negative:
 // no legal configuration passes p): the platform's planning radius from every obstacle; each

@@ -221,11 +221,6 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
           break;
         }
       }
-      // (seeded: the same answer for every planner and run)
-      if (why.str().empty() && !find_placement(robot, scenario.obstacles, p, 1))
-        why << "no valid UAV placement found at the target (the platform fits there, but none "
-               "of the seeded placements of the UAVs on their cables tried keeps them clear, "
-               "apart and in reach; ctap check)";
     }
   }
   if (why.str().empty()) return std::nullopt;

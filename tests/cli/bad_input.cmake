@@ -49,18 +49,18 @@ execute_process(COMMAND ${CTAP} check ${DATA}/does-not-exist.json RESULT_VARIABL
 if(NOT rc EQUAL 2)
   message(FATAL_ERROR "missing file: exit status ${rc}, expected 2")
 endif()
-# a well-formed scenario no planner can end: `check` reports it, then exits 2 naming the target;
-# a planner ends infeasible_target at once
-execute_process(COMMAND ${CTAP} check ${DATA}/no_placement_at_target.json RESULT_VARIABLE rc
+# a scenario whose start no planner can use: `check` reports it, then exits 2 naming the start
+execute_process(COMMAND ${CTAP} check ${DATA}/infeasible_start.json RESULT_VARIABLE rc
                 OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(FIND "${err}" "target: infeasible: no valid UAV placement found there" at)
-string(FIND "${out}" "target [0.900, -1.096, 0.853]: infeasible" report)
+string(FIND "${err}" "infeasible_start.json: start: infeasible: ground cable 0 within its radius" at)
+string(FIND "${out}" "start  [0.000, 0.000, 0.500]: infeasible" report)
 if(NOT rc EQUAL 2 OR at EQUAL -1 OR report EQUAL -1)
-  message(FATAL_ERROR "ctap check no_placement_at_target.json: exit ${rc}\n${out}\n${err}")
+  message(FATAL_ERROR "ctap check infeasible_start.json: exit ${rc}\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${CTAP} plan ${DATA}/no_placement_at_target.json --planner opt
-                RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-string(FIND "${out}" "FAILURE (infeasible_target)" at)
+# a target where no placement is found: doubtful, not bad input
+execute_process(COMMAND ${CTAP} check ${DATA}/no_placement_at_target.json RESULT_VARIABLE rc
+                OUTPUT_VARIABLE out)
+string(FIND "${out}" "DOUBTFUL: no valid UAV placement found among 4000 seeded tries" at)
 if(NOT rc EQUAL 0 OR at EQUAL -1)
-  message(FATAL_ERROR "ctap plan no_placement_at_target.json: exit ${rc}\n${out}")
+  message(FATAL_ERROR "ctap check no_placement_at_target.json: exit ${rc}\n${out}")
 endif()

@@ -23,6 +23,7 @@ class Options(TypedDict, total=False):
     ipopt: Mapping[str, Union[str, float, int]]
     ompl_time: float
     ompl_planner: str
+    route_ways: int
     policy: Union[str, os.PathLike[str]]
     marl_inflation: float
     marl_inflation_top: float
