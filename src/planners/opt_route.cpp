@@ -27,16 +27,16 @@ constexpr int kRouteWayStagger = 40;
 
 namespace {
 
-// Whether `route` goes anywhere farther than `radius` from every earlier way's route.
-bool another_way(const std::vector<Vec3>& route,
-                 const std::vector<sampling::CorridorResult>& before, double radius) {
+// Whether `route` goes anywhere farther than `radius` from the routes of the first `count` ways.
+bool another_way(const std::vector<Vec3>& route, const std::vector<sampling::CorridorResult>& ways,
+                 size_t count, double radius) {
   for (const Vec3& p : route) {
     bool near = false;
-    for (const sampling::CorridorResult& b : before)
-      near = near || sampling::distance_to_route(b.route, p) <= radius;
+    for (size_t k = 0; k < count; ++k)
+      near = near || sampling::distance_to_route(ways[k].route, p) <= radius;
     if (!near) return true;
   }
-  return before.empty();
+  return count == 0;
 }
 
 }  // namespace
@@ -51,7 +51,7 @@ std::vector<sampling::CorridorResult> route_candidates(const Scenario& scenario,
       if (out.empty()) out.push_back(std::move(r));  // (the first one's reason)
       break;
     }
-    if (!another_way(r.route, out, corridor.avoid_radius)) break;
+    if (!another_way(r.route, out, out.size(), corridor.avoid_radius)) break;
     corridor.avoid.push_back(r.route);
     out.push_back(std::move(r));
   }
@@ -89,12 +89,13 @@ PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions op
   corridor.deadline = deadline;
   options.deadline = deadline;
   corridor.avoid.clear();
-  std::vector<sampling::CorridorResult> seeds;
+  // (one slot per way, each filled before its solve starts: the solves read only their own)
   const int ways = std::max(1, corridor.ways);
-  seeds.reserve(ways);
-  seeds.push_back(sampling::corridor_guess(scenario, corridor));
-  if (no_way) *no_way = seeds.front().no_way;
-  if (!seeds.front().found || ways == 1) return solve_route(scenario, options, seeds.front());
+  std::vector<sampling::CorridorResult> seeds(ways);
+  seeds[0] = sampling::corridor_guess(scenario, corridor);
+  if (no_way) *no_way = seeds[0].no_way;
+  if (!seeds[0].found || ways == 1) return solve_route(scenario, options, seeds[0]);
+  int n = 1;  // the ways found
   // Way k joins once way k - 1 has taken kRouteWayStagger iterations without a plan (or ended
   // without one), and races with a handicap of k x kRouteWayStagger iterations: a solve stops once
   // its handicapped count exceeds that of a way already solved. The way with the fewest (the
@@ -137,14 +138,14 @@ PlanOutcome plan_from_route(const Scenario& scenario, optim::OptimizerOptions op
     }
     // (a way whose handicap alone reaches a plan's count cannot win)
     if (fewest.load() <= k * kRouteWayStagger) break;
-    corridor.avoid.push_back(seeds.back().route);
+    corridor.avoid.push_back(seeds[k - 1].route);
     sampling::CorridorResult r = sampling::corridor_guess(scenario, corridor);
-    if (!r.found || !another_way(r.route, seeds, corridor.avoid_radius)) break;
-    seeds.push_back(std::move(r));  // (reserved: the running solves' seeds stay where they are)
+    if (!r.found || !another_way(r.route, seeds, n, corridor.avoid_radius)) break;
+    seeds[k] = std::move(r);
+    n = k + 1;
     threads.emplace_back(solve, k);
   }
   for (std::thread& t : threads) t.join();
-  const int n = static_cast<int>(seeds.size());
   int best = -1;
   auto count = [&](int k) { return raced_iterations(k, outcomes[k].iterations); };
   for (int k = 0; k < n; ++k)
