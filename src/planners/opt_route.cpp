@@ -13,10 +13,10 @@ namespace ctap {
 
 namespace {
 
-// [m] The certificate screening distance from a route seed (OptimizerOptions::certificate_
-// screening; 0 there, every body, is kept): the seed runs along the margins of the gaps, and the
-// solution's bodies move farther from their seed's places than from a straight line's (chosen
-// on forest seed 2: docs/tuning.md)
+// [m] The certificate screening distance from a route seed among poles or walls
+// (OptimizerOptions::certificate_screening; 0 there, every body, is kept): the seed runs along
+// the margins of the gaps, and the solution's bodies move farther from their seed's places than
+// from a straight line's. Among boxes the UAVs fly over, the optimizer's own distance.
 constexpr double kRouteCertificateScreening = 0.3;
 
 // Ipopt iterations a way runs alone before the next way through joins it (and that way's
@@ -64,7 +64,10 @@ int raced_iterations(int way, int iterations) {
 
 PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions options,
                         const sampling::CorridorResult& seed) {
-  if (options.certificate_screening > 0.0)
+  bool walls = false;  // poles or walls the UAVs cannot fly over
+  for (const Obstacle& o : scenario.obstacles)
+    walls = walls || sampling::spans_uav_height(scenario.robot, o.bounds());
+  if (options.certificate_screening > 0.0 && walls)
     options.certificate_screening = kRouteCertificateScreening;
   if (!seed.found) {
     PlanOutcome o;

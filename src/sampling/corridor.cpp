@@ -15,13 +15,6 @@ namespace ctap::sampling {
 
 namespace {
 
-// An obstacle that the UAVs cannot fly over or under at the platform's height: it spans the
-// UAVs' box from the floor up
-bool spans_uav_height(const RobotParams& robot, const Aabb& box) {
-  return robot.n_aerial() > 0 && box.hi.z() >= robot.uav_workspace.hi.z() &&
-         box.lo.z() <= std::max(robot.uav_workspace.lo.z(), robot.min_height_uav);
-}
-
 double horizontal_distance(const Vec3& p, const Aabb& box) {
   const double dx = std::max({box.lo.x() - p.x(), 0.0, p.x() - box.hi.x()});
   const double dy = std::max({box.lo.y() - p.y(), 0.0, p.y() - box.hi.y()});
@@ -152,6 +145,11 @@ class Grid {
 };
 
 }  // namespace
+
+bool spans_uav_height(const RobotParams& robot, const Aabb& box) {
+  return robot.n_aerial() > 0 && box.hi.z() >= robot.uav_workspace.hi.z() &&
+         box.lo.z() <= std::max(robot.uav_workspace.lo.z(), robot.min_height_uav);
+}
 
 double distance_to_route(const std::vector<Vec3>& route, const Vec3& p) {
   double d = route.empty() ? 1e9 : (route.front() - p).norm();

@@ -44,6 +44,10 @@ struct CorridorResult {
   bool out_of_time = false;
 };
 
+// An obstacle the UAVs cannot fly over or under at the platform's height (a pole, a wall): it
+// spans the UAVs' box from the floor up.
+bool spans_uav_height(const RobotParams& robot, const Aabb& box);
+
 // [m] The distance from p to a route (a polyline).
 double distance_to_route(const std::vector<Vec3>& route, const Vec3& p);
 
