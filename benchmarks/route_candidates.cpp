@@ -1,8 +1,8 @@
-// Other ways through: on a pole-forest suite, each case's route seed (the shortest way, as
-// opt-route takes it) and up to two more found by searching again with the earlier routes made
-// costly (CorridorOptions::avoid), each solved by the optimizer alone, one after the other. Prints
-// per candidate how many were found and solved, their median Ipopt iterations and planning time,
-// and what the best of them (fewest iterations) would give; writes cases.csv to --out.
+// Other ways through: on a pole-forest suite, each case's ways as opt-route finds them
+// (route_candidates: the shortest, then up to two more searched with the earlier routes made
+// costly, kept where they leave them), each solved alone as opt-route solves one (solve_route).
+// Prints per candidate how many were found and solved, their median Ipopt iterations and planning
+// time, and what the best of them (fewest iterations) would give; writes cases.csv to --out.
 //
 //   build/benchmarks/ctap_route_candidates --suite forest --count 100 --seed 2
 #include <CLI/CLI.hpp>
@@ -15,7 +15,7 @@
 #include "cli/progress.hpp"
 #include "ctap/api/bench.hpp"
 #include "ctap/model/stopwatch.hpp"
-#include "ctap/optim/outcome.hpp"
+#include "ctap/planners/opt_route.hpp"
 #include "ctap/sampling/corridor.hpp"
 #include "study.hpp"
 
@@ -52,24 +52,24 @@ int run(int argc, char** argv) {
   cli::Progress bar("candidates", static_cast<int>(suite.scenarios.size()));
   for (size_t c = 0; c < suite.scenarios.size(); ++c) {
     const Scenario& s = suite.scenarios[c];
-    optim::OptimizerOptions options;
-    options.certificate_screening = 0.3;  // as opt-route's
     sampling::CorridorOptions corridor;
+    corridor.ways = kCandidates;
     corridor.avoid_radius = avoid_radius;
     corridor.avoid_factor = avoid_factor;
+    // the ways as opt-route finds them, each solved alone as it solves one (its time: the way's
+    // own search and the solve)
+    const std::vector<sampling::CorridorResult> ways = route_candidates(s, corridor);
     int best = -1;
     double best_iters = 1e9, best_secs = 0;
     for (int k = 0; k < kCandidates; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      const sampling::CorridorResult r = sampling::corridor_guess(s, corridor);
-      if (!r.found) {
+      if (k >= static_cast<int>(ways.size()) || !ways[k].found) {
         csv << c << "," << k << ",0,0,,\n";
         break;
       }
-      corridor.avoid.push_back(r.route);
       ++found[k];
-      const PlanOutcome o = optim::plan_from(s, options, r.guess, Guess::kRoute);
-      const double t = seconds_since(t0);
+      const auto t0 = std::chrono::steady_clock::now();
+      const PlanOutcome o = solve_route(s, optim::OptimizerOptions{}, ways[k]);
+      const double t = ways[k].time_s + seconds_since(t0);
       csv << c << "," << k << ",1," << o.ok << "," << o.iterations << "," << t << "\n";
       if (!o.ok) continue;
       ++solved[k];

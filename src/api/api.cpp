@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -147,17 +146,7 @@ SimOptions sim_options(const Scenario& scenario, const PlanOptions& options) {
 }  // namespace
 
 PlanOutcome plan(const Scenario& scenario, const PlanOptions& options) {
-  std::unique_ptr<Planner> planner = make_planner(options);
-  if (std::optional<PlanResult> bad = infeasible_endpoints(scenario, planner->name())) {
-    PlanOutcome o;
-    o.failure = bad->status;
-    o.note = bad->note;
-    return o;
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  PlanOutcome o = planner->plan(scenario);
-  o.planning_time_s = seconds_since(t0);
-  return o;
+  return checked_plan(*make_planner(options), scenario);
 }
 
 PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const PlanOptions& options) {

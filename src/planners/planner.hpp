@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 
 #include "ctap/model/stopwatch.hpp"
@@ -20,17 +21,29 @@ class Planner {
   virtual PlanResult solve(const Scenario& scenario, const SimOptions& sim) = 0;
 };
 
-// A planner that computes a whole trajectory first; execution and judging are shared. Its
-// planning time is the wall time of plan(), whatever the planner counted: the user waits for all
-// of it (the optimizer's exact re-check of its plan and the acceleration limit too).
+// The planner's plan after the start and target checks every planner makes first (their
+// failure and its reason, infeasible_endpoints). Its planning time is the wall time of plan(),
+// whatever the planner counted: the user waits for all of it (the optimizer's exact re-check of
+// its plan and the acceleration limit too).
+inline PlanOutcome checked_plan(Planner& planner, const Scenario& scenario) {
+  if (std::optional<PlanResult> bad = infeasible_endpoints(scenario, planner.name())) {
+    PlanOutcome o;
+    o.failure = bad->status;
+    o.note = bad->note;
+    return o;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanOutcome o = planner.plan(scenario);
+  o.planning_time_s = seconds_since(t0);
+  return o;
+}
+
+// A planner that computes a whole trajectory first (checked_plan); execution and judging are
+// shared.
 class OfflinePlanner : public Planner {
  public:
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override {
-    if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
-    const auto t0 = std::chrono::steady_clock::now();
-    PlanOutcome outcome = plan(scenario);
-    outcome.planning_time_s = seconds_since(t0);
-    return judge(scenario, outcome, name(), sim);
+    return judge(scenario, checked_plan(*this, scenario), name(), sim);
   }
 };
 
