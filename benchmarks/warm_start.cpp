@@ -14,12 +14,14 @@
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "ctap/api/api.hpp"
 #include "ctap/model/trajectory.hpp"
 #include "ctap/optim/outcome.hpp"
+#include "ctap/optim/warm_start.hpp"
 #include "ctap/planners/detail/hybrid_start.hpp"
 #include "ctap/rl/rollout.hpp"
 #include "ctap/sampling/sampler.hpp"
@@ -44,20 +46,23 @@ std::vector<Setting> settings() {
   std::vector<Setting> out;
   auto add = [&](std::string name, auto edit) {
     Setting s{std::move(name), {}, false};
-    edit(s.options);
+    if constexpr (std::is_invocable_v<decltype(edit), optim::WarmStart&>)
+      edit(optim::edit_warm_start(s.options));
+    else
+      edit(s.options);
     out.push_back(std::move(s));
   };
   auto zmu = [](double mu) {
-    return [mu](optim::OptimizerOptions& o) {
+    return [mu](optim::WarmStart& o) {
       o.mu_init = mu;
       o.mu_based_bound_multipliers = true;
     };
   };
-  add("Ipopt default: constant z, mu0 0.1", [](auto& o) {
+  add("Ipopt default: constant z, mu0 0.1", [](optim::WarmStart& o) {
     o.mu_init = 0.1;
     o.mu_based_bound_multipliers = false;
   });
-  add("monotone, constant z, mu0 1e-3", [](auto& o) {
+  add("monotone, constant z, mu0 1e-3", [](optim::WarmStart& o) {
     o.mu_strategy = "monotone";
     o.mu_init = 1e-3;
     o.mu_based_bound_multipliers = false;
@@ -66,35 +71,37 @@ std::vector<Setting> settings() {
   add("mu-based z, mu0 1e-2", zmu(1e-2));
   add("mu-based z, mu0 1e-3", zmu(1e-3));
   add("mu-based z, mu0 1e-4", zmu(1e-4));
-  add("monotone, mu-based z, mu0 1e-3", [](auto& o) {
+  add("monotone, mu-based z, mu0 1e-3", [](optim::WarmStart& o) {
     o.mu_strategy = "monotone";
     o.mu_init = 1e-3;
     o.mu_based_bound_multipliers = true;
   });
   // warm start of the guess itself: certificates centred, multipliers estimated at the guess
   for (double mu : {1e-4, 1e-5, 1e-6})
-    add("estimated multipliers, centred certificates, mu0 " + short_number(mu), [mu](auto& o) {
-      o.estimate_multipliers = true;
-      o.estimated_mu = mu;
-    });
+    add("estimated multipliers, centred certificates, mu0 " + short_number(mu),
+        [mu](optim::WarmStart& o) {
+          o.estimate_multipliers = true;
+          o.estimated_mu = mu;
+        });
   // ... after the guess's positions, tensions and T are re-chosen for the transcription's cost
   // (optim/redundancy.hpp; not applied to a whole point): with the platform held or moving, and
   // the hybrid's `resolved` start (moving, mu0 1e-6, Ipopt's defaults from the guess's own point
   // where the estimate's KKT residual exceeds 0.05)
-  add("resolved redundancy (platform held), estimated multipliers, mu0 1e-4", [](auto& o) {
-    o.resolve_redundancy = true;
-    o.redundancy.move_platform = false;
-    o.estimate_multipliers = true;
-    o.estimated_mu = 1e-4;
-  });
-  add("resolved redundancy, estimated multipliers, mu0 1e-6", [](auto& o) {
+  add("resolved redundancy (platform held), estimated multipliers, mu0 1e-4",
+      [](optim::WarmStart& o) {
+        o.resolve_redundancy = true;
+        o.redundancy.move_platform = false;
+        o.estimate_multipliers = true;
+        o.estimated_mu = 1e-4;
+      });
+  add("resolved redundancy, estimated multipliers, mu0 1e-6", [](optim::WarmStart& o) {
     o.resolve_redundancy = true;
     o.estimate_multipliers = true;
     o.estimated_mu = 1e-6;
   });
   add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
           ", residual switch " + short_number(kHybridResolvedMaxResidual) + " to the primal start",
-      [](auto& o) {
+      [](optim::WarmStart& o) {
         o.resolve_redundancy = true;
         o.estimate_multipliers = true;
         o.estimated_mu = kHybridResolvedMu;
@@ -103,7 +110,7 @@ std::vector<Setting> settings() {
   add("resolved redundancy, estimated multipliers, mu0 " + short_number(kHybridResolvedMu) +
           ", residual switch " + short_number(kHybridResolvedMaxResidual) + " to mu0 " +
           short_number(kHybridResolvedFallbackMu),
-      [](auto& o) {
+      [](optim::WarmStart& o) {
         o.resolve_redundancy = true;
         o.estimate_multipliers = true;
         o.estimated_mu = kHybridResolvedMu;
@@ -114,10 +121,10 @@ std::vector<Setting> settings() {
           (kHybridResolvedPlaneRounds == 1 ? " round" : " rounds") +
           " of planes), the same switch, " + std::string(kHybridResolvedMuStrategy) +
           " update, fast steps (the hybrid's)",
-      [](auto& o) { o = hybrid_resolved_options(o); });
+      [](optim::OptimizerOptions& o) { o = hybrid_resolved_options(o); });
   for (double mu : {1e-4, 1e-5})
     add("estimated multipliers, centred certificates, monotone, mu0 " + short_number(mu),
-        [mu](auto& o) {
+        [mu](optim::WarmStart& o) {
           o.estimate_multipliers = true;
           o.estimated_mu = mu;
           o.mu_strategy = "monotone";

@@ -24,9 +24,12 @@ install(TARGETS ctap_rl_trainer LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
 install(TARGETS ctap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS ctap_train_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ctap)
 # the public headers, as <ctap/MODULE/NAME.hpp>: every header but those internal to a module's
-# sources (parsers' helpers, the KKT solver, the trainer, a planner's tuning, the command line)
+# sources (parsers' helpers, the KKT solver, the optimizer's warm starts, the trainer, a
+# planner's tuning, the command line)
 set(ctap_private_headers model/json_reader.hpp model/yaml.hpp optim/kkt_solver.hpp
-                         optim/multipliers.hpp optim/screening.hpp rl/matd3.hpp rl/train_module.hpp)
+                         optim/multipliers.hpp optim/screening.hpp optim/warm_start.hpp
+                         optim/redundancy.hpp optim/knot_banded_matrix.hpp rl/matd3.hpp
+                         rl/train_module.hpp)
 foreach(dir model sim render optim sampling rl planners api)
   file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/${dir}/*.hpp)
   list(REMOVE_ITEM headers ${ctap_private_headers})

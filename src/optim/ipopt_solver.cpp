@@ -16,6 +16,7 @@
 #include "ctap/optim/optimizer.hpp"
 #include "ctap/optim/redundancy.hpp"
 #include "ctap/optim/screening.hpp"
+#include "ctap/optim/warm_start.hpp"
 
 namespace ctap::optim {
 
@@ -314,6 +315,7 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
     return result;
   }
   const Transcription tr(scenario, options.transcription, certified);
+  const WarmStart& ws = warm_start_of(options);
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
   const bool whole_point = x_start && x_start->size() == tr.nlp().n;
@@ -324,9 +326,9 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
       whole_point ? Eigen::VectorXd(x_start->cwiseMax(tr.nlp().x_lo).cwiseMin(tr.nlp().x_hi))
                   : tr.initial_point(guess ? *guess : tr.straight_line_guess());
   Eigen::VectorXd unresolved;  // the guess's own point, kept for the primal start
-  if (options.resolve_redundancy && !whole_point) {
+  if (ws.resolve_redundancy && !whole_point) {
     unresolved = x0;
-    resolve_redundancy(tr, x0, options.redundancy);  // certificates re-derived too
+    resolve_redundancy(tr, x0, ws.redundancy);  // certificates re-derived too
   }
 
   // multipliers only with a start of this transcription's size (a previous solve of it)
@@ -336,29 +338,29 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   if (options.warm_start_multipliers && multipliers && !use_mult)
     result.initial_guess += " (multipliers ignored: not of this NLP's start point)";
   MultiplierEstimate estimate;
-  bool estimated = options.estimate_multipliers && !use_mult;
-  double start_mu = options.estimated_mu;  // Ipopt's barrier at an estimated start
+  bool estimated = ws.estimate_multipliers && !use_mult;
+  double start_mu = ws.estimated_mu;  // Ipopt's barrier at an estimated start
   if (estimated) {
-    if (!(options.estimated_mu > 0.0 && options.estimated_mu < 1.0))
+    if (!(ws.estimated_mu > 0.0 && ws.estimated_mu < 1.0))
       throw InputError(
           "optimizer option estimated_mu: expected a barrier parameter in (0, 1), got " +
-          std::to_string(options.estimated_mu));
-    if (options.estimate_fallback_mu != 0.0 &&
-        !(options.estimate_fallback_mu > 0.0 && options.estimate_fallback_mu < 1.0))
+          std::to_string(ws.estimated_mu));
+    if (ws.estimate_fallback_mu != 0.0 &&
+        !(ws.estimate_fallback_mu > 0.0 && ws.estimate_fallback_mu < 1.0))
       throw InputError(
           "optimizer option estimate_fallback_mu: expected 0 or a barrier parameter in (0, 1), "
           "got " +
-          std::to_string(options.estimate_fallback_mu));
+          std::to_string(ws.estimate_fallback_mu));
     Eigen::VectorXd centred = x0;
     tr.center_certificates(centred);
-    estimate = estimate_multipliers(tr.nlp(), centred, options.estimated_mu);
-    if (options.estimate_max_residual > 0.0 && estimate.residual > options.estimate_max_residual) {
+    estimate = estimate_multipliers(tr.nlp(), centred, ws.estimated_mu);
+    if (ws.estimate_max_residual > 0.0 && estimate.residual > ws.estimate_max_residual) {
       // far from a KKT point: an estimate this near the barrier's end would mislead Ipopt
       std::ostringstream note;
       note << " (estimate's KKT residual " << estimate.residual;
-      if (options.estimate_fallback_mu > 0.0) {
+      if (ws.estimate_fallback_mu > 0.0) {
         // re-estimated for a start further up the barrier path, from the same point
-        start_mu = options.estimate_fallback_mu;
+        start_mu = ws.estimate_fallback_mu;
         estimate = estimate_multipliers(tr.nlp(), centred, start_mu);
         x0 = std::move(centred);
         note << ": re-estimated at barrier " << start_mu << ")";
@@ -406,13 +408,12 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   app->Options()->SetNumericValue("tol", options.tolerance);
   app->Options()->SetNumericValue("acceptable_tol", options.acceptable_tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetNumericValue("mu_init", options.mu_init);
+  app->Options()->SetNumericValue("mu_init", ws.mu_init);
   app->Options()->SetStringValue("bound_mult_init_method",
-                                 options.mu_based_bound_multipliers ? "mu-based" : "constant");
-  app->Options()->SetStringValue("mu_strategy", options.mu_strategy);
-  app->Options()->SetStringValue("mu_oracle", options.mu_oracle);
-  app->Options()->SetStringValue("fast_step_computation",
-                                 options.fast_step_computation ? "yes" : "no");
+                                 ws.mu_based_bound_multipliers ? "mu-based" : "constant");
+  app->Options()->SetStringValue("mu_strategy", ws.mu_strategy);
+  app->Options()->SetStringValue("mu_oracle", ws.mu_oracle);
+  app->Options()->SetStringValue("fast_step_computation", ws.fast_step_computation ? "yes" : "no");
   app->Options()->SetStringValue("hessian_approximation",
                                  options.exact_hessian ? "exact" : "limited-memory");
   if (use_mult || estimated) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,10 +13,11 @@
 #include "ctap/model/scenario.hpp"
 #include "ctap/model/stopwatch.hpp"
 #include "ctap/model/trajectory.hpp"
-#include "ctap/optim/redundancy.hpp"
 #include "ctap/optim/transcription.hpp"
 
 namespace ctap::optim {
+
+struct WarmStart;  // optim/warm_start.hpp
 
 struct OptimizerOptions {
   TranscriptionOptions transcription;  // knots, cost weights, certificates
@@ -43,27 +45,12 @@ struct OptimizerOptions {
   // the wrong type is an InputError.
   std::vector<std::pair<std::string, std::string>> ipopt;
   int print_level = 0;
-  bool derivative_test = false;  // Ipopt's second-order derivative checker (slow)
+  bool derivative_test = false;         // Ipopt's second-order derivative checker (slow)
+  bool warm_start_multipliers = false;  // start from the `Multipliers` given to optimize()
 
-  // How Ipopt starts. Defaults: Ipopt's own start from the guess's point.
-  double mu_init = 0.1;                        // the first barrier
-  bool mu_based_bound_multipliers = false;     // bound multipliers mu / slack instead of 1
-  std::string mu_strategy = "adaptive";        // Ipopt's barrier update: adaptive | monotone
-  std::string mu_oracle = "quality-function";  // adaptive barrier oracle (or loqo, probing)
-  bool fast_step_computation = false;          // no residual check or refinement per KKT solve
-  bool warm_start_multipliers = false;         // start from the `Multipliers` given to optimize()
-  // A guess started warm: its certificates centred, multipliers estimated (optim/multipliers.hpp)
-  // and Ipopt started at barrier `estimated_mu` from them ...
-  bool estimate_multipliers = false;
-  double estimated_mu = 1e-5;
-  // ... unless that leaves a KKT residual (max |grad L|) over this (> 0), where it starts from
-  // multipliers estimated at barrier `estimate_fallback_mu` (> 0), or at Ipopt's defaults (0).
-  double estimate_max_residual = 0.0;
-  double estimate_fallback_mu = 0.0;
-  // A guess's UAV placements, tensions, T and platform path re-chosen for the transcription's
-  // cost first (optim/redundancy.hpp); not applied to a whole initial point x0.
-  bool resolve_redundancy = false;
-  RedundancyOptions redundancy;
+  // How Ipopt starts from the guess, as ctap's hybrid and replanning planners choose it
+  // (internal); unset: Ipopt's barrier from 0.1 with ctap's adaptive update.
+  std::shared_ptr<const WarmStart> warm_start;
 };
 
 // The values of OptimizerOptions::linear_solver.

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "ctap/optim/outcome.hpp"
+#include "ctap/optim/warm_start.hpp"
 #include "ctap/planners/detail/hybrid_start.hpp"
 #include "ctap/rl/rollout.hpp"
 #include "ctap/sampling/route.hpp"
@@ -24,8 +25,9 @@ HybridPlanner::HybridPlanner(rl::Policy policy, LearnedOptions learned, HybridOp
   if (hybrid_.start == "resolved") {
     warm_ = hybrid_resolved_options(cold_);
   } else if (hybrid_.start == "estimated") {
-    warm_.estimate_multipliers = true;
-    warm_.estimated_mu = kHybridEstimatedMu;
+    optim::WarmStart& start = optim::edit_warm_start(warm_);
+    start.estimate_multipliers = true;
+    start.estimated_mu = kHybridEstimatedMu;
   }
 }
 
@@ -59,7 +61,7 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
          << ro.handover_time_s << " s";
     guess_name = name.str();
   }
-  if (ro.reached() && warm.resolve_redundancy) {
+  if (ro.reached() && optim::warm_start_of(warm).resolve_redundancy) {
     bool pulled = false;
     guess = hybrid_resolved_guess(scenario, ro.trajectory, &pulled);
     if (pulled) guess_name += ", string-pulled";
@@ -122,14 +124,15 @@ PlanOutcome HybridPlanner::plan(const Scenario& scenario) {
 }
 
 optim::OptimizerOptions hybrid_resolved_options(optim::OptimizerOptions base) {
-  base.resolve_redundancy = true;
-  base.estimate_multipliers = true;
-  base.estimated_mu = kHybridResolvedMu;
-  base.estimate_max_residual = kHybridResolvedMaxResidual;
-  base.estimate_fallback_mu = kHybridResolvedFallbackMu;
-  base.mu_strategy = kHybridResolvedMuStrategy;
-  base.fast_step_computation = true;
-  base.redundancy.plane_rounds = kHybridResolvedPlaneRounds;
+  optim::WarmStart& start = optim::edit_warm_start(base);
+  start.resolve_redundancy = true;
+  start.estimate_multipliers = true;
+  start.estimated_mu = kHybridResolvedMu;
+  start.estimate_max_residual = kHybridResolvedMaxResidual;
+  start.estimate_fallback_mu = kHybridResolvedFallbackMu;
+  start.mu_strategy = kHybridResolvedMuStrategy;
+  start.fast_step_computation = true;
+  start.redundancy.plane_rounds = kHybridResolvedPlaneRounds;
   return base;
 }
 

@@ -8,6 +8,7 @@
 #include "ctap/model/stopwatch.hpp"
 #include "ctap/optim/outcome.hpp"
 #include "ctap/optim/screening.hpp"
+#include "ctap/optim/warm_start.hpp"
 #include "ctap/rl/rollout.hpp"
 
 namespace ctap {
@@ -91,8 +92,9 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   first.deadline = deadline;
   optim::OptimizerOptions resolve = first;
   if (options_.mu_based_resolves) {
-    resolve.mu_based_bound_multipliers = true;
-    resolve.mu_init = 1e-4;
+    optim::WarmStart& start = optim::edit_warm_start(resolve);
+    start.mu_based_bound_multipliers = true;
+    start.mu_init = 1e-4;
   }
   auto plan_from = [&](const optim::OptimizerOptions& solver, const Configuration& q,
                        const std::optional<Trajectory>& guess,

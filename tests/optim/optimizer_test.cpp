@@ -9,6 +9,7 @@
 #include "ctap/model/scenario.hpp"
 #include "ctap/optim/multipliers.hpp"
 #include "ctap/optim/transcription.hpp"
+#include "ctap/optim/warm_start.hpp"
 
 namespace ctap::optim {
 namespace {
@@ -80,7 +81,7 @@ TEST(Optimizer, ResolveFromAPreviousSolutionAndItsMultipliersIsQuick) {
   ASSERT_TRUE(cold.ok());
   OptimizerOptions warm = same_knots;
   warm.warm_start_multipliers = true;
-  warm.mu_init = 1e-6;
+  edit_warm_start(warm).mu_init = 1e-6;
   const OptimizerResult r =
       optimize(s, warm, std::nullopt, "previous", &before.multipliers, &before.x);
   ASSERT_TRUE(r.ok()) << r.ipopt_status << " after " << r.iterations;
@@ -151,8 +152,9 @@ TEST(Optimizer, EstimatedMultipliersAtAnOptimumAreKktMultipliers) {
   EXPECT_GE(e.multipliers.z_lower.minCoeff(), 0.0);
   EXPECT_GE(e.multipliers.z_upper.minCoeff(), 0.0);
   OptimizerOptions warm;
-  warm.estimate_multipliers = true;
-  warm.estimated_mu = 1e-6;
+  WarmStart& start = edit_warm_start(warm);
+  start.estimate_multipliers = true;
+  start.estimated_mu = 1e-6;
   const OptimizerResult r = optimize(s, warm, std::nullopt, "optimum", nullptr, &cold.x);
   ASSERT_TRUE(r.ok()) << r.ipopt_status;
   std::cerr << "warm from the optimum and estimated multipliers: " << r.iterations
@@ -194,8 +196,8 @@ TEST(Optimizer, BadIpoptOptionIsBadInput) {
   o.ipopt = {{"mu_init", "fast"}};
   EXPECT_THROW(optimize(realworld_scenario(), o), InputError);
   OptimizerOptions e;
-  e.estimate_multipliers = true;
-  e.estimated_mu = 0.0;
+  edit_warm_start(e).estimate_multipliers = true;
+  edit_warm_start(e).estimated_mu = 0.0;
   EXPECT_THROW(optimize(realworld_scenario(), e), InputError);
 }
 
@@ -229,7 +231,7 @@ TEST(Optimizer, FastStepsReachTheSameOptimum) {
   const Scenario s = realworld_scenario();
   OptimizerOptions o;
   const OptimizerResult careful = optimize(s, o);
-  o.fast_step_computation = true;
+  edit_warm_start(o).fast_step_computation = true;
   const OptimizerResult fast = optimize(s, o);
   ASSERT_TRUE(careful.ok() && fast.ok()) << careful.ipopt_status << " " << fast.ipopt_status;
   EXPECT_GT((fast.x - careful.x).cwiseAbs().maxCoeff(), 0.0);

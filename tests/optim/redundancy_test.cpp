@@ -12,6 +12,7 @@
 #include "ctap/model/statics.hpp"
 #include "ctap/optim/multipliers.hpp"
 #include "ctap/optim/optimizer.hpp"
+#include "ctap/optim/warm_start.hpp"
 #include "ctap/planners/detail/hybrid_start.hpp"
 #include "ctap/rl/env.hpp"
 #include "ctap/rl/policy.hpp"
@@ -431,10 +432,10 @@ TEST(Redundancy, ResolvedStartTakesFewerIterations) {
     guess.push_back(1.2 * cold.plan.t[k], q, winch_lengths(s.robot, q.platform));
   }
   OptimizerOptions estimated;
-  estimated.estimate_multipliers = true;
-  estimated.estimated_mu = 1e-4;
+  edit_warm_start(estimated).estimate_multipliers = true;
+  edit_warm_start(estimated).estimated_mu = 1e-4;
   OptimizerOptions resolved = estimated;
-  resolved.resolve_redundancy = true;
+  edit_warm_start(resolved).resolve_redundancy = true;
   const OptimizerResult a = optimize(s, estimated, guess, "rigid UAVs");
   const OptimizerResult b = optimize(s, resolved, guess, "rigid UAVs");
   std::cerr << "cold " << cold.iterations << ", estimated " << a.iterations << ", resolved "
@@ -454,26 +455,26 @@ TEST(Redundancy, TheEstimateIsSkippedFarFromAnOptimum) {
   const Trajectory guess = Transcription(s, {}).straight_line_guess();
   const OptimizerResult plain = optimize(s, OptimizerOptions{}, guess, "line");
   OptimizerOptions resolved;
-  resolved.resolve_redundancy = true;
-  resolved.estimate_multipliers = true;
-  resolved.estimated_mu = 1e-6;
-  resolved.estimate_max_residual = 1e-12;
+  edit_warm_start(resolved).resolve_redundancy = true;
+  edit_warm_start(resolved).estimate_multipliers = true;
+  edit_warm_start(resolved).estimated_mu = 1e-6;
+  edit_warm_start(resolved).estimate_max_residual = 1e-12;
   const OptimizerResult skipped = optimize(s, resolved, guess, "line");
   ASSERT_TRUE(skipped.ok());
   EXPECT_NE(skipped.initial_guess.find("primal start"), std::string::npos) << skipped.initial_guess;
   EXPECT_EQ(skipped.iterations, plain.iterations);
   EXPECT_NEAR(skipped.objective, plain.objective, 1e-9);
-  resolved.estimate_fallback_mu = 1e-3;
+  edit_warm_start(resolved).estimate_fallback_mu = 1e-3;
   const OptimizerResult again = optimize(s, resolved, guess, "line");
   ASSERT_TRUE(again.ok());
   EXPECT_NE(again.initial_guess.find("re-estimated at barrier 0.001"), std::string::npos)
       << again.initial_guess;
   EXPECT_NE(again.iterations, plain.iterations);
   EXPECT_NEAR(again.objective, plain.objective, 1e-4 * std::abs(plain.objective));
-  resolved.estimate_fallback_mu = 1.5;
+  edit_warm_start(resolved).estimate_fallback_mu = 1.5;
   EXPECT_THROW(optimize(s, resolved, guess, "line"), InputError);
-  resolved.estimate_fallback_mu = 0.0;
-  resolved.estimate_max_residual = 1e9;
+  edit_warm_start(resolved).estimate_fallback_mu = 0.0;
+  edit_warm_start(resolved).estimate_max_residual = 1e9;
   const OptimizerResult warm = optimize(s, resolved, guess, "line");
   ASSERT_TRUE(warm.ok());
   EXPECT_EQ(warm.initial_guess.rfind("line (certified ", 0), 0u) << warm.initial_guess;
