@@ -19,6 +19,7 @@ add_executable(ctap_tests
   api/bench_test.cpp
   api/time_limit_test.cpp
   api/options_test.cpp
+  api/realtime_test.cpp
   rl/env_test.cpp
   rl/guide_test.cpp
   rl/policy_test.cpp

@@ -1,5 +1,6 @@
 #include "ctap/api/bench.hpp"
 
+#include "ctap/model/quantile.hpp"
 #include "ctap/model/random.hpp"
 #include "ctap/model/stopwatch.hpp"
 #include "ctap/sampling/forest.hpp"
@@ -246,15 +247,6 @@ nlohmann::json run_bench(const BenchSpec& spec,
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const size_t lo = static_cast<size_t>(pos);
-  const size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
 double mean(const std::vector<double>& v) {
   if (v.empty()) return std::nan("");
   double s = 0;
@@ -303,7 +295,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["planners"] = json::object();
   for (const std::string& p : spec.planners) {
     std::vector<double> time, solver_time, length, ratio, iters, dec_mean, dec_max, track_rms,
-        track_max;
+        track_max, resolve_time, stale;
+    int resolves = 0, late = 0, kept = 0;
     int n = 0, ok = 0, overloads = 0;
     json worst_tension;
     json failures = json::object();
@@ -320,6 +313,14 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
       if (r.contains("decision_time_s")) {
         dec_mean.push_back(r["decision_time_s"]["mean"]);
         dec_max.push_back(r["decision_time_s"]["max"]);
+      }
+      if (r.contains("replanning")) {
+        const json& rp = r["replanning"];
+        for (const json& c : rp["each_compute_s"]) resolve_time.push_back(c);
+        stale.push_back(rp["stale_time_s"]);
+        resolves += rp["resolves"].get<int>();
+        late += rp["late"].get<int>();
+        kept += rp["kept_previous"].get<int>();
       }
       if (r.contains("tracking") && r.contains("solver")) {
         track_rms.push_back(r["tracking"]["platform_rms_m"]);
@@ -362,6 +363,15 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
     if (!track_rms.empty())  // offline planners: executed against commanded platform position
       e["tracking_platform_m"] = {{"rms_median", quantile(track_rms, 0.5)},
                                   {"max", quantile(track_max, 1.0)}};
+    if (!stale.empty())  // online re-solves, pooled over the runs
+      e["replanning"] = {{"resolves", resolves},
+                         {"late", late},
+                         {"kept_previous", kept},
+                         {"compute_s",
+                          {{"median", number_or_null(quantile(resolve_time, 0.5))},
+                           {"p95", number_or_null(quantile(resolve_time, 0.95))},
+                           {"max", number_or_null(quantile(resolve_time, 1.0))}}},
+                         {"stale_time_s", {{"median", quantile(stale, 0.5)}}}};
     e["failures"] = failures;
     e["overloads"] = overloads;
     if (!worst_tension.is_null()) e["worst_tension"] = worst_tension;
@@ -494,8 +504,9 @@ void write_bench_outputs(const std::string& dir, const json& s) {
                                         "max_tension_cable",
                                         "initial_guess"};
     for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c];
-    // solver_time_s last: columns are only ever added at the end
-    f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note,solver_time_s\n";
+    // columns are only ever added at the end
+    f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note,solver_time_s"
+      << ",resolves,resolve_median_s,resolve_p95_s,resolve_max_s,stale_time_s\n";
     for (const json& r : s["runs"]) {
       for (size_t c = 0; c < cols.size(); ++c)
         f << (c ? "," : "") << (r.contains(cols[c]) ? csv_field(r[cols[c]]) : "");
@@ -505,8 +516,16 @@ void write_bench_outputs(const std::string& dir, const json& s) {
         << (dec ? csv_field(r["decision_time_s"]["mean"]) : "") << ","
         << (dec ? csv_field(r["decision_time_s"]["max"]) : "") << ","
         << (r.contains("note") ? csv_field(r["note"]) : "") << ","
-        << (solver && r["solver"].contains("time_s") ? csv_field(r["solver"]["time_s"]) : "")
-        << "\n";
+        << (solver && r["solver"].contains("time_s") ? csv_field(r["solver"]["time_s"]) : "");
+      if (r.contains("replanning")) {
+        const json& rp = r["replanning"];
+        f << "," << csv_field(rp["resolves"]) << "," << csv_field(rp["compute_s"]["median"]) << ","
+          << csv_field(rp["compute_s"]["p95"]) << "," << csv_field(rp["compute_s"]["max"]) << ","
+          << csv_field(rp["stale_time_s"]);
+      } else {
+        f << ",,,,,";
+      }
+      f << "\n";
     }
   }
   write_ompl_log(dir + "/benchmark.log", s);

@@ -77,6 +77,9 @@ void PlanOptions::validate() const {
               "seconds in (0, 60] of simulated time");
   check_range("replan.horizon", replan.horizon, 0.0, true, kTimeLimit, true,
               "seconds in [0, 60] of simulated time");
+  check_choice("replan.timing", replan.timing, replan_timing_names());
+  check_range("replan.cycle_budget", replan.cycle_budget, 0.0, false, kTimeLimit, true,
+              "seconds in (0, 60]");
   check_range("sim.sensor_noise", sim.sensor_noise, 0.0, true, 1.0, true, "a noise in [0, 1] m");
   if (sim.failed_actuator < -1)
     throw OptionError("sim.failed_actuator", "expected -1 (none) or an actuator index >= 0, got " +
@@ -159,6 +162,17 @@ std::vector<Option> options_of(PlanOptions& o) {
       entry("replan.horizon", "replan_horizon", "--replan-horizon",
             "replan: a moving obstacle is planned around where it will be over this many seconds",
             &o.replan.horizon),
+      entry("replan.timing", "replan_timing", "--replan-timing",
+            "replan: how re-solves meet the clock: fixed (the robot keeps to its plan while a "
+            "re-solve runs; the new plan, made from where the robot will be, takes effect "
+            "--cycle-budget later, rounded up to the control period; deterministic: a longer "
+            "solve is counted late, not stopped), wall (the same, the solve stopped at "
+            "--cycle-budget of wall time, keeping a feasible iterate or the previous plan) or "
+            "paused (the simulation waits for every solve)",
+            &o.replan.timing, false, replan_timing_names()),
+      entry("replan.cycle_budget", "cycle_budget", "--cycle-budget",
+            "replan: seconds of compute per re-solve (the latency of fixed and wall timing)",
+            &o.replan.cycle_budget),
       entry("sim.sensor_noise", "sensor_noise", "--sensor-noise",
             "[m] Noise (standard deviation) on the positions the learned agents observe",
             &o.sim.sensor_noise),

@@ -1,6 +1,7 @@
 #include "ctap/model/obstacle.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 #include <utility>
@@ -157,10 +158,60 @@ double Obstacle::distance(const Vec3& a, const Vec3& b) const {
 }
 
 Obstacle Obstacle::translated(const Vec3& offset) const {
-  if (!mesh_) return cuboid(bottom_center() + offset, size());
-  std::vector<Vec3> moved = mesh_->vertices;
-  for (Vec3& v : moved) v += offset;
-  return convex_mesh(std::move(moved), mesh_->faces);
+  Obstacle moved;
+  if (!mesh_) {
+    moved = cuboid(bottom_center() + offset, size());
+  } else {
+    std::vector<Vec3> vertices = mesh_->vertices;
+    for (Vec3& v : vertices) v += offset;
+    moved = convex_mesh(std::move(vertices), mesh_->faces);
+  }
+  moved.motion_ = motion_;
+  return moved;
+}
+
+Obstacle Obstacle::moving(ObstacleMotion motion) const {
+  motion.validate();
+  Obstacle o = *this;
+  o.motion_ = std::move(motion);
+  return o;
+}
+
+Obstacle Obstacle::at(double t) const {
+  Obstacle o = motion_.moves() ? translated(motion_.offset(t)) : *this;
+  o.motion_ = ObstacleMotion{};
+  return o;
+}
+
+Vec3 ObstacleMotion::offset(double t) const {
+  if (times.empty()) return velocity * t;
+  if (t >= times.back()) return offsets.back();
+  const auto next = std::upper_bound(times.begin(), times.end(), t) - times.begin();
+  const double t0 = next == 0 ? 0.0 : times[next - 1];
+  const Vec3 a = next == 0 ? Vec3::Zero() : offsets[next - 1];
+  return a + (offsets[next] - a) * ((t - t0) / (times[next] - t0));
+}
+
+Vec3 ObstacleMotion::velocity_at(double t) const {
+  if (times.empty()) return velocity;
+  if (t >= times.back()) return Vec3::Zero();
+  const auto next = std::upper_bound(times.begin(), times.end(), t) - times.begin();
+  const double t0 = next == 0 ? 0.0 : times[next - 1];
+  const Vec3 a = next == 0 ? Vec3::Zero() : offsets[next - 1];
+  return (offsets[next] - a) / (times[next] - t0);
+}
+
+void ObstacleMotion::validate() const {
+  if (!velocity.allFinite()) throw std::invalid_argument("velocity: expected finite components");
+  if (offsets.size() != times.size())
+    throw std::invalid_argument("path: expected one offset per time");
+  if (!times.empty() && !velocity.isZero())
+    throw std::invalid_argument("expected a velocity or a path, not both");
+  for (size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i]) || !(times[i] > (i == 0 ? 0.0 : times[i - 1])))
+      throw std::invalid_argument("path: expected times increasing from above 0");
+    if (!offsets[i].allFinite()) throw std::invalid_argument("path: expected finite offsets");
+  }
 }
 
 }  // namespace ctap

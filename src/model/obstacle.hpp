@@ -17,6 +17,21 @@ struct Halfspaces {
   Eigen::VectorXd b;
 };
 
+// How an obstacle moves from where it is given (its place at t = 0): at a constant velocity, or
+// along waypoints (offsets from that place at increasing times: linear between them, from no
+// offset at t = 0, and still after the last).
+struct ObstacleMotion {
+  Vec3 velocity = Vec3::Zero();  // [m/s], when there are no waypoints
+  std::vector<double> times;     // [s], increasing, > 0
+  std::vector<Vec3> offsets;     // [m], one per time
+
+  bool moves() const { return !times.empty() || !velocity.isZero(); }
+  Vec3 offset(double t) const;       // at time t >= 0
+  Vec3 velocity_at(double t) const;  // of the segment t is in (after a waypoint: the next one's)
+  // Throws std::invalid_argument unless the times increase from > 0, one offset each, all finite.
+  void validate() const;
+};
+
 class Obstacle {
  public:
   // A cuboid from the centre of its bottom face and its extent along x, y, z [m].
@@ -42,8 +57,14 @@ class Obstacle {
   double distance(const Vec3& p) const;
   double distance(const Vec3& a, const Vec3& b) const;
 
-  // The same obstacle moved by `offset`.
+  // The same obstacle moved by `offset` (its motion kept).
   Obstacle translated(const Vec3& offset) const;
+
+  // Its motion (none by default), and the same obstacle with another.
+  const ObstacleMotion& motion() const { return motion_; }
+  Obstacle moving(ObstacleMotion motion) const;
+  // Where its motion has it at time t, as an obstacle that stays there.
+  Obstacle at(double t) const;
 
  private:
   struct Mesh;
@@ -51,6 +72,7 @@ class Obstacle {
   Vec3 bottom_center_ = Vec3::Zero(), size_ = Vec3::Zero();  // a cuboid's
   Halfspaces halfspaces_;
   std::shared_ptr<const Mesh> mesh_;
+  ObstacleMotion motion_;
 };
 
 }  // namespace ctap

@@ -211,8 +211,31 @@ RobotParams read_robot(const JsonReader& r) {
   return robot;
 }
 
-Obstacle read_obstacle(const JsonReader& r) {
-  r.require_object({"center", "size", "vertices", "faces"});
+ObstacleMotion read_motion(const JsonReader& r) {
+  ObstacleMotion m;
+  if (r.has("velocity") && r.has("path"))
+    r.fail_plain("give either velocity (constant) or path (waypoints), not both");
+  if (r.has("velocity")) m.velocity = r["velocity"].vec3();
+  if (r.has("path")) {
+    const JsonReader path = r["path"];
+    const size_t n =
+        path.array_size("a list of waypoints {\"t\": s, \"offset\": [x, y, z]}", kMaxMeshVertices);
+    for (size_t i = 0; i < n; ++i) {
+      const JsonReader w = path.at(i);
+      w.require_object({"t", "offset"});
+      const double t = w["t"].positive();
+      if (i > 0 && !(t > m.times.back()))
+        w["t"].fail("a time after the previous waypoint's (" + std::to_string(m.times.back()) +
+                    " s)");
+      m.times.push_back(t);
+      m.offsets.push_back(w["offset"].vec3());
+    }
+  }
+  return m;
+}
+
+// A cuboid's or a mesh's shape and place.
+Obstacle read_shape(const JsonReader& r) {
   if (r.has("vertices") || r.has("faces")) {
     if (r.has("center") || r.has("size"))
       r.fail_plain("give either center and size (a cuboid) or vertices and faces (a mesh)");
@@ -244,8 +267,23 @@ Obstacle read_obstacle(const JsonReader& r) {
   return Obstacle::cuboid(center, size);
 }
 
+Obstacle read_obstacle(const JsonReader& r) {
+  r.require_object({"center", "size", "vertices", "faces", "velocity", "path"});
+  return read_shape(r).moving(read_motion(r));
+}
+
 json vec(const Vec3& v) {
   return json::array({v.x(), v.y(), v.z()});
+}
+
+void write_motion(const ObstacleMotion& m, json& j) {
+  if (!m.times.empty()) {
+    j["path"] = json::array();
+    for (size_t i = 0; i < m.times.size(); ++i)
+      j["path"].push_back({{"t", m.times[i]}, {"offset", vec(m.offsets[i])}});
+  } else if (!m.velocity.isZero()) {
+    j["velocity"] = vec(m.velocity);
+  }
 }
 json vec_list(const std::vector<Vec3>& vs) {
   json a = json::array();
@@ -254,6 +292,16 @@ json vec_list(const std::vector<Vec3>& vs) {
 }
 
 }  // namespace
+
+bool Scenario::obstacles_move() const {
+  return !obstacle_velocity.isZero() ||
+         std::any_of(obstacles.begin(), obstacles.end(),
+                     [](const Obstacle& o) { return o.motion().moves(); });
+}
+
+Vec3 Scenario::obstacle_velocity_at(size_t o, double t) const {
+  return obstacle_velocity + obstacles.at(o).motion().velocity_at(t);
+}
 
 Scenario realworld_scenario() {
   Scenario s;
@@ -504,13 +552,16 @@ json to_json(const Scenario& s) {
   j["robot"] = to_json(s.robot);
   j["obstacles"] = json::array();
   for (const Obstacle& o : s.obstacles) {
+    json obstacle;
     if (o.is_cuboid()) {
-      j["obstacles"].push_back({{"center", vec(o.bottom_center())}, {"size", vec(o.size())}});
+      obstacle = {{"center", vec(o.bottom_center())}, {"size", vec(o.size())}};
     } else {
       json faces = json::array();
       for (const auto& f : o.mesh_faces()) faces.push_back({f[0], f[1], f[2]});
-      j["obstacles"].push_back({{"vertices", vec_list(o.mesh_vertices())}, {"faces", faces}});
+      obstacle = {{"vertices", vec_list(o.mesh_vertices())}, {"faces", faces}};
     }
+    write_motion(o.motion(), obstacle);
+    j["obstacles"].push_back(std::move(obstacle));
   }
   j["start"] = vec(s.start);
   j["start_aerial"] = vec_list(s.start_aerial);

@@ -29,9 +29,13 @@ struct Scenario {
   Vec3 start{0.0, 0.0, 0.5};
   std::vector<Vec3> start_aerial;  // filled with the default placement when not given
   Vec3 target{0.0, 0.0, 0.5};
-  Vec3 obstacle_velocity = Vec3::Zero();  // [m/s], constant
+  // [m/s], constant, of every obstacle (on top of each one's own motion, Obstacle::motion)
+  Vec3 obstacle_velocity = Vec3::Zero();
 
   Configuration start_configuration() const { return {start, start_aerial}; }
+  bool obstacles_move() const;
+  // Obstacle o's velocity at time t (its motion's and obstacle_velocity).
+  Vec3 obstacle_velocity_at(size_t o, double t) const;
 };
 
 struct Suite {

@@ -114,12 +114,13 @@ double magnitude(double v) {
 
 // Stretches segment durations `step` (segment k joins samples k and k+1) until no actuator's
 // velocity (the UAVs', the winches' rates, the platform's) changes faster than
-// robot.max_acceleration between two segments, nor between rest and the first and last segments.
+// robot.max_acceleration between two segments, nor between rest and the last segment (and the
+// first, `from_rest`).
 // Velocity changes scale as 1/s^2 when the segments around them stretch by s; repeated until no
 // pair needs it.
 void stretch_for_acceleration(const RobotParams& robot, const std::vector<Configuration>& q,
                               const std::vector<std::vector<double>>& lengths,
-                              std::vector<double>& step) {
+                              std::vector<double>& step, bool from_rest) {
   const int segments = static_cast<int>(step.size());
   if (segments == 0) return;
   const double a_max = robot.max_acceleration;
@@ -143,7 +144,7 @@ void stretch_for_acceleration(const RobotParams& robot, const std::vector<Config
   };
   for (int pass = 0; pass < 2000; ++pass) {
     bool changed = false;
-    for (int k = -1; k < segments; ++k) {
+    for (int k = from_rest ? -1 : 0; k < segments; ++k) {
       const double a = change(k);
       if (a <= a_max * (1.0 + 1e-9)) continue;
       const double s = std::min(1.5, std::sqrt(a / a_max));
@@ -173,7 +174,7 @@ Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configu
       step[k] = std::max(step[k], std::abs(lengths[k + 1][j] - lengths[k][j]) /
                                       (speed_margin * robot.max_rate_winch));
   }
-  stretch_for_acceleration(robot, path, lengths, step);
+  stretch_for_acceleration(robot, path, lengths, step, true);
   Trajectory tr = Trajectory::for_robot(robot);
   double time = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -192,7 +193,8 @@ Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configu
   return tr;
 }
 
-Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, double spacing) {
+Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, double spacing,
+                              bool from_rest) {
   if (plan.size() < 2) return plan;
   // the plan's own samples and, between them, points at most `spacing` apart on its segments
   Trajectory fine = Trajectory::for_robot(robot);
@@ -213,16 +215,20 @@ Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan, 
   add(plan.t.back());
   std::vector<double> step;
   for (int k = 1; k < fine.size(); ++k) step.push_back(fine.t[k] - fine.t[k - 1]);
-  stretch_for_acceleration(robot, q, lengths, step);
+  stretch_for_acceleration(robot, q, lengths, step, from_rest);
   for (int k = 1; k < fine.size(); ++k) fine.t[k] = fine.t[k - 1] + step[k - 1];
   return fine;
 }
 
 std::vector<Obstacle> obstacles_at(const std::vector<Obstacle>& obstacles, const Vec3& velocity,
                                    double time) {
-  if (velocity.isZero()) return obstacles;
+  const bool moving =
+      !velocity.isZero() || std::any_of(obstacles.begin(), obstacles.end(),
+                                        [](const Obstacle& o) { return o.motion().moves(); });
+  if (!moving) return obstacles;
   std::vector<Obstacle> moved;
-  for (const Obstacle& o : obstacles) moved.push_back(o.translated(velocity * time));
+  for (const Obstacle& o : obstacles)
+    moved.push_back(velocity.isZero() ? o.at(time) : o.at(time).translated(velocity * time));
   return moved;
 }
 

@@ -62,13 +62,15 @@ double path_length(const std::vector<Vec3>& points);
 Trajectory time_parameterize(const RobotParams& robot, const std::vector<Configuration>& path,
                              double speed_margin = 0.85, double min_step = 0.02);
 
-// The same path retimed so that it starts and stops at rest and no actuator's velocity changes
+// The same path retimed so that it stops at rest (and starts at rest, `from_rest`; else it starts
+// at its own first velocity, as a plan joining a moving robot) and no actuator's velocity changes
 // faster than robot.max_acceleration: resampled at most `spacing` apart (the plan's own samples
 // kept, so the path is the same), segments stretched where needed. Tensions interpolated.
 Trajectory limit_acceleration(const RobotParams& robot, const Trajectory& plan,
-                              double spacing = 0.05);
+                              double spacing = 0.05, bool from_rest = true);
 
-// Obstacles at time t when they move at a constant velocity.
+// The obstacles where they are at time t, each moved by its own motion and by `velocity` t (a
+// scenario's obstacle_velocity), as obstacles that stay there.
 std::vector<Obstacle> obstacles_at(const std::vector<Obstacle>& obstacles, const Vec3& velocity,
                                    double time);
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "ctap/model/lower_bound.hpp"
@@ -13,6 +14,11 @@
 
 namespace ctap {
 
+namespace {
+// [s] a horizon halved below this is none: the obstacle is planned around where it is
+constexpr double kShortestHorizon = 0.05;
+}  // namespace
+
 Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
                        const std::vector<Vec3>& velocities, double horizon,
                        const Configuration& q) {
@@ -22,21 +28,31 @@ Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& ob
   s.obstacle_velocity = Vec3::Zero();
   s.obstacles.clear();
   for (size_t o = 0; o < obstacles_now.size(); ++o) {
-    const Vec3 travel = velocities[o] * horizon;
-    if (travel.norm() < 1e-9) {
-      s.obstacles.push_back(obstacles_now[o]);
-      continue;
-    }
-    // the box swept by the obstacle (its bounding box, for a mesh) over the horizon
+    // the box swept by the obstacle (its bounding box, for a mesh) over the horizon, or over the
+    // longest of its halves that leaves the robot at q clear (where it will be later, the robot
+    // can still leave in time)
     const Aabb& b = obstacles_now[o].bounds();
-    const Vec3 lo = b.lo.cwiseMin(b.lo + travel), hi = b.hi.cwiseMax(b.hi + travel);
-    s.obstacles.push_back(
-        Obstacle::cuboid(Vec3(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()), hi - lo));
+    auto swept = [&](double h) {
+      const Vec3 travel = velocities[o] * h;
+      const Vec3 lo = b.lo.cwiseMin(b.lo + travel), hi = b.hi.cwiseMax(b.hi + travel);
+      return Obstacle::cuboid(Vec3(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()),
+                              hi - lo);
+    };
+    double h = horizon;
+    while (h > kShortestHorizon && clearance(s.robot, {swept(h)}, q, s.robot.planning).value < 0.0)
+      h *= 0.5;
+    if ((velocities[o] * h).norm() < 1e-9 || h <= kShortestHorizon)
+      s.obstacles.push_back(obstacles_now[o]);
+    else
+      s.obstacles.push_back(swept(h));
   }
   return s;
 }
 
 namespace {
+
+// A time-limited solve's iterate is kept as the plan within this constraint violation.
+constexpr double kFeasibleViolation = 1e-6;
 
 // The rest of a plan from its time `from` on, starting at time 0.
 Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double from) {
@@ -73,6 +89,10 @@ PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
   return o;
 }
 
+std::vector<std::string> replan_timing_names() {
+  return {"fixed", "wall", "paused"};
+}
+
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   const Deadline deadline = Deadline::after(time_limit_s_);  // the whole episode's
   if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
@@ -82,12 +102,19 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   std::vector<Vec3> velocity(seen.size(), Vec3::Zero());
   double seen_at = 0.0;
 
+  // a re-solve's plan takes effect `latency` after the moment it is asked for (paused: at once)
+  const bool paused = options_.timing == "paused", wall = options_.timing == "wall";
+  const double dt = robot.control_period;
+  const double latency =
+      paused ? 0.0 : std::max(1.0, std::ceil(options_.cycle_budget / dt - 1e-9)) * dt;
+  Replanning stats;
+  stats.timing = options_.timing;
+  stats.latency_s = latency;
+
   double solve_total = 0.0, solve_max = 0.0, ipopt_total = 0.0;
-  int solves = 0, failed = 0, iterations = 0;
+  int solves = 0, iterations = 0;
   std::string last_status;
   bool out_of_time = false;  // the deadline stopped a solve or the episode
-  // one solve of the problem seen from q, or nullopt; guess "marl rollout" rolls the policy out
-  // from q (the straight line when there is no policy or the rollout fails)
   optim::OptimizerOptions first = optimizer_;
   first.deadline = deadline;
   optim::OptimizerOptions resolve = first;
@@ -96,21 +123,32 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     start.mu_based_bound_multipliers = true;
     start.mu_init = 1e-4;
   }
-  auto plan_from = [&](const optim::OptimizerOptions& solver, const Configuration& q,
-                       const std::optional<Trajectory>& guess,
+  // one solve of the problem seen (obstacles `lead` seconds on) from q (the robot at rest there,
+  // `from_rest`), or nullopt; guess "marl
+  // rollout" rolls the policy out from q (the straight line when there is no policy or the
+  // rollout fails). A solve stopped by a cycle's budget (not the episode's deadline) keeps its
+  // iterate where that is feasible.
+  auto plan_from = [&](const optim::OptimizerOptions& solver, const Configuration& q, double lead,
+                       bool from_rest, const std::optional<Trajectory>& guess,
                        const std::string& guess_name) -> std::optional<Trajectory> {
-    const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, q);
+    std::vector<Obstacle> ahead = seen;
+    if (lead > 0.0)
+      for (size_t o = 0; o < ahead.size(); ++o) ahead[o] = seen[o].translated(velocity[o] * lead);
+    const Scenario local = local_problem(scenario, ahead, velocity, options_.horizon, q);
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
     if (!g && policy_ && guess_name == "marl rollout") {
       const rl::Rollout ro = rl::planning_rollout(*policy_, local, sim.seed, learned_.inflation,
-                                                  learned_.inflation_top, deadline);
+                                                  learned_.inflation_top, solver.deadline);
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
-    const optim::OptimizerResult r = optim::optimize_screened(local, solver, g, name);
-    out_of_time = out_of_time || r.deadline_passed;
+    optim::OptimizerResult r = optim::optimize_screened(local, solver, g, name);
+    const bool budget_ran_out = r.deadline_passed && !deadline.passed();
+    out_of_time = out_of_time || (r.deadline_passed && !budget_ran_out);
+    if (budget_ran_out && r.x.size() > 0 && r.constraint_violation <= kFeasibleViolation)
+      r.status = optim::SolveStatus::kAcceptable;  // the best feasible iterate (re-checked below)
     const PlanOutcome o = optim::to_outcome(local, r);
     const double s = seconds_since(t0);
     solve_total += s;
@@ -120,15 +158,19 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     iterations += r.iterations;
     last_status = r.ipopt_status;
     if (!o.ok) return std::nullopt;
-    return o.plan;
+    // the knots fix the path and its speeds, not how velocities change at them: no faster than
+    // the actuators can, to rest at the end (and from rest at the start, the robot's first plan)
+    return limit_acceleration(robot, o.plan, 0.05, from_rest);
   };
 
-  // the first plan: from the start, obstacles where they are (their motion not yet seen)
+  // the first plan: from the start, obstacles where they are (their motion not yet seen); the
+  // robot waits for it at rest
   const Configuration start{scenario.start, scenario.start_aerial};
-  std::optional<Trajectory> plan = plan_from(first, start, std::nullopt, "straight line");
+  std::optional<Trajectory> plan =
+      plan_from(first, start, 0.0, true, std::nullopt, "straight line");
   Guess first_guess = Guess::kStraightLine;
   if (!plan && policy_ && !out_of_time) {
-    plan = plan_from(first, start, std::nullopt, "marl rollout");
+    plan = plan_from(first, start, 0.0, true, std::nullopt, "marl rollout");
     first_guess = Guess::kRollout;
   }
   PlanResult r;
@@ -138,6 +180,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     r.solver_status = last_status;
   } else {
     double plan_t0 = 0.0;
+    double stale_since = -1.0;  // since when the plan executed is older than the last look
     while (true) {
       const double until = std::min(kTimeLimit, ex.time() + options_.period);
       if (!ex.track(*plan, plan_t0, until, true) || ex.reached() || ex.time() >= kTimeLimit - 1e-9)
@@ -145,26 +188,45 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if (deadline.passed()) out_of_time = true;
       if (out_of_time) break;
       // what the planner sees now: obstacle velocities from the last period
+      const double t_c = ex.time();
       const std::vector<Obstacle> now = ex.simulator().obstacles();
       for (size_t o = 0; o < now.size(); ++o)
-        velocity[o] = (now[o].bounds().lo - seen[o].bounds().lo) / (ex.time() - seen_at);
+        velocity[o] = (now[o].bounds().lo - seen[o].bounds().lo) / (t_c - seen_at);
       seen = now;
-      seen_at = ex.time();
-      // re-solve from where the platform is commanded to be (consistent with the cables)
-      const double t_plan = ex.time() - plan_t0;
+      seen_at = t_c;
+      // re-solve from where the robot is commanded to be when the new plan takes effect, on the
+      // plan it keeps executing meanwhile (consistent with the cables)
+      const double t_plan = t_c + latency - plan_t0;
       const Configuration q = plan->configuration_at(t_plan);
       if ((q.platform - scenario.target).norm() < robot.reach_tolerance) continue;
+      if (stale_since < 0.0) stale_since = t_c;
+      optim::OptimizerOptions cycle = resolve;
+      if (wall) cycle.deadline = deadline.min(Deadline::after(options_.cycle_budget));
+      const double before = solve_total;
       std::optional<Trajectory> next =
-          plan_from(resolve, q, remainder(robot, *plan, t_plan), "previous plan");
-      if (!next && policy_ && !out_of_time)
-        next = plan_from(resolve, q, std::nullopt, "marl rollout");
-      if (next) {
-        plan = next;
-        plan_t0 = ex.time();
-      } else {
-        ++failed;
+          plan_from(cycle, q, latency, false, remainder(robot, *plan, t_plan), "previous plan");
+      if (!next && policy_ && !out_of_time && !cycle.deadline.passed())
+        next = plan_from(cycle, q, latency, false, std::nullopt, "marl rollout");
+      const double compute = solve_total - before;
+      stats.asked_times_s.push_back(t_c);
+      stats.compute_s.push_back(compute);
+      if (!paused && compute > latency) ++stats.late;
+      if (!next) {
+        ++stats.kept;
+        continue;
       }
+      // the robot keeps to the old plan until the new one takes effect
+      const double switch_at = std::min(kTimeLimit, t_c + latency);
+      if (latency > 0.0 &&
+          (!ex.track(*plan, plan_t0, switch_at, true) || ex.reached() || switch_at >= kTimeLimit))
+        break;
+      plan = next;
+      plan_t0 = ex.time();
+      stats.switch_times_s.push_back(plan_t0);
+      stats.stale_s += plan_t0 - stale_since;
+      stale_since = -1.0;
     }
+    if (stale_since >= 0.0) stats.stale_s += ex.time() - stale_since;
     // settle at the end as an offline plan would (the judge's rule: reached and no collision)
     if (!ex.collided() && ex.reached())
       ex.track(*plan, plan_t0, std::min(kTimeLimit, ex.time() + 1.0));
@@ -179,13 +241,15 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   r.initial_guess = "previous plan";
   r.guess = first_guess;  // (of the first plan; each re-solve starts from the previous plan)
   if (first_guess == Guess::kRollout) r.fell_back_from = {Guess::kStraightLine};
-  char note[200];
+  char note[240];
   std::snprintf(note, sizeof note,
-                "%d solves every %.2f s of motion (%d failed, previous plan kept), solve time mean "
-                "%.3f s, max %.3f s",
-                solves, options_.period, failed, solves ? solve_total / solves : 0.0, solve_max);
+                "%d re-solves every %.2f s of motion (%s timing, %d kept the previous plan, %d "
+                "late), solve time mean %.3f s, max %.3f s",
+                static_cast<int>(stats.compute_s.size()), options_.period, options_.timing.c_str(),
+                stats.kept, stats.late, solves ? solve_total / solves : 0.0, solve_max);
   r.note = note;
   if (out_of_time) r.note += "; the episode stopped at the time limit";
+  r.replanning = std::move(stats);
   r.path_length_lower_bound_m = path_length_lower_bound(scenario).length;
   return r;
 }

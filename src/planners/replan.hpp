@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "ctap/optim/optimizer.hpp"
 #include "ctap/planners/learned.hpp"
@@ -18,14 +20,26 @@ struct ReplanOptions {
   // re-solves with mu-based bound multipliers and mu0 1e-4 (faster on these small changes); the
   // first solve uses the given options
   bool mu_based_resolves = true;
+  // How re-solves meet the clock (replan_timing_names()): "fixed", the robot keeps executing its
+  // plan while a re-solve runs, and the new plan, made from where the robot will be then, takes
+  // effect cycle_budget later (rounded up to the control period; deterministic: the solve is not
+  // stopped, and one that takes longer is counted late); "wall", the same with the solve stopped
+  // at cycle_budget of wall time (its iterate kept where feasible, else the previous plan);
+  // "paused", the simulation waits for every solve.
+  std::string timing = "fixed";
+  double cycle_budget = 0.1;  // [s] of compute per re-solve
 };
+
+std::vector<std::string> replan_timing_names();
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they
 // move; each period it estimates their velocities from what it has seen, replaces each by the box
 // it sweeps over the horizon, and re-solves from the commanded configuration, warm-started from
 // the rest of the previous plan (the learned rollout when that fails, if a policy is given). A
-// failed re-solve keeps the previous plan. Solves pause the simulation; their wall times are the
-// planning time, and the note gives the re-solve count, mean and maximum solve time.
+// failed re-solve keeps the previous plan. Unless paused, the robot moves on while a re-solve
+// runs (ReplanOptions::timing). The solves' wall times are the planning time; the result's
+// `replanning` has each re-solve's compute time, when its plan took effect and the time spent
+// on stale plans.
 class ReplanningPlanner : public Planner {
  public:
   // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none)
@@ -54,7 +68,8 @@ class ReplanningPlanner : public Planner {
 };
 
 // The scenario a re-solve sees from configuration q: each obstacle where it is now and, moving at
-// its velocity, enlarged to the box it sweeps over `horizon` seconds (all static).
+// its velocity, enlarged to the box it sweeps over `horizon` seconds, or over the longest of its
+// halves that leaves q clear (all static).
 Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
                        const std::vector<Vec3>& velocities, double horizon, const Configuration& q);
 

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <vector>
 
+#include "ctap/model/quantile.hpp"
 #include "ctap/render/html.hpp"
 
 namespace ctap {
@@ -17,13 +18,6 @@ using nlohmann::json;
 
 const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
                                "#ff7f0e", "#17becf", "#8c564b", "#e377c2"};
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double k = q * (v.size() - 1);
-  const size_t a = static_cast<size_t>(std::floor(k)), b = std::min(a + 1, v.size() - 1);
-  return v[a] + (k - a) * (v[b] - v[a]);
-}
 
 std::string number(double v, int digits = 3) {
   std::ostringstream os;

@@ -57,7 +57,27 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
   grid.position.set((lo.x + hi.x) / 2, (lo.y + hi.y) / 2, floorZ);
   scene.add(grid);
 
-  // --- obstacles (boxes by their bottom centre and size, or convex meshes), moving at S.velocity
+  // --- obstacles (boxes by their bottom centre and size, or convex meshes), each moving at S.velocity
+  // and by its own motion: a constant velocity, or a path of offsets at times (linear between them,
+  // still after the last)
+  const offsetAt = (o, t) => {
+    const d = [S.velocity[0] * t, S.velocity[1] * t, S.velocity[2] * t];
+    if (o.velocity) for (let c = 0; c < 3; ++c) d[c] += o.velocity[c] * t;
+    if (o.path && o.path.length) {
+      let t0 = 0, a = [0, 0, 0], b = o.path[o.path.length - 1].offset, f = 1;
+      for (const w of o.path) {
+        if (t < w.t) {
+          b = w.offset;
+          f = (t - t0) / (w.t - t0);
+          break;
+        }
+        t0 = w.t;
+        a = w.offset;
+      }
+      for (let c = 0; c < 3; ++c) d[c] += a[c] + (b[c] - a[c]) * f;
+    }
+    return d;
+  };
   const obstacles = [];
   const obstacleMaterial = new THREE.MeshStandardMaterial({ color: 0x8a97a8, roughness: 0.8, transparent: true, opacity: 0.82 });
   S.obstacles.forEach((o) => {
@@ -78,7 +98,7 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
     mesh.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry), new THREE.LineBasicMaterial({ color: 0x56606c })));
     mesh.position.copy(base);
     scene.add(mesh);
-    obstacles.push({ mesh: mesh, base: base });
+    obstacles.push({ mesh: mesh, base: base, motion: o });
     grow([base.x, base.y, base.z + (o.size ? o.size[2] / 2 : 0)]);
   });
 
@@ -278,7 +298,10 @@ window.addEventListener("error", (e) => { document.title = "ctap viewer error: "
     last = now;
     const t = Math.min(time, duration);
     label.textContent = t.toFixed(1) + " / " + duration.toFixed(1) + " s";
-    obstacles.forEach((o) => o.mesh.position.set(o.base.x + S.velocity[0] * t, o.base.y + S.velocity[1] * t, o.base.z + S.velocity[2] * t));
+    obstacles.forEach((o) => {
+      const d = offsetAt(o.motion, t);
+      o.mesh.position.set(o.base.x + d[0], o.base.y + d[1], o.base.z + d[2]);
+    });
     runs.forEach((r) => place(r, t));
     drawPlots(t);
     renderer.render(scene, camera);

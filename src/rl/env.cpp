@@ -132,6 +132,10 @@ void MultiAgentEnv::update_goal() {
   goal_ = route[q - 1] + u * (route[q] - route[q - 1]);
 }
 
+Vec3 MultiAgentEnv::obstacle_shift(size_t b) const {
+  return scenario_.obstacle_velocity * time_ + scenario_.obstacles[b].motion().offset(time_);
+}
+
 void MultiAgentEnv::rank_obstacles() {
   // the nearest boxes, nearest first (ties by index: deterministic): to the platform; in version
   // 3 to the platform or any cable, with each cable's clearance to each box (minus the side
@@ -142,11 +146,11 @@ void MultiAgentEnv::rank_obstacles() {
   const RobotParams& r = robot_;
   const bool cables = config_.observation.version >= 3;
   const int nc = cables ? r.n_cables() : 0;
-  const Vec3 shift = scenario_.obstacle_velocity * time_;
   std::vector<double> clearance(scenario_.obstacles.size() * nc);
   std::vector<std::pair<double, int>> near;
   for (size_t b = 0; b < scenario_.obstacles.size(); ++b) {
     const Obstacle& box = scenario_.obstacles[b];
+    const Vec3 shift = obstacle_shift(b);
     double d = box.distance(platform_ - shift);
     for (int c = 0; c < nc; ++c) {
       const Vec3 end = c < r.n_aerial() ? aerial_[c] : r.ground_anchors[c - r.n_aerial()];
@@ -192,17 +196,16 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
   const Vec3 grow(2 * m, 2 * m, config_.obstacle_inflation_top);
   if (config_.observation.version == 1) {
     if (!scenario_.obstacles.empty()) {
-      const Obstacle o0 = scenario_.obstacles[0].translated(scenario_.obstacle_velocity * time_);
-      put_pos(o0.bottom_center(), 2.5);
+      const Obstacle& o0 = scenario_.obstacles[0];
+      put_pos(o0.bottom_center() + obstacle_shift(0), 2.5);
       put(o0.size() + grow, 1.0);
-      put(scenario_.obstacle_velocity, va);
+      put(scenario_.obstacle_velocity_at(0, time_), va);
     } else {
       for (int c = 0; c < 9; ++c) o[k++] = 0.0f;
     }
   } else {
     // the boxes ranked once per step (rank_obstacles), the same for every agent
     const bool cables = config_.observation.version >= 3;
-    const Vec3 shift = scenario_.obstacle_velocity * time_;
     const int nc = cables ? r.n_cables() : 0;
     for (size_t slot = 0; slot < static_cast<size_t>(config_.observation.obstacles); ++slot) {
       if (slot >= nearest_.size()) {
@@ -212,9 +215,9 @@ Eigen::VectorXf MultiAgentEnv::observe(Rng* noise) const {
       }
       const Obstacle& box = scenario_.obstacles[nearest_[slot]];
       o[k++] = 1.0f;
-      put_pos(box.bottom_center() + shift - platform_, 2.5);
+      put_pos(box.bottom_center() + obstacle_shift(nearest_[slot]) - platform_, 2.5);
       put(box.size() + grow, 1.0);
-      put(scenario_.obstacle_velocity, va);
+      put(scenario_.obstacle_velocity_at(nearest_[slot], time_), va);
       for (int c = 0; c < nc; ++c)
         o[k++] = static_cast<float>(std::clamp(nearest_clearance_[slot * nc + c], -1.0, 1.0));
     }

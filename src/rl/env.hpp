@@ -159,6 +159,7 @@ class MultiAgentEnv {
   Eigen::VectorXf observe(class Rng* noise) const;
   // which boxes the observation shows (layouts 2, 3), once per reset and step
   void rank_obstacles();
+  Vec3 obstacle_shift(size_t b) const;  // obstacle b's offset from its place at t = 0, now
   // the target the agents observe: the point ahead on the route (EnvConfig::route), else the target
   void update_goal();
   Vec3 goal_ = Vec3::Zero();

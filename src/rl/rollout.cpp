@@ -45,7 +45,7 @@ std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
 std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
                                             double t0, double clearance) {
   const RobotParams& robot = scenario.robot;
-  if (clearance < 0.0 || scenario.obstacle_velocity.squaredNorm() > 0.0) return std::nullopt;
+  if (clearance < 0.0 || scenario.obstacles_move()) return std::nullopt;
   const Vec3 move = scenario.target - q.platform;
   const double speed = kHandoverSpeed * (robot.n_ground() > 0 ? std::min(robot.max_speed_aerial,
                                                                          robot.max_rate_winch)

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ctap/model/lower_bound.hpp"
+#include "ctap/model/quantile.hpp"
 
 namespace ctap {
 
@@ -296,6 +297,21 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   if (r.iterations >= 0 || !r.solver_status.empty()) {
     j["solver"] = {{"iterations", r.iterations}, {"status", r.solver_status}};
     if (r.solver_time_s >= 0.0) j["solver"]["time_s"] = r.solver_time_s;
+  }
+  if (r.replanning) {
+    const Replanning& p = *r.replanning;
+    json& rp = j["replanning"];
+    rp["timing"] = p.timing;
+    if (p.timing == "fixed") rp["latency_s"] = p.latency_s;
+    rp["resolves"] = p.compute_s.size();
+    rp["kept_previous"] = p.kept;
+    rp["late"] = p.late;
+    rp["stale_time_s"] = p.stale_s;
+    rp["compute_s"] = {{"median", quantile(p.compute_s, 0.5)},
+                       {"p95", quantile(p.compute_s, 0.95)},
+                       {"max", quantile(p.compute_s, 1.0)}};
+    rp["switch_times_s"] = p.switch_times_s;
+    rp["each_compute_s"] = p.compute_s;
   }
   if (!r.initial_guess.empty()) j["initial_guess"] = r.initial_guess;
   j["guess"] = to_string(r.guess);

@@ -98,6 +98,19 @@ class CableMonitor {
   std::optional<Overload> overload_;
 };
 
+// How an online planner met the clock: each re-solve's compute time, when its plan took effect,
+// and how long the robot moved on a plan older than what it had last seen.
+struct Replanning {
+  std::string timing;                  // ReplanOptions::timing
+  double latency_s = 0.0;              // the declared latency (fixed timing)
+  std::vector<double> asked_times_s;   // simulated times each re-solve after the first was asked
+  std::vector<double> compute_s;       // ... and its wall time
+  std::vector<double> switch_times_s;  // simulated times a re-solved plan took effect
+  int kept = 0;          // re-solves that failed or ran out of budget: the previous plan kept
+  int late = 0;          // re-solves whose compute took longer than the declared latency
+  double stale_s = 0.0;  // [s] simulated, between a cycle's observation and its plan's switch
+};
+
 struct PlanResult {
   std::string planner;
   std::string scenario_name;
@@ -124,6 +137,7 @@ struct PlanResult {
   Tracking tracking;
   std::vector<CableReport> cables;  // executed tensions, per cable (empty: nothing executed)
   std::optional<Overload> overload;
+  std::optional<Replanning> replanning;  // online re-solving planners (replan)
   Trajectory trajectory;  // as executed in the simulation (tensions: means over each period)
   Trajectory plan;        // as planned (offline planners)
 };

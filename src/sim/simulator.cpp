@@ -376,10 +376,12 @@ void Simulator::place_platform(const Vec3& p) {
 }
 
 void Simulator::place_obstacles(double time) {
-  for (size_t o = 0; o < scenario_.obstacles.size(); ++o)
-    for (int c = 0; c < 3; ++c)
-      impl_->d->mocap_pos[3 * o + c] =
-          scenario_.obstacles[o].bottom_center()[c] + scenario_.obstacle_velocity[c] * time;
+  for (size_t o = 0; o < scenario_.obstacles.size(); ++o) {
+    const Obstacle& ob = scenario_.obstacles[o];
+    const Vec3 at =
+        ob.bottom_center() + ob.motion().offset(time) + scenario_.obstacle_velocity * time;
+    for (int c = 0; c < 3; ++c) impl_->d->mocap_pos[3 * o + c] = at[c];
+  }
 }
 
 std::vector<Obstacle> Simulator::obstacles() const {

@@ -1,4 +1,5 @@
 #include "ctap/model/scenario.hpp"
+#include "ctap/model/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -89,11 +90,48 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"too_many_obstacles.json", "at most 1000 of them, got 1001"},
         BadCase{"one_cable.json", "ground_anchors: expected at least two cables"},
         BadCase{"duplicate_key.json", "robot: expected once, given twice"},
-        BadCase{"duplicate_nested_key.json", "obstacles[0].size: expected once, given twice"}),
+        BadCase{"duplicate_nested_key.json", "obstacles[0].size: expected once, given twice"},
+        BadCase{"path_times.json", "obstacles[0].path[1].t: expected a time after the previous"},
+        BadCase{"velocity_and_path.json", "obstacles[0]: give either velocity"}),
     [](const ::testing::TestParamInfo<BadCase>& param_info) {
       const std::string f = param_info.param.file;
       return f.substr(0, f.find('.'));
     });
+
+// Each obstacle its own motion: a constant velocity, or waypoints (linear between them, still
+// after the last), written back as read; obstacles_at puts each where its motion has it.
+TEST(Scenario, ObstaclesMoveEachTheirOwnWay) {
+  const Scenario s = parse_scenario(R"({
+    "obstacles": [{"center": [0.45, -0.498, 0], "size": [0.4, 0.4, 0.8], "velocity": [0, 0.2, 0]},
+                  {"center": [-1, 1, 0], "size": [0.2, 0.2, 1],
+                   "path": [{"t": 2, "offset": [0.4, 0, 0]}, {"t": 3, "offset": [0.4, 0.5, 0]}]},
+                  {"center": [1.5, 1.5, 0], "size": [0.2, 0.2, 1]}],
+    "start": [0, 0, 0.5], "target": [0.9, -1.096, 0.853]})",
+                                    "moving");
+  ASSERT_EQ(s.obstacles.size(), 3u);
+  EXPECT_TRUE(s.obstacles_move());
+  const ObstacleMotion& path = s.obstacles[1].motion();
+  EXPECT_TRUE(path.offset(1.0).isApprox(Vec3(0.2, 0, 0)));
+  EXPECT_TRUE(path.offset(2.5).isApprox(Vec3(0.4, 0.25, 0)));
+  EXPECT_TRUE(path.offset(10.0).isApprox(Vec3(0.4, 0.5, 0)));
+  EXPECT_TRUE(path.velocity_at(0.5).isApprox(Vec3(0.2, 0, 0)));
+  EXPECT_TRUE(path.velocity_at(2.5).isApprox(Vec3(0, 0.5, 0)));
+  EXPECT_TRUE(path.velocity_at(3.5).isZero());
+  // a finite-difference check of velocity_at against offset, away from the waypoints
+  for (double t : {0.3, 1.7, 2.2, 2.9, 4.0}) {
+    const Vec3 fd = (path.offset(t + 1e-6) - path.offset(t - 1e-6)) / 2e-6;
+    EXPECT_LT((fd - path.velocity_at(t)).norm(), 1e-6) << t;
+  }
+  const std::vector<Obstacle> at = obstacles_at(s.obstacles, Vec3(0, 0, 0.1), 2.5);
+  EXPECT_TRUE(at[0].bottom_center().isApprox(Vec3(0.45, -0.498 + 0.5, 0.25)));
+  EXPECT_TRUE(at[1].bottom_center().isApprox(Vec3(-0.6, 1.25, 0.25)));
+  EXPECT_TRUE(at[2].bottom_center().isApprox(Vec3(1.5, 1.5, 0.25)));
+  EXPECT_FALSE(at[0].motion().moves());  // where they are then, as obstacles that stay
+  EXPECT_TRUE(s.obstacle_velocity_at(1, 2.5).isApprox(Vec3(0, 0.5, 0)));
+  const Scenario back = scenario_from_json(to_json(s), "moving round trip");
+  EXPECT_EQ(to_json(back).dump(), to_json(s).dump());
+  EXPECT_FALSE(realworld_scenario().obstacles_move());
+}
 
 TEST(Scenario, ConvexMeshObstacleParses) {
   const Scenario s = parse_scenario(R"({

@@ -188,6 +188,28 @@ TEST(Execution, CableThroughABuildingIsACollision) {
   EXPECT_LT(r.min_clearance_m, 0.0);
 }
 
+// A low wall that walks into the +x winch cable while the platform barely moves: judged a
+// collision where its path takes it, clear where it stays put; the simulation moves it too.
+TEST(Execution, AnObstacleOnItsPathHitsACableItWasClearOf) {
+  Scenario s = realworld_scenario();
+  const Obstacle wall = Obstacle::cuboid({0.9, -0.5, 0.0}, {0.1, 0.2, 0.3});
+  ObstacleMotion walk;
+  walk.times = {1.0, 3.0};
+  walk.offsets = {Vec3::Zero(), Vec3(0, 0.5, 0)};
+  s.target = s.start + Vec3(0.0, 0.03, 0);
+  s.obstacles = {wall};
+  const PlanResult still = execute_plan(s, hold_plan(s, 6.0, Vec3(0, 0.03, 0)), SimOptions{});
+  EXPECT_EQ(still.status, PlanStatus::kReached) << to_string(still.status);
+  s.obstacles = {wall.moving(walk)};
+  const PlanResult walked = execute_plan(s, hold_plan(s, 6.0, Vec3(0, 0.03, 0)), SimOptions{});
+  EXPECT_EQ(walked.status, PlanStatus::kCollision) << to_string(walked.status);
+  EXPECT_EQ(walked.min_clearance_body, "ground cable 0");
+  Simulator sim(s);
+  sim.settle(2.0);
+  ASSERT_NEAR(sim.time(), 2.0, 1e-6);
+  EXPECT_TRUE(sim.obstacles()[0].bottom_center().isApprox(Vec3(0.9, -0.25, 0.0)));
+}
+
 TEST(Execution, FailedActuatorHoldsStill) {
   Scenario s = realworld_scenario();
   s.obstacles.clear();

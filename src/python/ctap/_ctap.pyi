@@ -32,6 +32,8 @@ class Options(TypedDict, total=False):
     hybrid_handover: float
     replan_period: float
     replan_horizon: float
+    replan_timing: str
+    cycle_budget: float
     sensor_noise: float
     failed_actuator: int
     failure_time: float
