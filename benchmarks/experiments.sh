@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Runs every experiment of benchmarks/README.md into out/ (about 7 minutes on 2 cores) and prints
+# Runs every experiment of benchmarks/README.md into out/ (about 20 minutes on 2 cores) and prints
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
-#   benchmarks/experiments.sh paper      one of: paper realworld dynamic failure noise validation
+#   benchmarks/experiments.sh paper      one of: paper realworld dynamic realtime failure noise validation
 #                                        validation3uav oracle ablation kkt jobs timelimit clutter
 #                                        coltrans forest forest-paper
 set -euo pipefail
@@ -21,6 +21,23 @@ run() {  # name, then the bench arguments
 run paper --count 100 --seed 1 --planners auto,marl,opt,opt-ompl,ompl,hybrid
 run realworld --suite realworld --planners opt,opt-ompl,ompl,marl,hybrid
 run dynamic --suite dynamic --count 20 --seed 1 --planners opt,replan,marl
+# real-time replanning: replan's timings and obstacle models beside opt and marl on the slow
+# (1-5 cm/s) and the fast (0.1-0.5 m/s, oracle-kept) dynamic suites, and on 64-box clutter
+if [ "$only" = all ] || [ "$only" = realtime ]; then
+  mkdir -p out/realtime
+  "$ctap" suite --dynamic-fast --count 20 --seed 1 --out out/realtime/dynamic-fast.json
+fi
+for suite in dynamic dynamic-fast; do
+  src=$suite
+  [ "$suite" = dynamic-fast ] && src=out/realtime/dynamic-fast.json
+  run "realtime/$suite" --suite "$src" --count 20 --seed 1 --planners opt,replan,marl
+  for variant in "--replan-timing paused" "--replan-timing wall" "--replan-obstacles timed"; do
+    # shellcheck disable=SC2086
+    run "realtime/$suite-${variant##* }" --suite "$src" --count 20 --seed 1 --planners replan \
+      $variant
+  done
+done
+run realtime/clutter64 --suite clutter64 --count 10 --seed 1 --planners opt,replan
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
 run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl

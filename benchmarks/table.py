@@ -35,6 +35,21 @@ def table(path):
               f"{'–' if it is None else f'{it:g}'} | {fmt(e['path_length_m']['median'])} | "
               f"{fmt(e['path_length_ratio']['median'])} |")
     print()
+    online = [n for n in s["planner_order"] if "replanning" in s["planners"][n]]
+    if online:  # re-solves against the clock, pooled over the runs
+        print("| planner | re-solves | late | kept the previous plan | compute median [s] "
+              "| p95 [s] | max [s] | stale time per run, median [s] |")
+        print("|---|---|---|---|---|---|---|---|")
+        for name in online:
+            rp = s["planners"][name]["replanning"]
+            c = rp["compute_s"]
+            print(f"| `{name}` | {rp['resolves']} | {rp['late']} | {rp['kept_previous']} | "
+                  f"{seconds(c['median'])} | {seconds(c['p95'])} | {seconds(c['max'])} | "
+                  f"{fmt(rp['stale_time_s']['median'], 2)} |")
+        print()
+    if s.get("suite_note"):
+        print(f"Suite: {s['suite_note']}.")
+        print()
 
 
 def cases(path):

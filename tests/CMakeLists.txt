@@ -20,6 +20,7 @@ add_executable(ctap_tests
   api/time_limit_test.cpp
   api/options_test.cpp
   api/realtime_test.cpp
+  api/oracle_test.cpp
   rl/env_test.cpp
   rl/guide_test.cpp
   rl/policy_test.cpp

@@ -1,5 +1,7 @@
 #include "ctap/api/bench.hpp"
 
+#include "ctap/api/dynamic_suite.hpp"
+
 #include "ctap/model/quantile.hpp"
 #include "ctap/model/random.hpp"
 #include "ctap/model/stopwatch.hpp"
@@ -50,7 +52,9 @@ Suite bench_suite(const BenchSpec& spec) {
     }
     return s;
   }
-  if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}};
+  if (spec.suite == "dynamic-fast")
+    return generate_dynamic_fast_suite(spec.count, spec.options.seed).suite;
+  if (spec.suite == "realworld") return Suite{"realworld", {realworld_scenario()}, ""};
   if (spec.suite == "validation") return generate_validation_suite(spec.count, spec.options.seed);
   if (spec.suite == "forest")
     return sampling::generate_forest_suite(spec.count, spec.options.seed, "uavs");
@@ -61,7 +65,7 @@ Suite bench_suite(const BenchSpec& spec) {
   std::error_code ec;
   if (!std::filesystem::exists(spec.suite, ec))
     throw InputError(
-        "suite: expected paper, realworld, dynamic, failure, noise, clutterN (N "
+        "suite: expected paper, realworld, dynamic, dynamic-fast, failure, noise, clutterN (N "
         "boxes), validation, forest, forest-paper or a suite file, got '" +
         spec.suite + "' (no such file)");
   return load_scenarios(spec.suite);
@@ -242,7 +246,9 @@ nlohmann::json run_bench(const BenchSpec& spec,
   json runs = json::array();
   for (json& r : records) runs.push_back(std::move(r));
   const double wall = seconds_since(t0);
-  return summarize(spec, std::move(runs), wall);
+  json summary = summarize(spec, std::move(runs), wall);
+  if (!suite.note.empty()) summary["suite_note"] = suite.note;
+  return summary;
 }
 
 namespace {

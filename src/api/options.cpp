@@ -78,6 +78,7 @@ void PlanOptions::validate() const {
   check_range("replan.horizon", replan.horizon, 0.0, true, kTimeLimit, true,
               "seconds in [0, 60] of simulated time");
   check_choice("replan.timing", replan.timing, replan_timing_names());
+  check_choice("replan.obstacles", replan.obstacles, replan_obstacle_names());
   check_range("replan.cycle_budget", replan.cycle_budget, 0.0, false, kTimeLimit, true,
               "seconds in (0, 60]");
   check_range("sim.sensor_noise", sim.sensor_noise, 0.0, true, 1.0, true, "a noise in [0, 1] m");
@@ -170,6 +171,11 @@ std::vector<Option> options_of(PlanOptions& o) {
             "--cycle-budget of wall time, keeping a feasible iterate or the previous plan) or "
             "paused (the simulation waits for every solve)",
             &o.replan.timing, false, replan_timing_names()),
+      entry("replan.obstacles", "replan_obstacles", "--replan-obstacles",
+            "replan: how a re-solve sees a moving obstacle: swept (the box it sweeps over the "
+            "horizon, static) or timed (moving on at the velocity seen; the re-solve's duration "
+            "fixed and each interval kept clear of where the obstacle is then)",
+            &o.replan.obstacles, false, replan_obstacle_names()),
       entry("replan.cycle_budget", "cycle_budget", "--cycle-budget",
             "replan: seconds of compute per re-solve (the latency of fixed and wall timing)",
             &o.replan.cycle_budget),

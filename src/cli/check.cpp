@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "ctap/api/dynamic_suite.hpp"
 #include "ctap/model/coltrans.hpp"
 #include "ctap/model/lower_bound.hpp"
 #include "ctap/model/scenario.hpp"
@@ -36,6 +37,8 @@ nlohmann::json check_scenario(const Scenario& s) {
   const Eigen::VectorXd& t = start.statics.tensions;
   j["start_tensions_N"] = std::vector<double>(t.data(), t.data() + t.size());
   j["target_feasible"] = target.has_value();
+  // (where no place was found, whether none can be: empty when that cannot be shown)
+  j["target_reason"] = target ? "" : why_no_placement(robot, s.obstacles, s.target);
   j["target_aerial_example"] = nlohmann::json::array();
   if (target)
     for (const Vec3& p : target->aerial)
@@ -61,9 +64,11 @@ void print_report(const Scenario& s, const nlohmann::json& j) {
                 << (k < robot.n_aerial() ? k : k - robot.n_aerial()) << "=" << tensions[k];
     std::cout << "\n";
   }
+  const std::string target_reason = j["target_reason"].get<std::string>();
   std::cout << "target " << fmt(s.target) << ": "
-            << (j["target_feasible"].get<bool>()
-                    ? "feasible (a valid UAV placement exists)"
+            << (j["target_feasible"].get<bool>() ? "feasible (a valid UAV placement exists)"
+                : !target_reason.empty()
+                    ? "infeasible (" + target_reason + ")"
                     : "DOUBTFUL: no valid UAV placement found among 4000 seeded tries (UAVs within "
                       "75 degrees of vertical); a planner may still find one, or end infeasible")
             << "\n";
@@ -118,12 +123,14 @@ void add_check(CLI::App& app) {
       std::cout << feasible << " of " << suite.scenarios.size()
                 << " scenarios feasible (start and target)\n";
     }
-    // one scenario whose start no planner can use: bad input, after the report
-    if (!is_suite_file && !reports.front()["start_feasible"].get<bool>()) {
-      const std::string file = path->empty() ? "realworld" : *path;
+    // one scenario whose start or target no planner can use: bad input, after the report
+    const std::string file = path->empty() ? "realworld" : *path;
+    if (!is_suite_file && !reports.front()["start_feasible"].get<bool>())
       throw InputError(
           file + ": start: infeasible: " + reports.front()["start_reason"].get<std::string>());
-    }
+    if (!is_suite_file && !reports.front()["target_reason"].get<std::string>().empty())
+      throw InputError(
+          file + ": target: infeasible: " + reports.front()["target_reason"].get<std::string>());
   });
 }
 
@@ -154,27 +161,37 @@ void add_suite(CLI::App& app) {
       ->check(CLI::IsMember(sampling::forest_team_names()))
       ->excludes("--clutter")
       ->excludes("--validation");
+  auto dynamic_fast = std::make_shared<bool>(false);
+  cmd->add_flag("--dynamic-fast", *dynamic_fast,
+                "The paper's scenes with 1-3 boxes crossing the way at 0.1-0.5 m/s, kept where "
+                "the oracle (the optimizer knowing their motion) solves them (slow: it solves "
+                "every scene drawn)")
+      ->excludes("--clutter")
+      ->excludes("--validation")
+      ->excludes("--forest");
   auto robot_file = std::make_shared<std::string>();
   cmd->add_option("--robot", *robot_file,
                   "The validation scenes' team: a JSON file of a robot object, as a scenario's "
                   "\"robot\" key (default: the paper's two UAVs and two winches)")
       ->needs("--validation");
   cmd->add_option("--out", *out, "Suite file to write")->required();
-  cmd->callback([count, seed, out, clutter, validation, forest, robot_file] {
+  cmd->callback([count, seed, out, clutter, validation, forest, dynamic_fast, robot_file] {
     RobotParams robot;
     if (!robot_file->empty())
       robot = robot_from_json(parse_json_text(read_text_file(*robot_file), *robot_file),
                               *robot_file, "");
-    const Suite suite = !forest->empty() ? sampling::generate_forest_suite(*count, *seed, *forest)
-                        : *validation    ? generate_validation_suite(*count, *seed, robot)
-                        : *clutter >= 0  ? generate_clutter_suite(*count, *clutter, *seed)
-                                         : generate_paper_suite(*count, *seed);
+    const Suite suite = *dynamic_fast      ? generate_dynamic_fast_suite(*count, *seed).suite
+                        : !forest->empty() ? sampling::generate_forest_suite(*count, *seed, *forest)
+                        : *validation      ? generate_validation_suite(*count, *seed, robot)
+                        : *clutter >= 0    ? generate_clutter_suite(*count, *clutter, *seed)
+                                           : generate_paper_suite(*count, *seed);
     std::ofstream f(*out);
     if (!f) throw InputError(*out + ": cannot open for writing");
     nlohmann::json j = to_json(suite);
     j["seed"] = *seed;
     f << j.dump(1) << "\n";
-    std::cerr << "wrote " << suite.scenarios.size() << " scenarios to " << *out << "\n";
+    std::cerr << "wrote " << suite.scenarios.size() << " scenarios to " << *out
+              << (suite.note.empty() ? "" : " (" + suite.note + ")") << "\n";
   });
 }
 

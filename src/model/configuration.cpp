@@ -133,4 +133,77 @@ std::optional<Configuration> find_placement(const RobotParams& robot,
   return best;
 }
 
+std::string why_no_placement(const RobotParams& robot, const std::vector<Obstacle>& obstacles,
+                             const Vec3& p) {
+  const BodyRadii& r = robot.planning;
+  std::ostringstream why;
+  for (int j = 0; j < robot.n_ground(); ++j)
+    for (size_t o = 0; o < obstacles.size(); ++o)
+      if (obstacles[o].distance(robot.ground_anchors[j], p) < r.cable) {
+        why << "ground cable " << j << " would pass within its planning radius of obstacle " << o;
+        return why.str();
+      }
+  double lift = 0.0;
+  for (int i = 0; i < robot.n_aerial(); ++i) {
+    const double L = robot.aerial_cable_lengths[i];
+    std::vector<const Obstacle*> near;
+    for (const Obstacle& o : obstacles)
+      if (o.distance(p) < L + r.uav) near.push_back(&o);
+    // whether a place within `shrink` of a (every body moved no further) could be clear
+    auto could_be_clear = [&](const Vec3& a, double shrink) {
+      if (a.z() < robot.min_height_uav - shrink) return false;
+      if ((a.array() < robot.uav_workspace.lo.array() - shrink).any() ||
+          (a.array() > robot.uav_workspace.hi.array() + shrink).any())
+        return false;
+      for (const Obstacle* o : near) {
+        if (r.uav > shrink && o->distance(a) < r.uav - shrink) return false;
+        if (r.cable > shrink && o->distance(p, a) < r.cable - shrink) return false;
+      }
+      return true;
+    };
+    // the polar angle (from straight up) of the first row of a grid of directions, rows and
+    // columns `step` apart from `from` on, with a place that could be clear; every direction
+    // lies within `step` of a grid point (half a step along each), so no clear place is steeper
+    // than that row by more than `step`. NaN: none.
+    auto first_clear_row = [&](double step, double from) {
+      const double shrink = L * step;
+      const int columns = static_cast<int>(std::ceil(2 * M_PI / step));
+      for (double theta = std::max(0.0, from); theta <= M_PI + 1e-12; theta += step)
+        for (int col = 0; col < columns; ++col) {
+          const double phi = col * 2 * M_PI / columns;
+          const Vec3 u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                       std::cos(theta));
+          if (could_be_clear(p + L * u, shrink)) return theta;
+        }
+      return std::nan("");
+    };
+    const double coarse = M_PI / 180, fine = coarse / 4;
+    const double first = first_clear_row(coarse, 0.0);
+    if (std::isnan(first)) {
+      why << "UAV " << i << " has no place on its cable sphere clear of the obstacles, above its "
+          << "minimum height and in its workspace";
+      return why.str();
+    }
+    // (no clear direction is more than a coarse step above the coarse row: refined from there)
+    const double refined = first_clear_row(fine, first - coarse);
+    const double steepest = std::isnan(refined)
+                                ? std::cos(first) + coarse
+                                : std::min(std::cos(refined) + fine, std::cos(first) + coarse);
+    lift += robot.tension_max(i) * std::max(0.0, std::min(1.0, steepest));
+  }
+  double pull = 0.0;  // the winch cables' least downward pull
+  for (int j = 0; j < robot.n_ground(); ++j) {
+    const Vec3 w = robot.ground_anchors[j] - p;
+    pull += robot.tension_min * std::max(0.0, -w.z() / w.norm());
+  }
+  const double weight = robot.platform_mass * robot.gravity;
+  if (lift < weight + pull) {
+    why << "the UAVs' cables, each at its rating and as steep as a clear place allows, lift at "
+        << "most " << lift << " N, less than the platform's weight and the winch cables' least "
+        << "pull (" << weight + pull << " N)";
+    return why.str();
+  }
+  return "";
+}
+
 }  // namespace ctap

@@ -65,4 +65,13 @@ std::optional<Configuration> find_placement(const RobotParams& robot,
                                             const Vec3& platform, std::uint64_t seed,
                                             int tries = 4000);
 
+// Why no configuration with the platform at `platform` can pass the planning check, where that
+// can be shown without finding UAV places together (empty: it cannot be shown). A winch cable
+// through an obstacle; a UAV with no place on its cable sphere clear of the obstacles, above its
+// minimum height and in its workspace; or UAV places too low for their cables, each at its
+// rating, to lift the platform's weight and the winch cables' least pull. Sound: the sphere is
+// searched on a 1-degree grid with each body shrunk by as far as its grid cell lets it move.
+std::string why_no_placement(const RobotParams& robot, const std::vector<Obstacle>& obstacles,
+                             const Vec3& platform);
+
 }  // namespace ctap

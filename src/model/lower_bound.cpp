@@ -213,4 +213,12 @@ PathBound path_length_lower_bound(const Scenario& scenario) {
                                  scenario.robot.planning.platform, scenario.robot.workspace.lo.z());
 }
 
+double shortest_duration(const Scenario& scenario, double speed_margin, double at_least) {
+  const RobotParams& robot = scenario.robot;
+  const double speed =
+      speed_margin * (robot.n_ground() > 0 ? std::min(robot.max_speed_aerial, robot.max_rate_winch)
+                                           : robot.max_speed_aerial);
+  return std::max(at_least, path_length_lower_bound(scenario).length / speed);
+}
+
 }  // namespace ctap

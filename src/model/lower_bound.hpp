@@ -29,5 +29,9 @@ PathBound path_length_lower_bound(const Vec3& start, const Vec3& target,
 // The bound of a scenario's platform: start to target, its planning radius as the clearance,
 // above the workspace's floor.
 PathBound path_length_lower_bound(const struct Scenario& scenario);
+// [s] The least time to cover that bound at `speed_margin` of the slowest actuator's limit (the
+// UAVs' speed, and the winches' rate when the team has winches), at least `at_least`.
+double shortest_duration(const struct Scenario& scenario, double speed_margin = 0.85,
+                         double at_least = 1.0);
 
 }  // namespace ctap

@@ -481,9 +481,10 @@ Scenario load_scenario(const std::string& path) {
 Suite parse_suite(const std::string& text, const std::string& source) {
   const json j = parse_json_text(text, source);
   const JsonReader r(j, source, "");
-  r.require_object({"name", "seed", "scenarios"});
+  r.require_object({"name", "seed", "note", "scenarios"});
   Suite suite;
   suite.name = r.has("name") ? r["name"].string() : "suite";
+  if (r.has("note")) suite.note = r["note"].string();
   const JsonReader list = r["scenarios"];
   for (size_t i = 0; i < list.array_size("a list of scenarios", kMaxScenarios); ++i)
     suite.scenarios.push_back(scenario_from_json(
@@ -573,6 +574,7 @@ json to_json(const Scenario& s) {
 json to_json(const Suite& s) {
   json j;
   j["name"] = s.name;
+  if (!s.note.empty()) j["note"] = s.note;
   j["scenarios"] = json::array();
   for (const Scenario& sc : s.scenarios) j["scenarios"].push_back(to_json(sc));
   return j;

@@ -41,6 +41,7 @@ struct Scenario {
 struct Suite {
   std::string name;
   std::vector<Scenario> scenarios;
+  std::string note;  // how a generated suite was made, where that needs saying
 };
 
 // The paper's real-world case (docs/model.md section 7), the embedded default scenario.

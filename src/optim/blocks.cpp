@@ -320,28 +320,28 @@ class ObstacleAvoidance : public ConstraintBlock {
     }
   }
   Eigen::Map<const Eigen::VectorXd> lambda(const double* x, const SweptBody& s) const {
-    return {x + s.dual, A_[s.obstacle].rows()};
+    return {x + s.dual, A_[s.geometry].rows()};
   }
   void values(const double* x, double* g) const override {
     int r = 0;
     for (const SweptBody& s : bodies_) {
       const auto lam = lambda(x, s);
-      const auto& A = A_[s.obstacle];
+      const auto& A = A_[s.geometry];
       g[r++] = (A.transpose() * lam).squaredNorm();
-      for (const PointRef& e : s.points) g[r++] = (A * e.eval(x) - b_[s.obstacle]).dot(lam);
+      for (const PointRef& e : s.points) g[r++] = (A * e.eval(x) - b_[s.geometry]).dot(lam);
     }
   }
   void jacobian(const double* x, int row0, Triplets& J) const override {
     int r = row0;
     for (const SweptBody& s : bodies_) {
       const auto lam = lambda(x, s);
-      const auto& A = A_[s.obstacle];
+      const auto& A = A_[s.geometry];
       const int F = static_cast<int>(A.rows());
       const Eigen::VectorXd grad = 2.0 * A * (A.transpose() * lam);
       for (int f = 0; f < F; ++f) J.add(r, s.dual + f, grad[f]);
       ++r;
       for (const PointRef& e : s.points) {
-        const Eigen::VectorXd gl = A * e.eval(x) - b_[s.obstacle];
+        const Eigen::VectorXd gl = A * e.eval(x) - b_[s.geometry];
         for (int f = 0; f < F; ++f) J.add(r, s.dual + f, gl[f]);
         if (e.var >= 0) {
           const Vec3 ge = A.transpose() * lam;
@@ -354,7 +354,7 @@ class ObstacleAvoidance : public ConstraintBlock {
   void hessian(const double*, const double* y, Triplets& H) const override {
     int r = 0;
     for (const SweptBody& s : bodies_) {
-      const auto& A = A_[s.obstacle];
+      const auto& A = A_[s.geometry];
       const int F = static_cast<int>(A.rows());
       const Eigen::MatrixXd AAt = 2.0 * y[r++] * A * A.transpose();
       for (int f = 0; f < F; ++f)

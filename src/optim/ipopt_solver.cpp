@@ -318,6 +318,7 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   const WarmStart& ws = warm_start_of(options);
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
+  result.time_indexed = options.transcription.fixed_duration > 0.0 && scenario.obstacles_move();
   const bool whole_point = x_start && x_start->size() == tr.nlp().n;
   if (x_start && !whole_point)  // said, not silent: the plan then starts from the guess
     result.initial_guess += " (start point of " + std::to_string(x_start->size()) +

@@ -33,7 +33,8 @@ struct PointRef {
 // One body (platform, UAV, or cable) over one interval [k, k+1] against one obstacle: every point
 // listed (the body's ends at both knots) must be on the far side of one separating plane.
 struct SweptBody {
-  int obstacle = 0;
+  int obstacle = 0;  // in the scenario
+  int geometry = 0;  // in Transcription::geometries(): where the obstacle is over the interval
   int interval = 0;
   int kind = 0;         // 0 platform, 1 uav, 2 aerial cable, 3 ground cable
   int index = 0;        // which UAV or cable

@@ -91,6 +91,7 @@ struct OptimizerResult {
   Eigen::VectorXd x;
   Multipliers multipliers;
   bool deadline_passed = false;  // kTimeLimit came from OptimizerOptions::deadline
+  bool time_indexed = false;     // the moving obstacles were time-indexed (fixed_duration)
   bool ok() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 

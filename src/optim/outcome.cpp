@@ -23,6 +23,7 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   // re-check between knots the way the plan is executed: actuators interpolated linearly, the
   // platform where the cables put it (the winch law, the plan's tensions as feed-forward)
   const RobotParams& robot = scenario.robot;
+  const bool timed = r.time_indexed;
   Clearance worst;
   const int sub = 8;
   // each equilibrium started from the previous one moved as the plan moves (near the answer:
@@ -42,7 +43,11 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
                        .platform;
       planned_before = planned;
       settled_before = q.platform;
-      const Clearance c = clearance(robot, scenario.obstacles, q, robot.physical);
+      // (where the obstacles are then, when the transcription knows how they move)
+      const Clearance c =
+          timed ? clearance(robot, obstacles_at(scenario.obstacles, scenario.obstacle_velocity, t),
+                            q, robot.physical)
+                : clearance(robot, scenario.obstacles, q, robot.physical);
       if (c.value < worst.value) worst = c;
     }
   if (worst.value < 0.0) {

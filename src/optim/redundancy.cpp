@@ -21,7 +21,7 @@ struct CertificatePlane {
 };
 CertificatePlane certificate_plane(const Transcription& tr, const SweptBody& body,
                                    const Eigen::VectorXd& x) {
-  const Halfspaces& hs = tr.scenario().obstacles[body.obstacle].halfspaces();
+  const Halfspaces& hs = tr.geometries()[body.geometry].halfspaces();
   const Eigen::VectorXd lambda = x.segment(body.dual, hs.A.rows());
   return {hs.A.transpose() * lambda, hs.b.dot(lambda)};
 }
@@ -660,8 +660,7 @@ void refresh_planes(const Transcription& tr, Eigen::VectorXd& x) {
     const CertificatePlane plane = certificate_plane(tr, body, x);  // margin aside
     for (const PointRef& e : body.points)
       if (plane.normal.dot(e.eval(x.data())) < plane.offset) {
-        const int F =
-            static_cast<int>(tr.scenario().obstacles[body.obstacle].halfspaces().A.rows());
+        const int F = static_cast<int>(tr.geometries()[body.geometry].halfspaces().A.rows());
         x.segment(body.dual, F) = before.segment(body.dual, F);
         break;
       }

@@ -45,7 +45,7 @@ std::vector<char> bodies_near(const Transcription& whole, const Eigen::VectorXd&
   std::array<Vec3, 4> pts;
   for (size_t b = 0; b < bodies.size(); ++b) {
     const SweptBody& body = bodies[b];
-    const Obstacle& obstacle = whole.scenario().obstacles[body.obstacle];
+    const Obstacle& obstacle = whole.geometries()[body.geometry];
     if (!obstacle.is_cuboid() || body.points.size() > pts.size()) continue;
     const int count = static_cast<int>(body.points.size());
     Aabb hull{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};

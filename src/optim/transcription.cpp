@@ -12,7 +12,25 @@ namespace ctap::optim {
 
 namespace {
 constexpr double kInf = 1e20;
+
+// The box obstacle o sweeps over [t0, t1] (its motion is linear between waypoints: the box of its
+// places at both ends and at the waypoints between).
+Obstacle swept_box(const Scenario& s, int o, double t0, double t1) {
+  const Obstacle& ob = s.obstacles[o];
+  std::vector<double> times{t0, t1};
+  for (double t : ob.motion().times)
+    if (t > t0 && t < t1) times.push_back(t);
+  Aabb box{Vec3::Constant(INFINITY), Vec3::Constant(-INFINITY)};
+  for (double t : times) {
+    const Vec3 shift = ob.motion().offset(t) + s.obstacle_velocity * t;
+    box.lo = box.lo.cwiseMin(ob.bounds().lo + shift);
+    box.hi = box.hi.cwiseMax(ob.bounds().hi + shift);
+  }
+  return Obstacle::cuboid(
+      Vec3(0.5 * (box.lo.x() + box.hi.x()), 0.5 * (box.lo.y() + box.hi.y()), box.lo.z()),
+      box.hi - box.lo);
 }
+}  // namespace
 
 int interval_count(const Scenario& scenario, const TranscriptionOptions& options) {
   if (options.intervals > 0) return options.intervals;
@@ -31,15 +49,30 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   const Layout& L = layout_;
   const int N = L.intervals;
 
+  // where each obstacle is: for all time, or (time-indexed, at a fixed duration) the box it
+  // sweeps over each interval, the last one's until the settling after it
+  const bool timed = options.fixed_duration > 0.0 && scenario.obstacles_move();
+  const int n_obstacles = static_cast<int>(scenario.obstacles.size());
+  if (!timed) {
+    geometries_ = scenario.obstacles;
+  } else {
+    const double T = options.fixed_duration;
+    for (int o = 0; o < n_obstacles; ++o)
+      for (int k = 0; k < N; ++k)
+        geometries_.push_back(swept_box(scenario, o, k * T / N,
+                                        k + 1 < N ? (k + 1) * T / N : T + options.settle_time));
+  }
+
   // swept bodies: every body over every interval against every obstacle (those certified)
   int dual = L.duals_begin();
   size_t whole = 0;  // index among all
-  for (int o = 0; o < static_cast<int>(scenario.obstacles.size()); ++o) {
-    const int F = static_cast<int>(scenario.obstacles[o].halfspaces().A.rows());
+  for (int o = 0; o < n_obstacles; ++o) {
     for (int k = 0; k < N; ++k) {
+      const int geometry = timed ? o * N + k : o;
+      const int F = static_cast<int>(geometries_[geometry].halfspaces().A.rows());
       auto add = [&](int kind, int index, double margin, std::vector<PointRef> pts) {
         if (certified.empty() || (whole < certified.size() && certified[whole])) {
-          bodies_.push_back({o, k, kind, index, margin, std::move(pts), dual});
+          bodies_.push_back({o, geometry, k, kind, index, margin, std::move(pts), dual});
           dual += F;
         }
         ++whole;
@@ -88,11 +121,13 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   }
   nlp_.x_lo[L.time()] = 0.5;
   nlp_.x_hi[L.time()] = options.max_time;
+  if (options.fixed_duration > 0.0)
+    nlp_.x_lo[L.time()] = nlp_.x_hi[L.time()] = options.fixed_duration;
   for (int v = L.duals_begin(); v < nlp_.n; ++v) nlp_.x_lo[v] = 0.0;
   // a box's planes all have certificates in [0, 1]^6 (n = lambda+ - lambda-): bounding them cuts
   // off no plane, only the degenerate growth of opposite pairs
   for (const SweptBody& s : bodies_)
-    if (scenario.obstacles[s.obstacle].is_cuboid())
+    if (geometries_[s.geometry].is_cuboid())
       for (int f = 0; f < 6; ++f) nlp_.x_hi[s.dual + f] = 1.0;
 
   // constraints and costs
@@ -102,7 +137,7 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   nlp_.blocks.push_back(make_uav_speed(L, margin * robot.max_speed_aerial));
   nlp_.blocks.push_back(make_winch_rate(L, robot, margin * robot.max_rate_winch));
   if (L.n_aerial > 1) nlp_.blocks.push_back(make_uav_separation(L, robot.min_uav_distance));
-  if (!bodies_.empty()) nlp_.blocks.push_back(make_obstacle_avoidance(bodies_, scenario.obstacles));
+  if (!bodies_.empty()) nlp_.blocks.push_back(make_obstacle_avoidance(bodies_, geometries_));
   const CostWeights& w = options.weights;
   nlp_.costs.push_back(make_path_cost(L, w.path));
   nlp_.costs.push_back(make_aerial_cost(L, w.aerial));
@@ -214,7 +249,7 @@ Eigen::Matrix<double, 6, 1> box_certificate(const std::vector<Vec3>& pts, const 
 void Transcription::set_duals_from_geometry(Eigen::VectorXd& x) const {
   std::vector<Vec3> pts;
   for (const SweptBody& s : bodies_) {
-    const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
+    const Obstacle& obstacle = geometries_[s.geometry];
     const Halfspaces& h = obstacle.halfspaces();
     const int F = static_cast<int>(h.A.rows());
     pts.clear();
@@ -353,7 +388,7 @@ int Transcription::center_certificates(Eigen::VectorXd& x) const {
   int centered = 0;
   std::vector<Vec3> points;
   for (const SweptBody& s : bodies_) {
-    const Obstacle& obstacle = scenario_.obstacles[s.obstacle];
+    const Obstacle& obstacle = geometries_[s.geometry];
     const Halfspaces& h = obstacle.halfspaces();
     const int F = static_cast<int>(h.A.rows());
     points.clear();

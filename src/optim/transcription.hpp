@@ -20,6 +20,10 @@ struct TranscriptionOptions {
   int min_intervals = 16, max_intervals = 60;
   double speed_margin = 0.85;  // plan at this fraction of the UAV speed and winch rate limits
   double max_time = 120.0;     // upper bound on T [s]
+  // > 0: T fixed at this [s], and moving obstacles time-indexed: each interval kept clear of the
+  // box its obstacle sweeps over that interval (the last one's until settle_time after T)
+  double fixed_duration = 0.0;
+  double settle_time = 3.0;  // [s] (as execute_plan settles)
   // dual certificates of a guess: the largest-margin plane (true) or the best face's plane
   bool max_margin_certificates = true;
   CostWeights weights;
@@ -42,6 +46,9 @@ class Transcription {
   const TranscriptionOptions& options() const { return options_; }
   const Layout& layout() const { return layout_; }
   const std::vector<SweptBody>& swept_bodies() const { return bodies_; }
+  // The obstacles' shapes as the swept bodies meet them (SweptBody::geometry): the scenario's,
+  // or time-indexed the box of each obstacle over each interval.
+  const std::vector<Obstacle>& geometries() const { return geometries_; }
 
   // A primal point from any trajectory: resampled at the knots (uniform in time), tensions from
   // the statics, T from the trajectory's duration (at least what the speed limits need), and the
@@ -64,6 +71,7 @@ class Transcription {
   Scenario scenario_;
   TranscriptionOptions options_;
   Layout layout_;
+  std::vector<Obstacle> geometries_;
   std::vector<SweptBody> bodies_;
   Nlp nlp_;
 };

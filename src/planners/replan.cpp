@@ -17,16 +17,33 @@ namespace ctap {
 namespace {
 // [s] a horizon halved below this is none: the obstacle is planned around where it is
 constexpr double kShortestHorizon = 0.05;
-}  // namespace
 
-Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
-                       const std::vector<Vec3>& velocities, double horizon,
-                       const Configuration& q) {
+// The scenario from q with no obstacles yet (they are the caller's to add).
+Scenario from_here(const Scenario& scenario, const Configuration& q) {
   Scenario s = scenario;
   s.start = q.platform;
   s.start_aerial = q.aerial;
   s.obstacle_velocity = Vec3::Zero();
   s.obstacles.clear();
+  return s;
+}
+}  // namespace
+
+Scenario predicted_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
+                           const std::vector<Vec3>& velocities, const Configuration& q) {
+  Scenario s = from_here(scenario, q);
+  for (size_t o = 0; o < obstacles_now.size(); ++o) {
+    ObstacleMotion m;
+    m.velocity = velocities[o];
+    s.obstacles.push_back(obstacles_now[o].moving(m));
+  }
+  return s;
+}
+
+Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
+                       const std::vector<Vec3>& velocities, double horizon,
+                       const Configuration& q) {
+  Scenario s = from_here(scenario, q);
   for (size_t o = 0; o < obstacles_now.size(); ++o) {
     // the box swept by the obstacle (its bounding box, for a mesh) over the horizon, or over the
     // longest of its halves that leaves the robot at q clear (where it will be later, the robot
@@ -50,6 +67,9 @@ Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& ob
 }
 
 namespace {
+
+// [s] at most per interval of a time-indexed re-solve
+constexpr double kTimedInterval = 0.2;
 
 // A time-limited solve's iterate is kept as the plan within this constraint violation.
 constexpr double kFeasibleViolation = 1e-6;
@@ -93,6 +113,10 @@ std::vector<std::string> replan_timing_names() {
   return {"fixed", "wall", "paused"};
 }
 
+std::vector<std::string> replan_obstacle_names() {
+  return {"swept", "timed"};
+}
+
 PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& sim) {
   const Deadline deadline = Deadline::after(time_limit_s_);  // the whole episode's
   if (auto bad = infeasible_endpoints(scenario, name())) return *bad;
@@ -134,7 +158,11 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     std::vector<Obstacle> ahead = seen;
     if (lead > 0.0)
       for (size_t o = 0; o < ahead.size(); ++o) ahead[o] = seen[o].translated(velocity[o] * lead);
-    const Scenario local = local_problem(scenario, ahead, velocity, options_.horizon, q);
+    const bool timed =
+        options_.obstacles == "timed" &&
+        std::any_of(velocity.begin(), velocity.end(), [](const Vec3& v) { return !v.isZero(); });
+    const Scenario local = timed ? predicted_problem(scenario, ahead, velocity, q)
+                                 : local_problem(scenario, ahead, velocity, options_.horizon, q);
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<Trajectory> g = guess;
     std::string name = guess_name;
@@ -144,7 +172,28 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if (ro.last.reached) g = ro.trajectory;
       name = "marl rollout";
     }
-    optim::OptimizerResult r = optim::optimize_screened(local, solver, g, name);
+    optim::OptimizerResult r;
+    if (!timed) {
+      r = optim::optimize_screened(local, solver, g, name);
+    } else {
+      // the duration fixed (the guess's, at least the fastest the actuators allow), once more
+      // half as long again where that fails
+      double T = std::max(g ? g->duration() : 0.0, shortest_duration(local));
+      int attempts_iterations = 0;
+      double attempts_ipopt = 0.0;
+      for (int attempt = 0; attempt < 2; ++attempt, T *= 1.5) {
+        optim::OptimizerOptions timed_solver = solver;
+        timed_solver.transcription.fixed_duration = T;
+        timed_solver.transcription.intervals =
+            std::clamp(static_cast<int>(std::ceil(T / kTimedInterval)), 16, 60);
+        r = optim::optimize(local, timed_solver, g, name);
+        attempts_iterations += r.iterations;
+        attempts_ipopt += r.ipopt_time_s;
+        if (r.ok() || r.deadline_passed) break;
+      }
+      r.iterations = attempts_iterations;
+      r.ipopt_time_s = attempts_ipopt;
+    }
     const bool budget_ran_out = r.deadline_passed && !deadline.passed();
     out_of_time = out_of_time || (r.deadline_passed && !budget_ran_out);
     if (budget_ran_out && r.x.size() > 0 && r.constraint_violation <= kFeasibleViolation)
@@ -160,6 +209,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     if (!o.ok) return std::nullopt;
     // the knots fix the path and its speeds, not how velocities change at them: no faster than
     // the actuators can, to rest at the end (and from rest at the start, the robot's first plan)
+    if (timed) return o.plan;  // (its timing is what keeps it clear)
     return limit_acceleration(robot, o.plan, 0.05, from_rest);
   };
 

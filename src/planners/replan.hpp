@@ -27,10 +27,15 @@ struct ReplanOptions {
   // at cycle_budget of wall time (its iterate kept where feasible, else the previous plan);
   // "paused", the simulation waits for every solve.
   std::string timing = "fixed";
+  // How a re-solve sees a moving obstacle (replan_obstacle_names()): "swept", the box it sweeps
+  // over the horizon, static; "timed", moving on at the velocity seen, the re-solve's duration
+  // fixed and its intervals kept clear of where the obstacle is then (time-indexed).
+  std::string obstacles = "swept";
   double cycle_budget = 0.1;  // [s] of compute per re-solve
 };
 
 std::vector<std::string> replan_timing_names();
+std::vector<std::string> replan_obstacle_names();
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they
 // move; each period it estimates their velocities from what it has seen, replaces each by the box
@@ -66,6 +71,11 @@ class ReplanningPlanner : public Planner {
   double time_limit_s_;
   std::uint64_t seed_;
 };
+
+// The scenario a timed re-solve sees from q: each obstacle where it is now, moving on at its
+// velocity.
+Scenario predicted_problem(const Scenario& scenario, const std::vector<Obstacle>& obstacles_now,
+                           const std::vector<Vec3>& velocities, const Configuration& q);
 
 // The scenario a re-solve sees from configuration q: each obstacle where it is now and, moving at
 // its velocity, enlarged to the box it sweeps over `horizon` seconds, or over the longest of its

@@ -511,6 +511,15 @@ PYBIND11_MODULE(_ctap, m) {
             return to_python(to_json(r.r, r.scenario, false).at("overload"));
           },
           "The first overload (cable, name, time_s, tension_n, limit_n), or None")
+      .def_property_readonly(
+          "replanning",
+          [](const Result& r) -> py::object {
+            if (!r.r.replanning) return py::none();
+            return to_python(to_json(r.r, r.scenario, false).at("replanning"));
+          },
+          "replan's re-solves against the clock (timing, latency_s, resolves, kept_previous, "
+          "late, stale_time_s, compute_s: median, p95, max, switch_times_s, each_compute_s), or "
+          "None")
       .def_property_readonly("initial_guess", [](const Result& r) { return r.r.initial_guess; })
       .def_property_readonly(
           "guess", [](const Result& r) { return std::string(to_string(r.r.guess)); },

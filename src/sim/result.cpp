@@ -222,6 +222,14 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
           break;
         }
       }
+      // no configuration there can pass the planning check (shown without a search: where the
+      // default placement passes, there is one)
+      if (why.str().empty() &&
+          !check_configuration(robot, scenario.obstacles, {p, default_aerial_placement(robot, p)},
+                               robot.planning)
+               .valid())
+        if (const std::string none = why_no_placement(robot, scenario.obstacles, p); !none.empty())
+          why << "no configuration at the target passes the planning check: " << none;
     }
   }
   if (why.str().empty()) return std::nullopt;

@@ -124,18 +124,33 @@ TEST(Planners, ReplanningAvoidsAMovingObstacleThatTheOneShotPlanHits) {
   EXPECT_GT(r.min_clearance_m, 0.0);
 }
 
+// A target no configuration can use (a low slab over it: every UAV place too low for the cables
+// to lift the platform) ends every planner at once with infeasible_target, before any solve.
+TEST(Planners, ATargetNoConfigurationCanUseEndsAtOnce) {
+  const Scenario s = load_scenario(kData + "no_placement_at_target.json");
+  for (const std::string planner :
+       {"auto", "opt", "opt-ompl", "ompl", "hybrid", "marl", "replan"}) {
+    PlanOptions opt;
+    opt.planner = planner;
+    const PlanResult r = solve(s, opt);
+    EXPECT_EQ(r.status, PlanStatus::kInfeasibleTarget) << planner << ": " << to_string(r.status);
+    EXPECT_LE(r.iterations, 0) << planner;
+    EXPECT_NE(r.note.find("no configuration at the target"), std::string::npos) << r.note;
+  }
+}
+
 TEST(Planners, NoSolutionEndsWithAStatusNotASuccess) {
-  // the +x winch cable to this target must pass through the wall
+  // the +x winch cable to this target must pass through the wall: shown before any search
   const Scenario s = load_scenario(kData + "no_solution.json");
   for (const std::string planner : {"opt", "ompl"}) {
     PlanOptions opt;
     opt.planner = planner;
-    opt.optimizer.max_cpu_time = 5.0;
     const PlanResult r = solve(s, opt);
     EXPECT_FALSE(r.success) << planner;
-    EXPECT_TRUE(r.status == PlanStatus::kInfeasible || r.status == PlanStatus::kSolverFailed)
-        << planner << ": " << to_string(r.status);
-    EXPECT_LT(r.planning_time_s, 8.0) << planner;
+    EXPECT_EQ(r.status, PlanStatus::kInfeasibleTarget) << planner << ": " << to_string(r.status);
+    EXPECT_NE(r.note.find("ground cable 0 would pass within its planning radius"),
+              std::string::npos)
+        << r.note;
   }
 }
 

@@ -35,6 +35,9 @@ expect_bad("--failed-actuator: expected -1 (none) or an actuator 0..3 of this te
            plan --failed-actuator 9)
 expect_bad("--replan-period: expected seconds in (0, 60]" bench --replan-period 0
            --out ${OUT}/bad-flags)
+expect_bad("--replan-timing: expected one of fixed, wall, paused, got 'live'" plan
+           --replan-timing live)
+expect_bad("--cycle-budget: expected seconds in (0, 60], got 0" plan --cycle-budget 0)
 # outputs that cannot be written, found before planning
 expect_bad("--out /nonexistent-ctap/r.json: no folder /nonexistent-ctap" plan
            --out /nonexistent-ctap/r.json)

@@ -57,10 +57,11 @@ string(FIND "${out}" "start  [0.000, 0.000, 0.500]: infeasible" report)
 if(NOT rc EQUAL 2 OR at EQUAL -1 OR report EQUAL -1)
   message(FATAL_ERROR "ctap check infeasible_start.json: exit ${rc}\n${out}\n${err}")
 endif()
-# a target where no placement is found: doubtful, not bad input
+# a target no configuration can use (a low slab over it): check reports why, then exits 2
 execute_process(COMMAND ${CTAP} check ${DATA}/no_placement_at_target.json RESULT_VARIABLE rc
-                OUTPUT_VARIABLE out)
-string(FIND "${out}" "DOUBTFUL: no valid UAV placement found among 4000 seeded tries" at)
-if(NOT rc EQUAL 0 OR at EQUAL -1)
-  message(FATAL_ERROR "ctap check no_placement_at_target.json: exit ${rc}\n${out}")
+                OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(FIND "${out}" "infeasible (the UAVs' cables, each at its rating" at)
+string(FIND "${err}" "no_placement_at_target.json: target: infeasible: the UAVs' cables" line)
+if(NOT rc EQUAL 2 OR at EQUAL -1 OR line EQUAL -1)
+  message(FATAL_ERROR "ctap check no_placement_at_target.json: exit ${rc}\n${out}\n${err}")
 endif()

@@ -133,6 +133,42 @@ TEST(Scenario, ObstaclesMoveEachTheirOwnWay) {
   EXPECT_FALSE(realworld_scenario().obstacles_move());
 }
 
+// A target no configuration can use is shown to be so: under a low slab every UAV place is too
+// low for the cables to lift the platform; a winch cable through a box. The real-world target is
+// not.
+TEST(Placement, NoPlacementIsShownWhereNoneCanBe) {
+  const Scenario slab = load_scenario(kData + "no_placement_at_target.json");
+  const std::string why = why_no_placement(slab.robot, slab.obstacles, slab.target);
+  EXPECT_NE(why.find("lift at most"), std::string::npos) << why;
+  Scenario wall = realworld_scenario();
+  wall.target = wall.start + Vec3(0, -1.0, 0);
+  wall.obstacles = {Obstacle::cuboid({0.9, -0.4, 0.0}, {0.1, 0.2, 0.3})};
+  EXPECT_NE(why_no_placement(wall.robot, wall.obstacles, wall.target).find("ground cable 0"),
+            std::string::npos);
+  const Scenario open = realworld_scenario();
+  EXPECT_EQ(why_no_placement(open.robot, open.obstacles, open.target), "");
+  // a ceiling just over a low target: every UAV place below it is under the UAVs' minimum height
+  Scenario boxed = realworld_scenario();
+  boxed.obstacles = {Obstacle::cuboid({0.0, 0.0, 0.45}, {3.0, 3.0, 0.3})};
+  boxed.target = {0.0, 0.0, 0.35};
+  EXPECT_NE(why_no_placement(boxed.robot, boxed.obstacles, boxed.target).find("no place"),
+            std::string::npos);
+}
+
+// Sound: wherever a placement is found, none is claimed impossible (the validation scenes of the
+// selection seed, 64-box clutter, pole forests).
+TEST(Placement, NeverClaimedImpossibleWhereOneIsFound) {
+  std::vector<Scenario> cases = generate_validation_suite(60, 2).scenarios;
+  for (const Scenario& s : generate_clutter_suite(10, 64, 1).scenarios) cases.push_back(s);
+  int found = 0;
+  for (const Scenario& s : cases) {
+    if (!find_placement(s.robot, s.obstacles, s.target, 1, 400)) continue;
+    ++found;
+    EXPECT_EQ(why_no_placement(s.robot, s.obstacles, s.target), "") << s.name;
+  }
+  EXPECT_GT(found, 60);
+}
+
 TEST(Scenario, ConvexMeshObstacleParses) {
   const Scenario s = parse_scenario(R"({
     "obstacles": [{"vertices": [[0.5,0.5,0],[0.8,0.5,0],[0.5,0.8,0],[0.5,0.5,0.6]],

@@ -94,6 +94,21 @@ def test_bad_input_raises_value_error_with_the_command_line_message(tmp_path):
                                  "target": [0.5, 0.5, 0.8]})
 
 
+def test_replan_reports_its_resolves_against_the_clock():
+    d = ctap.realworld().to_dict()
+    d["obstacles"][0]["path"] = [{"t": 2.0, "offset": [0.0, 0.06, 0.0]}]
+    r = ctap.solve(d, planner="replan", replan_timing="fixed", cycle_budget=0.2)
+    assert r.success, r.status
+    assert r.replanning["timing"] == "fixed"
+    assert r.replanning["latency_s"] == pytest.approx(0.2)
+    assert r.replanning["resolves"] == len(r.replanning["each_compute_s"]) > 0
+    with pytest.raises(ValueError, match="^replan_timing: expected one of fixed, wall, paused"):
+        ctap.solve(d, planner="replan", replan_timing="live")
+    d["obstacles"][0]["path"].append({"t": 1.0, "offset": [0, 0, 0]})
+    with pytest.raises(ValueError, match=r"obstacles\[0\]\.path\[1\]\.t: expected a time after"):
+        ctap.Scenario.from_dict(d)
+
+
 def test_scenarios_round_trip_through_dicts():
     s = ctap.realworld()
     d = s.to_dict()

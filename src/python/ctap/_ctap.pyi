@@ -33,6 +33,7 @@ class Options(TypedDict, total=False):
     replan_period: float
     replan_horizon: float
     replan_timing: str
+    replan_obstacles: str
     cycle_budget: float
     sensor_noise: float
     failed_actuator: int
@@ -100,6 +101,8 @@ class Result:
     def cables(self) -> List[Dict[str, Any]]: ...
     @property
     def overload(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def replanning(self) -> Optional[Dict[str, Any]]: ...
     @property
     def initial_guess(self) -> str: ...
     @property
