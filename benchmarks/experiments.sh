@@ -31,7 +31,7 @@ for suite in dynamic dynamic-fast; do
   src=$suite
   [ "$suite" = dynamic-fast ] && src=out/realtime/dynamic-fast.json
   run "realtime/$suite" --suite "$src" --count 20 --seed 1 --planners opt,replan,marl
-  for variant in "--replan-timing paused" "--replan-timing wall" "--replan-obstacles timed"; do
+  for variant in "--replan-timing paused" "--replan-timing wall" "--replan-obstacles swept"; do
     # shellcheck disable=SC2086
     run "realtime/$suite-${variant##* }" --suite "$src" --count 20 --seed 1 --planners replan \
       $variant

@@ -27,10 +27,11 @@ struct ReplanOptions {
   // at cycle_budget of wall time (its iterate kept where feasible, else the previous plan);
   // "paused", the simulation waits for every solve.
   std::string timing = "fixed";
-  // How a re-solve sees a moving obstacle (replan_obstacle_names()): "swept", the box it sweeps
-  // over the horizon, static; "timed", moving on at the velocity seen, the re-solve's duration
-  // fixed and its intervals kept clear of where the obstacle is then (time-indexed).
-  std::string obstacles = "swept";
+  // How a re-solve sees a moving obstacle (replan_obstacle_names()): "timed", moving on at the
+  // velocity seen, the re-solve's duration fixed (the previous plan's rest, else half as long
+  // again) and each interval kept clear of where the obstacle is then (time-indexed); "swept",
+  // the box it sweeps over the horizon, static.
+  std::string obstacles = "timed";
   double cycle_budget = 0.1;  // [s] of compute per re-solve
 };
 

@@ -208,6 +208,9 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
   } else {
     status = PlanStatus::kInfeasibleTarget;
     const Vec3& p = scenario.target;
+    // the target against the obstacles that stay where they are (a moving one may have left by
+    // the time the robot arrives)
+    const bool moving = scenario.obstacles_move();
     if (!robot.workspace.contains(p)) {
       why << "the target is outside the platform's workspace";
     } else if (p.z() < robot.min_height_platform) {
@@ -215,6 +218,8 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
           << " m)";
     } else {
       for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
+        if (!scenario.obstacle_velocity.isZero() || scenario.obstacles[o].motion().moves())
+          continue;
         const double c = scenario.obstacles[o].distance(p) - robot.planning.platform;
         if (c < 0.0) {
           why << "the target is within the platform's planning radius of obstacle " << o
@@ -223,8 +228,8 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
         }
       }
       // no configuration there can pass the planning check (shown without a search: where the
-      // default placement passes, there is one)
-      if (why.str().empty() &&
+      // default placement passes, there is one; among static obstacles only)
+      if (why.str().empty() && !moving &&
           !check_configuration(robot, scenario.obstacles, {p, default_aerial_placement(robot, p)},
                                robot.planning)
                .valid())

@@ -92,5 +92,19 @@ TEST(Realtime, PausedTimingSwitchesAtOnce) {
   EXPECT_TRUE(r.success) << to_string(r.status) << " " << r.note;
 }
 
+// A box standing on the target at t = 0 blocks it only if it stays: one walking away leaves it
+// for the robot (planners check the target against the obstacles that stay).
+TEST(Realtime, ATargetBlockedOnlyAtTheStartIsNotInfeasible) {
+  Scenario s = realworld_scenario();
+  const Obstacle box = Obstacle::cuboid({0.9, -1.096, 0.0}, {0.3, 0.3, 1.5});
+  s.obstacles.push_back(box);
+  ASSERT_TRUE(infeasible_endpoints(s, "x").has_value());
+  EXPECT_EQ(infeasible_endpoints(s, "x")->status, PlanStatus::kInfeasibleTarget);
+  ObstacleMotion away;
+  away.velocity = Vec3(0.0, -0.4, 0.0);
+  s.obstacles.back() = box.moving(away);
+  EXPECT_FALSE(infeasible_endpoints(s, "x").has_value());
+}
+
 }  // namespace
 }  // namespace ctap
