@@ -1,6 +1,7 @@
 // The receding-horizon planner against the clock: re-solved plans take effect after their
 // latency, stitched to where the robot is by then; deterministic timing reproduces; a budget too
 // short for any re-solve keeps the robot on its plan.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -87,8 +88,16 @@ TEST(Realtime, ABudgetTooShortForAnyReSolveKeepsThePlan) {
 TEST(Realtime, PausedTimingSwitchesAtOnce) {
   const PlanResult r = solve(drifting_building(), replan("paused", 0.1));
   ASSERT_TRUE(r.replanning.has_value());
-  EXPECT_EQ(r.replanning->latency_s, 0.0);
-  EXPECT_EQ(r.replanning->late, 0);
+  const Replanning& p = *r.replanning;
+  EXPECT_EQ(p.latency_s, 0.0);
+  ASSERT_FALSE(p.switch_times_s.empty());
+  // every plan takes effect at the moment its re-solve was asked for: the robot is on a stale
+  // plan only after a re-solve that kept the previous one, until the next ask (0.5 s)
+  for (double t_switch : p.switch_times_s)
+    EXPECT_NE(std::find(p.asked_times_s.begin(), p.asked_times_s.end(), t_switch),
+              p.asked_times_s.end())
+        << t_switch;
+  EXPECT_LE(p.stale_s, p.kept * 0.5 + 1e-9);
   EXPECT_TRUE(r.success) << to_string(r.status) << " " << r.note;
 }
 
