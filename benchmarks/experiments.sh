@@ -3,7 +3,8 @@
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic realtime failure noise validation
-#                                        validation3uav oracle ablation kkt jobs timelimit clutter
+#                                        validation3uav teams mappo oracle ablation kkt jobs
+#                                        timelimit clutter
 #                                        coltrans forest forest-paper
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,6 +49,33 @@ if [ "$only" = all ] || [ "$only" = validation3uav ]; then
     --out out/validation-3uav.json 2>/dev/null
 fi
 run validation3uav --suite out/validation-3uav.json --planners opt,hybrid,marl
+# the teams trained by `ctap train --robot` (data/policy-3uav-3winch, data/policy-4uav-coltrans):
+# each on 100 of its validation scenes of seed 1: its policy (picked for the team) beside the guide
+# alone, following the platform route and heading for the target; the hybrid from each's rollout;
+# the optimizer
+for team in 3uav-3winch 4uav-coltrans; do
+  if [ "$only" = all ] || [ "$only" = teams ]; then
+    mkdir -p out/teams
+    "$ctap" suite --validation --robot "data/policy-$team/robot.json" --count 100 --seed 1 \
+      --out "out/teams/validation-$team.json" 2>/dev/null
+  fi
+  run "teams/$team" --suite "out/teams/validation-$team.json" --planners marl,guide,hybrid,opt
+  run "teams/$team-none" --suite "out/teams/validation-$team.json" --planners marl,guide \
+    --marl-route none
+  run "teams/$team-guide" --suite "out/teams/validation-$team.json" --planners hybrid \
+    --policy guide
+done
+# MATD3 against MAPPO on the paper's team (data/mappo): each algorithm's policy, and the guide
+# alone, on the paper suite and the validation suite
+for suite in paper validation; do
+  for policy in data/policy/policy.ctp data/mappo/recipe/policy.ctp data/mappo/ppo-lr/policy.ctp \
+    data/mappo/ppo-lr-wall/policy.ctp \
+    guide; do
+    name=$(echo "$policy" | sed 's#data/##; s#/policy.ctp##; s#/#-#g')
+    run "mappo/$suite-$name" --suite "$suite" --count 100 --seed 1 --planners marl \
+      --policy "$policy"
+  done
+done
 # the KKT solver inside Ipopt: MUMPS and LDL interleaved ten cases at a time (shards, then
 # merged), so that the machine's drift falls on both alike; then the paper run on both cores
 if [ "$only" = all ] || [ "$only" = kkt ]; then

@@ -28,7 +28,8 @@ install(TARGETS ctap_train_module LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ct
 # planner's tuning, the command line)
 set(ctap_private_headers model/json_reader.hpp model/yaml.hpp optim/kkt_solver.hpp
                          optim/multipliers.hpp optim/screening.hpp optim/warm_start.hpp
-                         optim/redundancy.hpp optim/knot_banded_matrix.hpp rl/matd3.hpp
+                         optim/redundancy.hpp optim/knot_banded_matrix.hpp rl/trainer.hpp rl/trainer_base.hpp
+                         rl/gae.hpp
                          rl/train_module.hpp)
 foreach(dir model sim render optim sampling rl planners api)
   file(GLOB headers RELATIVE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/src/${dir}/*.hpp)
@@ -37,10 +38,12 @@ foreach(dir model sim render optim sampling rl planners api)
     install(FILES ${PROJECT_SOURCE_DIR}/src/${h} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ctap/${dir})
   endforeach()
 endforeach()
-install(FILES ${PROJECT_SOURCE_DIR}/data/policy/policy.ctp
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy)
-install(FILES ${PROJECT_SOURCE_DIR}/data/policy-3uav/policy.ctp
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/policy-3uav)
+# every shipped policy (data/policy*/policy.ctp), one folder per team
+file(GLOB ctap_policies RELATIVE ${PROJECT_SOURCE_DIR}/data ${PROJECT_SOURCE_DIR}/data/policy*/policy.ctp)
+foreach(policy ${ctap_policies})
+  get_filename_component(team ${policy} DIRECTORY)
+  install(FILES ${PROJECT_SOURCE_DIR}/data/${policy} DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data/${team})
+endforeach()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/ctap/data)
 
 set(ctap_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/ctap)

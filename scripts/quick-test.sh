@@ -17,7 +17,8 @@ while [ $# -gt 0 ]; do
   shift
 done
 [ "$built" = 1 ] || scripts/setup.sh
-slow='^(Trainer\.LearnsObstacleFreeReaching|example\..*|cli\.viewer_in_a_browser|cli\.plan_video'
+slow='^(Trainer\.LearnsObstacleFreeReaching|Trainer\.TrainsAnyTeamWithEitherAlgorithm|example\..*'
+slow+='|cli\.viewer_in_a_browser|cli\.plan_video'
 slow+='|cli\.bench_mpirun_shards|cli\.bench_resume_after_kill|cli\.train_module|cli\.paper_suite_checks)$'
 if [ "$only_slow" = 1 ]; then
   exec ctest --test-dir build --output-on-failure -j"$(nproc)" -R "$slow" "$@"

@@ -32,7 +32,8 @@ add_executable(ctap_tests
 target_link_libraries(ctap_tests PRIVATE ctap_blas_first ctap::ctap ctap::render ctap::rl ctap::rl_trainer fcl nlohmann_json::nlohmann_json GTest::gtest_main ctap_warnings)
 target_compile_definitions(ctap_tests PRIVATE CTAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(ctap_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(ctap_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT CTAP_POLICY_DIR=${CMAKE_CURRENT_BINARY_DIR}/user-policies)
 
 # the command line, end to end (exit codes and messages)
 add_test(NAME cli.check_realworld COMMAND ctap check)
@@ -112,3 +113,10 @@ add_test(NAME cli.plan_video COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
 # (a target under a low ceiling: its placements exist, no way reaches them)
 add_test(NAME cli.plan_no_solution COMMAND ctap plan ${CMAKE_CURRENT_SOURCE_DIR}/data/low_ceiling.json --planner opt)
 set_tests_properties(cli.plan_no_solution PROPERTIES PASS_REGULAR_EXPRESSION "FAILURE \\((infeasible|solver_failed)\\)")
+
+# no test reads or writes the user's own trained policies (~/.local/share/ctap/policies)
+get_property(ctap_cli_tests DIRECTORY PROPERTY TESTS)
+foreach(t ${ctap_cli_tests})
+  set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT
+               CTAP_POLICY_DIR=${CMAKE_CURRENT_BINARY_DIR}/user-policies)
+endforeach()

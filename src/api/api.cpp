@@ -20,6 +20,7 @@
 #include "ctap/planners/opt_ompl.hpp"
 #include "ctap/planners/opt_route.hpp"
 #include "ctap/planners/replan.hpp"
+#include "ctap/rl/guide.hpp"
 #include "ctap/rl/rollout.hpp"
 #include "ctap/sampling/route.hpp"
 
@@ -52,7 +53,7 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
   if (options.planner == "replan")  // the learned rollout is its second warm start, if any
     return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), options.replan,
                                                options.learned, limit, options.seed);
-  if (options.planner == "marl") {
+  if (options.planner == "marl" || options.planner == "guide") {
     MarlPlanner::RouteMaker route;
     if (options.marl.route == "ompl")
       route = [sampler](const Scenario& s, const Deadline& deadline, double& seconds) {
@@ -61,7 +62,7 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
         return sampling::platform_route(s, o, &seconds);
       };
     return std::make_unique<MarlPlanner>(std::move(*policy), options.marl, options.learned, limit,
-                                         route, options.seed);
+                                         route, options.seed, options.planner);
   }
   return std::make_unique<HybridPlanner>(std::move(*policy), options.learned, options.hybrid,
                                          options.optimizer, sampler, limit);
@@ -75,18 +76,40 @@ std::string default_policy_path() {
 }
 
 std::vector<std::string> shipped_policy_paths() {
+  std::vector<std::string> paths;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(data_dir(), ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::filesystem::path p = entry.path() / "policy.ctp";
+    if (name.rfind("policy", 0) == 0 && std::filesystem::exists(p, ec)) paths.push_back(p.string());
+  }
+  std::sort(paths.begin(), paths.end());  // data/policy (the paper's team) first
+  return paths;
+}
+
+std::string user_policy_dir() {
+  if (const char* dir = std::getenv("CTAP_POLICY_DIR"); dir && *dir) return dir;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg)
+    return (std::filesystem::path(xdg) / "ctap" / "policies").string();
+  const char* home = std::getenv("HOME");
+  return (std::filesystem::path(home && *home ? home : ".") / ".local" / "share" / "ctap" /
+          "policies")
+      .string();
+}
+
+std::vector<std::string> policy_paths() {
   if (const char* env = std::getenv("CTAP_POLICY")) return {env};
   std::vector<std::string> paths;
-  for (const char* team : {"policy", "policy-3uav"}) {
-    const std::filesystem::path p = data_dir() / team / "policy.ctp";
-    std::error_code ec;
-    if (std::filesystem::exists(p, ec)) paths.push_back(p.string());
-  }
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(user_policy_dir(), ec))
+    if (entry.path().extension() == ".ctp") paths.push_back(entry.path().string());
+  std::sort(paths.begin(), paths.end());
+  for (std::string& p : shipped_policy_paths()) paths.push_back(std::move(p));
   return paths;
 }
 
 std::vector<std::string> planner_names() {
-  return {"auto", "opt", "opt-route", "opt-ompl", "ompl", "marl", "hybrid", "replan"};
+  return {"auto", "opt", "opt-route", "opt-ompl", "ompl", "marl", "guide", "hybrid", "replan"};
 }
 
 std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
@@ -104,26 +127,24 @@ std::unique_ptr<Planner> make_planner(const PlanOptions& options) {
   if (options.planner == "opt-ompl")
     return std::make_unique<OptOmplPlanner>(options.optimizer, sampler, limit);
   if (options.planner == "ompl") return std::make_unique<SamplingPlanner>(sampler, limit);
-  if (options.planner == "marl" || options.planner == "hybrid" || options.planner == "replan") {
-    const std::vector<std::string> shipped = shipped_policy_paths();
-    if (!options.learned.policy.empty() || shipped.size() < 2) {
-      const std::string path = !options.learned.policy.empty() ? options.learned.policy
-                               : shipped.empty()               ? default_policy_path()
-                                                               : shipped.front();
-      const bool have_policy = !options.learned.policy.empty() || std::ifstream(path).good();
-      if (options.planner != "replan" && !have_policy)
-        throw InputError(path +
-                         ": no trained policy here; train one with `ctap train` or give "
-                         "--policy FILE");
-      return learned_planner(options,
-                             have_policy ? std::optional(rl::load_policy(path)) : std::nullopt);
+  if (options.planner == "marl" || options.planner == "guide" || options.planner == "hybrid" ||
+      options.planner == "replan") {
+    const auto make = [options](rl::Policy policy) {
+      return learned_planner(options, std::move(policy));
+    };
+    if (options.learned.policy == "guide" || options.planner == "guide")
+      return std::make_unique<ByTeamPlanner>(
+          options.planner, make, [](const RobotParams& robot) { return guide_policy(robot); });
+    if (!options.learned.policy.empty()) return make(rl::load_policy(options.learned.policy));
+    const std::vector<std::string> paths = policy_paths();
+    if (paths.empty()) {
+      if (options.planner == "replan") return learned_planner(options, std::nullopt);
+      throw InputError(default_policy_path() +
+                       ": no trained policy here; train one with `ctap train` or give "
+                       "--policy FILE");
     }
-    auto by_team = std::make_unique<ByTeamPlanner>();
-    for (const std::string& path : shipped) {
-      rl::Policy policy = rl::load_policy(path);
-      std::unique_ptr<Planner> planner = learned_planner(options, policy);
-      by_team->add(std::move(policy), std::move(planner));
-    }
+    auto by_team = std::make_unique<ByTeamPlanner>(options.planner, make);
+    for (const std::string& path : paths) by_team->add(rl::load_policy(path));
     return by_team;
   }
   throw std::logic_error("make_planner: no planner '" + options.planner + "'");  // (validated)

@@ -42,9 +42,17 @@ PlanResult solve(const Scenario& scenario, const PlanOptions& options = {});
 // The shipped policy of the paper's team (data/policy/policy.ctp of the source tree or an
 // install; the environment variable CTAP_POLICY overrides).
 std::string default_policy_path();
-// Every shipped policy, one per team; without PlanOptions::learned.policy the learned planners
-// take the one trained for a scenario's team (the first when none is).
+// Every shipped policy (data/policy*/policy.ctp), one per team.
 std::vector<std::string> shipped_policy_paths();
+// Where `ctap train` installs the policies it trains: $CTAP_POLICY_DIR, else
+// $XDG_DATA_HOME/ctap/policies, else ~/.local/share/ctap/policies.
+std::string user_policy_dir();
+// The policies the learned planners choose from, the user's (*.ctp in user_policy_dir()) before
+// the shipped ones; CTAP_POLICY=FILE: that file alone. Without PlanOptions::learned.policy a
+// learned planner takes the one that fits a scenario's team best (trained for exactly its robot,
+// else for its cables and anchors, else for its agents and observations); learned.policy =
+// "guide": each team's guide alone, no network.
+std::vector<std::string> policy_paths();
 
 // Plans the scenario once with each planner, untimed, results discarded (at most 1 s each): a
 // process's first plan pays for faulting in code and heap pages, which would otherwise fall on

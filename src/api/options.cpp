@@ -132,7 +132,9 @@ std::vector<Option> options_of(PlanOptions& o) {
             "next avoiding those before); the one solved in the fewest iterations is kept",
             &o.route.ways),
       entry("learned.policy", "policy", "--policy",
-            "Learned planners: the policy file (default: the shipped one trained for the team)",
+            "Learned planners: the policy file, or guide (each team's hand-written guide alone, no "
+            "network); default: of the user's and the shipped policies, the one trained for "
+            "the team",
             &o.learned.policy),
       entry("learned.inflation", "marl_inflation", "--marl-inflation",
             "Learned planners: the agents see obstacles this many metres larger on every side",

@@ -136,6 +136,11 @@ struct SceneRanges {
   // the first box stands across the straight line from start to target (in the way)
   bool block_line = false;
   RobotParams robot;  // the team (default: the paper's two UAVs and two winches)
+  // every length above (and the generator's own offsets) in units of this [m per paper metre]
+  double length_scale = 1.0;
+  // These ranges for `robot`, every length scaled by its mean aerial cable length over the paper
+  // team's 1 m (a team on 0.5 m cables meets boxes, starts and targets half as large and far).
+  SceneRanges for_team(const RobotParams& robot) const;
 };
 // One case drawn from `rng`, or nullopt when no feasible start and target were found (draw again).
 std::optional<Scenario> scene_case(class Rng& rng, int index, const SceneRanges& ranges);

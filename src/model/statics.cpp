@@ -47,26 +47,32 @@ std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const 
   const int r = static_cast<int>(Eigen::FullPivLU<Matrix3X>(W).setThreshold(1e-10).rank());
   std::vector<Eigen::VectorXd> vertices;
   if (r == 0) return vertices;
-  // choose r free cables (columns of full rank); the others sit at a bound
+  // choose r free cables (columns of full rank); the others sit at a bound (every buffer made
+  // once: this runs at every quasi-static step of a team with many cables)
   std::vector<int> pick(m, 0);
   std::fill(pick.end() - r, pick.end(), 1);
+  std::vector<int> free_idx, fixed_idx;
+  free_idx.reserve(m);
+  fixed_idx.reserve(m);
+  Eigen::MatrixXd Wf(3, r);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(3, r);
+  Eigen::VectorXd t(m), tf(r);
   do {
-    std::vector<int> free_idx, fixed_idx;
+    free_idx.clear();
+    fixed_idx.clear();
     for (int k = 0; k < m; ++k) (pick[k] ? free_idx : fixed_idx).push_back(k);
-    Eigen::MatrixXd Wf(3, r);
     for (int c = 0; c < r; ++c) Wf.col(c) = W.col(free_idx[c]);
-    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Wf);
+    qr.compute(Wf);
     if (qr.rank() < r) continue;
     const int nfix = m - r;
     for (long mask = 0; mask < (1L << nfix); ++mask) {
-      Eigen::VectorXd t(m);
       Vec3 rhs = f;
       for (int c = 0; c < nfix; ++c) {
         const int k = fixed_idx[c];
         t[k] = (mask >> c) & 1 ? hi[k] : lo[k];
         rhs -= W.col(k) * t[k];
       }
-      const Eigen::VectorXd tf = qr.solve(rhs);
+      tf = qr.solve(rhs);
       if ((Wf * tf - rhs).norm() > kTol * (1.0 + rhs.norm())) continue;
       bool inside = true;
       for (int c = 0; c < r; ++c) {

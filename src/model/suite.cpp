@@ -181,7 +181,7 @@ std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
                     rng.uniform(r.size_lo.z(), r.size_hi.z()));
     Vec3 c;
     if (in_the_way) {
-      const double f = rng.uniform(0.3, 0.7), side = rng.uniform(-0.15, 0.15);
+      const double f = rng.uniform(0.3, 0.7), side = r.length_scale * rng.uniform(-0.15, 0.15);
       const Eigen::Vector2d d = (s.target - s.start).head<2>();
       const Eigen::Vector2d n = Eigen::Vector2d(-d.y(), d.x()).normalized();
       const Eigen::Vector2d xy = s.start.head<2>() + f * d + side * n;
@@ -197,7 +197,8 @@ std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
     for (int attempt = 0; attempt < 20; ++attempt) {
       s.obstacles.push_back(draw_box(r.block_line && b == 0));
       const bool clear_of_target =
-          !r.block_line || s.obstacles.back().distance(s.target) > robot.planning.platform + 0.1;
+          !r.block_line ||
+          s.obstacles.back().distance(s.target) > robot.planning.platform + 0.1 * r.length_scale;
       if (valid_start() && clear_of_target) break;
       s.obstacles.pop_back();
     }
@@ -213,7 +214,7 @@ std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
       const Vec3 dir(std::cos(psi), std::sin(psi), 0.0);
       const double reach = std::min(0.5 * size.x() / (std::abs(dir.x()) + 1e-12),
                                     0.5 * size.y() / (std::abs(dir.y()) + 1e-12));
-      s.target = c + (reach + rng.uniform(0.1, 0.7)) * dir;
+      s.target = c + (reach + r.length_scale * rng.uniform(0.1, 0.7)) * dir;
       s.target.z() = rng.uniform(r.target_z_lo, r.target_z_hi);
     } else {
       s.target = draw_target_anywhere();
@@ -223,8 +224,8 @@ std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
   std::snprintf(name, sizeof(name), "%s-%03d", r.name.c_str(), index);
   s.name = name;
   const double distance = (s.target - s.start).norm();
-  if (!robot.workspace.contains(s.target) || distance < std::max(0.3, r.target_lo) ||
-      distance > r.target_hi)
+  if (!robot.workspace.contains(s.target) ||
+      distance < std::max(0.3 * r.length_scale, r.target_lo) || distance > r.target_hi)
     return std::nullopt;
   if (r.block_line && footprint_distance(s.obstacles.front().bottom_center(), s.start, s.target) >
                           0.5 * s.obstacles.front().size().head<2>().norm())
@@ -236,6 +237,22 @@ std::optional<Scenario> scene_case(Rng& rng, int index, const SceneRanges& r) {
     return std::nullopt;
   }
   return s;
+}
+
+SceneRanges SceneRanges::for_team(const RobotParams& team) const {
+  SceneRanges r = *this;
+  r.robot = team;
+  double mean = 0.0;
+  for (double l : team.aerial_cable_lengths) mean += l / team.n_aerial();
+  const double k = team.n_aerial() > 0 ? mean / 1.0 : 1.0;  // the paper team's cables: 1 m
+  if (k == 1.0) return r;
+  r.length_scale *= k;
+  r.size_lo *= k;
+  r.size_hi *= k;
+  for (double* x : {&r.box_radius, &r.start_radius, &r.start_z_lo, &r.start_z_hi, &r.target_lo,
+                    &r.target_hi, &r.target_z_lo, &r.target_z_hi})
+    *x *= k;
+  return r;
 }
 
 SceneRanges validation_ranges() {
@@ -257,8 +274,7 @@ Suite generate_validation_suite(int count, std::uint64_t seed, const RobotParams
   check_count(count, "validation");
   Suite suite;
   suite.name = "validation";
-  SceneRanges ranges = validation_ranges();
-  ranges.robot = robot;
+  const SceneRanges ranges = validation_ranges().for_team(robot);
   for (std::uint64_t attempt = 0; static_cast<int>(suite.scenarios.size()) < count; ++attempt) {
     if (stop_requested()) throw Interrupted(suite.name + " suite: stopped");
     if (attempt > 1000u * static_cast<std::uint64_t>(count) + 1000u)

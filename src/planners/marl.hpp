@@ -33,16 +33,19 @@ class MarlPlanner : public Planner {
   using RouteMaker =
       std::function<std::vector<Vec3>(const Scenario&, const Deadline&, double& seconds)>;
   // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none);
-  // `route`: unset, no route; `seed`: of plan()'s rollout (solve() takes the simulation's)
+  // `route`: unset, no route; `seed`: of plan()'s rollout (solve() takes the simulation's);
+  // `name`: what results call it ("guide" for the guide alone)
   MarlPlanner(rl::Policy policy, MarlOptions options, LearnedOptions learned,
-              double time_limit_s = 0.0, RouteMaker route = nullptr, std::uint64_t seed = 1)
+              double time_limit_s = 0.0, RouteMaker route = nullptr, std::uint64_t seed = 1,
+              std::string name = "marl")
       : policy_(std::move(policy)),
         options_(std::move(options)),
         learned_(std::move(learned)),
         time_limit_s_(time_limit_s),
         route_(std::move(route)),
-        seed_(seed) {}
-  std::string name() const override { return "marl"; }
+        seed_(seed),
+        name_(std::move(name)) {}
+  std::string name() const override { return name_; }
   // The agents rolled out in the quasi-static model, without noise: what they would do.
   PlanOutcome plan(const Scenario& scenario) override;
   PlanResult solve(const Scenario& scenario, const SimOptions& sim) override;
@@ -57,6 +60,7 @@ class MarlPlanner : public Planner {
   double time_limit_s_;
   RouteMaker route_;
   std::uint64_t seed_;
+  std::string name_;
 };
 
 }  // namespace ctap

@@ -597,7 +597,13 @@ PYBIND11_MODULE(_ctap, m) {
   m.def("planner_names", &planner_names);
   m.def("default_policy_path", &default_policy_path);
   m.def("shipped_policy_paths", &shipped_policy_paths,
-        "Every shipped policy, one per team; the learned planners take a scenario's team's");
+        "Every shipped policy (data/policy*/policy.ctp), one per team");
+  m.def("user_policy_dir", &user_policy_dir,
+        "Where `ctap train` installs its policies ($CTAP_POLICY_DIR, else "
+        "$XDG_DATA_HOME/ctap/policies, else ~/.local/share/ctap/policies)");
+  m.def("policy_paths", &policy_paths,
+        "The policies the learned planners choose from (the user's first, then the shipped "
+        "ones); each scenario takes the one that fits its team best");
 
   m.def(
       "options",

@@ -5,9 +5,9 @@ add_library(ctap::rl ALIAS ctap_rl)
 find_package(Threads REQUIRED)
 target_link_libraries(ctap_rl PUBLIC ctap::sim Threads::Threads PRIVATE ctap_warnings)
 
-# ctap_rl_trainer: MATD3 training (libtorch, private to this target)
+# ctap_rl_trainer: MATD3 and MAPPO training (libtorch, private to this target)
 find_package(Torch REQUIRED)
-add_library(ctap_rl_trainer matd3.cpp)
+add_library(ctap_rl_trainer trainer.cpp matd3.cpp mappo.cpp)
 add_library(ctap::rl_trainer ALIAS ctap_rl_trainer)
 target_link_libraries(ctap_rl_trainer PUBLIC ctap::rl PRIVATE ctap::render ${TORCH_LIBRARIES} ctap_warnings)
 

@@ -10,6 +10,7 @@
 #include "ctap/model/geometry.hpp"
 #include "ctap/model/scenario.hpp"
 #include "ctap/rl/env.hpp"
+#include "ctap/rl/policy.hpp"
 
 namespace ctap {
 
@@ -226,6 +227,28 @@ Eigen::VectorXf residual_action(const RobotParams& robot, const ObservationLayou
           static_cast<float>(config.residual_scale) * residual.cwiseMax(-1.0f).cwiseMin(1.0f))
       .cwiseMax(-1.0f)
       .cwiseMin(1.0f);
+}
+
+rl::Policy guide_policy(const RobotParams& robot, const GuideConfig& config) {
+  const ObservationLayout layout;
+  const int obs = observation_size_for(robot, layout);
+  rl::Policy p;
+  auto add = [&](const std::string& name, int actions) {
+    rl::Mlp zero;  // one layer, all zero: tanh(0) = 0, no correction
+    zero.weights.push_back(Eigen::MatrixXf::Zero(actions, obs));
+    zero.biases.push_back(Eigen::VectorXf::Zero(actions));
+    p.agents.push_back(name);
+    p.actors.push_back(std::move(zero));
+  };
+  for (int i = 0; i < robot.n_aerial(); ++i) add("aerial_" + std::to_string(i), 3);
+  if (robot.n_ground() > 0) add("ground", robot.n_ground());
+  p.header["observation"] = layout.to_json();
+  p.header["guide"] = config.to_json();
+  p.header["n_aerial"] = robot.n_aerial();
+  p.header["n_ground"] = robot.n_ground();
+  p.header["robot"] = to_json(robot);
+  p.header["training"] = {{"guide_only", true}};
+  return p;
 }
 
 }  // namespace ctap

@@ -22,6 +22,9 @@
 namespace ctap {
 
 struct ObservationLayout;
+namespace rl {
+struct Policy;
+}
 
 struct GuideConfig {
   double speed = 0.15;        // [m/s] the platform's speed toward the target
@@ -58,5 +61,10 @@ Eigen::VectorXf guide_action(const RobotParams& robot, const ObservationLayout& 
 Eigen::VectorXf residual_action(const RobotParams& robot, const ObservationLayout& layout,
                                 const GuideConfig& config, const Eigen::VectorXf& observation,
                                 int agent, const Eigen::VectorXf& residual);
+
+// The guide alone as a policy for `robot`'s team (observation layout 2, the 4 nearest boxes):
+// every agent's network outputs zero, so each agent acts as its guide. The hand-written baseline
+// beside the learned policies (`--policy guide`).
+rl::Policy guide_policy(const RobotParams& robot, const GuideConfig& config = {});
 
 }  // namespace ctap

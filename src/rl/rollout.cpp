@@ -2,24 +2,60 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "ctap/model/configuration.hpp"
 #include "ctap/model/lower_bound.hpp"
+#include "ctap/model/scenario.hpp"
 #include "ctap/rl/team.hpp"
 
 namespace ctap::rl {
 
 namespace {
 
-std::string team_mismatch(const Policy& policy, const MultiAgentEnv& env) {
+// "2 UAVs on 1 m cables + 2 winches", "4 UAVs on 0.5 m cables, no winches"
+std::string describe(int n_aerial, int n_ground, const std::vector<double>& lengths) {
+  std::string s = std::to_string(n_aerial) + (n_aerial == 1 ? " UAV" : " UAVs");
+  if (!lengths.empty()) {
+    const auto [lo, hi] = std::minmax_element(lengths.begin(), lengths.end());
+    char buf[64];
+    if (*hi - *lo < 1e-9)
+      std::snprintf(buf, sizeof(buf), " on %g m cables", *lo);
+    else
+      std::snprintf(buf, sizeof(buf), " on %g-%g m cables", *lo, *hi);
+    s += buf;
+  }
+  if (n_ground == 0) return s + ", no winches";
+  return s + " + " + std::to_string(n_ground) + (n_ground == 1 ? " winch" : " winches");
+}
+
+// the team a policy was trained for, as its header says
+std::string policy_team(const Policy& policy) {
+  const nlohmann::json& h = policy.header;
+  if (h.contains("robot") && h["robot"].contains("aerial_cable_lengths")) {
+    const std::vector<double> lengths = h["robot"]["aerial_cable_lengths"];
+    const int ground = h["robot"].contains("ground_anchors")
+                           ? static_cast<int>(h["robot"]["ground_anchors"].size())
+                           : 2;
+    return describe(static_cast<int>(lengths.size()), ground, lengths);
+  }
+  const int aerial = h.value("n_aerial", 2), ground = h.value("n_ground", 2);
+  return describe(aerial, ground, {});
+}
+
+std::string team_mismatch(const Policy& policy, const MultiAgentEnv& env,
+                          const RobotParams& robot) {
   if (policy.observation_size() == env.observation_size() &&
       static_cast<int>(policy.actors.size()) == env.num_agents())
     return "";
-  return "policy: expects " + std::to_string(policy.actors.size()) + " agents with " +
-         std::to_string(policy.observation_size()) + " observations; this robot has " +
-         std::to_string(env.num_agents()) + " agents with " +
-         std::to_string(env.observation_size());
+  return "policy: trained for " + policy_team(policy) + " (" +
+         std::to_string(policy.actors.size()) + " agents observing " +
+         std::to_string(policy.observation_size()) + " values); this scenario's team is " +
+         describe(robot.n_aerial(), robot.n_ground(), robot.aerial_cable_lengths) + " (" +
+         std::to_string(env.num_agents()) + " agents observing " +
+         std::to_string(env.observation_size()) +
+         "); train one for it with `ctap train --robot FILE`";
 }
 
 }  // namespace
@@ -39,7 +75,18 @@ void configure_for(const Policy& policy, EnvConfig& config) {
 std::string team_mismatch(const Policy& policy, const RobotParams& robot) {
   EnvConfig config;
   config.observation = observation_layout(policy);
-  return team_mismatch(policy, MultiAgentEnv(robot, config));
+  return team_mismatch(policy, MultiAgentEnv(robot, config), robot);
+}
+
+int team_fit(const Policy& policy, const RobotParams& robot) {
+  if (!team_mismatch(policy, robot).empty()) return -1;
+  if (!policy.header.contains("robot")) return 0;
+  const nlohmann::json& trained = policy.header["robot"];
+  const nlohmann::json here = to_json(robot);
+  if (trained == here) return 2;
+  for (const char* key : {"aerial_cable_lengths", "ground_anchors"})
+    if (trained.value(key, nlohmann::json()) != here.value(key, nlohmann::json())) return 0;
+  return 1;
 }
 
 std::optional<Trajectory> straight_handover(const Scenario& scenario, const Configuration& q,
@@ -89,7 +136,8 @@ Rollout rollout(const Policy& policy, const Scenario& scenario, const EnvConfig&
   configure_for(policy, config);
   config.guided = false;  // the agents compute their guides themselves (the team)
   MultiAgentEnv env(scenario.robot, config);
-  if (const std::string why = team_mismatch(policy, env); !why.empty()) throw InputError(why);
+  if (const std::string why = team_mismatch(policy, env, scenario.robot); !why.empty())
+    throw InputError(why);
   DecentralizedTeam team(policy, threaded, scenario.robot);
   Rollout r;
   r.trajectory = Trajectory::for_robot(scenario.robot);

@@ -34,6 +34,9 @@ void configure_for(const Policy& policy, EnvConfig& config);
 // Why `policy` cannot drive this robot's team (its agents or observations differ: the policy was
 // trained for another team), naming both; empty when it can.
 std::string team_mismatch(const Policy& policy, const RobotParams& robot);
+// How well `policy` fits this robot: -1 it cannot drive it (team_mismatch), 0 the same agents and
+// observations, 1 also the same cables and winch anchors, 2 trained for exactly this robot.
+int team_fit(const Policy& policy, const RobotParams& robot);
 
 // (the environment observes in the policy's layout; throws InputError with team_mismatch's
 // reason when the policy does not fit)

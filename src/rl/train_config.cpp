@@ -17,6 +17,7 @@ using nlohmann::json;
 json TrainConfig::to_json() const {
   json j;
   j["seed"] = seed;
+  j["algorithm"] = algorithm;
   j["hidden"] = hidden;
   j["negative_slope"] = negative_slope;
   j["actor_lr"] = actor_lr;
@@ -58,6 +59,13 @@ json TrainConfig::to_json() const {
   j["actor_start_steps"] = actor_start_steps;
   j["residual_penalty"] = residual_penalty;
   j["robot"] = ctap::to_json(robot);
+  j["ppo_rollout"] = ppo_rollout;
+  j["ppo_epochs"] = ppo_epochs;
+  j["ppo_minibatch"] = ppo_minibatch;
+  j["ppo_clip"] = ppo_clip;
+  j["gae_lambda"] = gae_lambda;
+  j["entropy_coef"] = entropy_coef;
+  j["max_grad_norm"] = max_grad_norm;
   j["reward"] = {{"goal", reward.goal},
                  {"collision", reward.collision},
                  {"coordination", reward.coordination},
@@ -130,6 +138,14 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   for (const auto& [k, v] : j.items())
     if (!defaults.contains(k)) throw InputError(source + ": " + k + ": unknown key");
   read_key(j, "seed", c.seed, source);
+  read_key(j, "algorithm", c.algorithm, source);
+  read_key(j, "ppo_rollout", c.ppo_rollout, source);
+  read_key(j, "ppo_epochs", c.ppo_epochs, source);
+  read_key(j, "ppo_minibatch", c.ppo_minibatch, source);
+  read_key(j, "ppo_clip", c.ppo_clip, source);
+  read_key(j, "gae_lambda", c.gae_lambda, source);
+  read_key(j, "entropy_coef", c.entropy_coef, source);
+  read_key(j, "max_grad_norm", c.max_grad_norm, source);
   read_key(j, "hidden", c.hidden, source);
   read_key(j, "negative_slope", c.negative_slope, source);
   read_key(j, "actor_lr", c.actor_lr, source);
@@ -203,6 +219,18 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
             std::all_of(c.hidden.begin(), c.hidden.end(), [](int h) { return h > 0; }),
         "hidden", "a non-empty list of positive layer widths");
   check(c.batch > 0, "batch", "a positive batch size");
+  check(c.algorithm == "matd3" || c.algorithm == "mappo", "algorithm", "\"matd3\" or \"mappo\"");
+  check(c.ppo_rollout >= 1 && c.ppo_rollout <= 100000, "ppo_rollout",
+        "1 to 100,000 transitions per environment");
+  check(c.ppo_epochs >= 1 && c.ppo_epochs <= 100, "ppo_epochs", "1 to 100 passes");
+  check(c.ppo_minibatch >= 1 && c.ppo_minibatch <= 1000000, "ppo_minibatch",
+        "a minibatch of 1 to 1,000,000 transitions");
+  check(c.ppo_clip > 0 && c.ppo_clip < 1, "ppo_clip", "a clip ratio in (0, 1)");
+  check(c.gae_lambda >= 0 && c.gae_lambda <= 1, "gae_lambda", "a value in [0, 1]");
+  check(c.entropy_coef >= 0, "entropy_coef", "a non-negative weight");
+  check(c.max_grad_norm > 0, "max_grad_norm", "a positive gradient norm");
+  check(c.exploration_noise > 0 || c.algorithm != "mappo", "exploration_noise",
+        "a positive initial standard deviation for mappo");
   check(c.backend == "mujoco" || c.backend == "quasi_static", "backend",
         "\"mujoco\" or \"quasi_static\"");
   check(c.envs > 0, "envs", "a positive number of environments");
@@ -230,6 +258,36 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
   check(c.buffer_size <= 10000000, "buffer_size", "at most 10,000,000 transitions");
   check(c.eval_episodes >= 0 && c.eval_episodes <= 100000, "eval_episodes",
         "0 to 100,000 episodes");
+  return c;
+}
+
+TrainConfig TrainConfig::recipe(const RobotParams& robot) {
+  TrainConfig c;
+  c.guided = true;
+  c.guide.residual_scale = 0.3;
+  c.hidden = {128, 128};
+  c.actor_lr = 3e-5;
+  c.critic_lr = 1e-3;
+  c.gamma = 0.97;
+  c.exploration_noise = 0.3;
+  c.exploration_noise_final = 0.1;
+  c.updates_per_step = 0.25;
+  c.total_steps = 400000;
+  c.warmup_steps = 10000;
+  c.actor_start_steps = 60000;
+  c.residual_penalty = 5.0;
+  c.phase1 = 0.01;
+  c.phase2 = 0.02;
+  c.curriculum_start = {0.5, 0.5, 1.0};
+  c.backend = "quasi_static";
+  c.eval_every = 50000;
+  c.eval_episodes = 40;
+  c.eval_seed = 2;
+  c.keep_snapshots = true;
+  c.checkpoint_every = 25000;
+  c.reward.collision_penalty = 20;
+  c.reward.collision_margin = 0.02;
+  c.robot = robot;
   return c;
 }
 

@@ -16,6 +16,9 @@ namespace ctap::rl {
 // leaky-ReLU MLPs with tanh output, phases, curriculum), ours where it does not.
 struct TrainConfig {
   std::uint64_t seed = 1;
+  // "matd3" (off-policy, a replay buffer: the paper's choice) or "mappo" (on-policy: a clipped
+  // surrogate, GAE, a centralized value function per agent; the keys ppo_* and gae_lambda)
+  std::string algorithm = "matd3";
   std::vector<int> hidden{128, 128, 128};  // paper: 3 x 256; narrower fits this 2-core budget
   float negative_slope = 0.01f;
   double actor_lr = 1e-3, critic_lr = 1e-4;  // paper
@@ -70,6 +73,21 @@ struct TrainConfig {
   // the team trained for, as a scenario's "robot" (default: the paper's two UAVs and two
   // winches); a team without winches has no winch agent
   RobotParams robot;
+  // MAPPO: each iteration collects ppo_rollout transitions per environment, then runs ppo_epochs
+  // passes over them in minibatches of ppo_minibatch; the Gaussian policy's standard deviation
+  // starts at exploration_noise and is learned; actor_lr and critic_lr as for MATD3
+  int ppo_rollout = 256;
+  int ppo_epochs = 5;
+  int ppo_minibatch = 512;
+  double ppo_clip = 0.2;
+  double gae_lambda = 0.95;
+  double entropy_coef = 0.0;
+  double max_grad_norm = 0.5;
+
+  // The recipe the shipped policies were trained with, for `robot`'s team: a residual policy
+  // (guide + 0.3 x network, 2 x 128) trained 400,000 steps in the quasi-static environment, the
+  // critics alone for the first 60,000. What `ctap train` runs without --config.
+  static TrainConfig recipe(const RobotParams& robot);
 
   nlohmann::json to_json() const;
   // Strict: unknown keys and wrong types are InputError naming `source` and the key.

@@ -2,7 +2,7 @@
 // mapped only into a process that trains: planning, checking and benchmarking start without it.
 #include "ctap/rl/train_module.hpp"
 
-#include "ctap/rl/matd3.hpp"
+#include "ctap/rl/trainer.hpp"
 
 extern "C" void ctap_train_entry(const ctap::rl::TrainConfig* config, const char* out_dir,
                                  int resume, const ctap::rl::TrainProgressFn* progress) {

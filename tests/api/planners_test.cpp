@@ -375,7 +375,7 @@ TEST(Planners, InfeasibleStartOrTargetEndsAtOnceWithTheReason) {
 // A team the shipped policy was not trained for (3 UAVs + 3 winches): the hybrid falls back to the
 // sampling seed and says why; the learned planner alone is bad input naming both teams.
 TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
-  const Scenario s = load_scenario(kData + "team_3_3.json");
+  const Scenario s = load_scenario(kData + "team_3_2.json");  // no policy for 3 UAVs + 2 winches
   PlanOptions o;
   o.planner = "hybrid";
   const PlanResult r = solve(s, o);
@@ -388,24 +388,30 @@ TEST(Planners, HybridOnAnotherTeamFallsBackToTheSamplingSeed) {
     solve(s, o);
     ADD_FAILURE() << "marl planned for a team its policy was not trained for";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("this robot has"), std::string::npos) << e.what();
+    EXPECT_NE(
+        std::string(e.what()).find("this scenario's team is 3 UAVs on 1 m cables + 2 winches"),
+        std::string::npos)
+        << e.what();
   }
 }
 
-// Three UAVs without winches: the learned planners take the policy shipped for that team
-// (data/policy-3uav/) and reach the target, judged in simulation; the hybrid starts from its
-// rollout, not from the sampling seed.
+// Three UAVs without winches, and three UAVs with three winches: the learned planners take the
+// policy shipped for each team (data/policy-3uav/, data/policy-3uav-3winch/) and reach the
+// target, judged in simulation; the hybrid starts from its rollout, not from the sampling seed.
 TEST(Planners, LearnedPlannersTakeThePolicyOfTheScenariosTeam) {
-  ASSERT_EQ(shipped_policy_paths().size(), 2u);
-  const Scenario s = load_scenario(kData + "team_3_0.json");
+  ASSERT_EQ(shipped_policy_paths().size(), 4u);
   PlanOptions o;
-  o.planner = "marl";
-  expect_judged_success(solve(s, o), s);
-  o.planner = "hybrid";
-  const PlanResult r = solve(s, o);
-  expect_judged_success(r, s);
-  EXPECT_EQ(r.guess, Guess::kRollout);
-  EXPECT_TRUE(r.fell_back_from.empty());
+  for (const char* file : {"team_3_0.json", "team_3_3.json"}) {
+    SCOPED_TRACE(file);
+    const Scenario s = load_scenario(kData + file);
+    o.planner = "marl";
+    expect_judged_success(solve(s, o), s);
+    o.planner = "hybrid";
+    const PlanResult r = solve(s, o);
+    expect_judged_success(r, s);
+    EXPECT_EQ(r.guess, Guess::kRollout);
+    EXPECT_TRUE(r.fell_back_from.empty());
+  }
   // the paper's team still gets the paper's policy
   const Scenario paper = generate_paper_suite(3, 1).scenarios[1];
   o.planner = "marl";

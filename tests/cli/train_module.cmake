@@ -11,7 +11,8 @@ set(dir ${OUT}/train-module)
 file(REMOVE_RECURSE ${dir})
 file(MAKE_DIRECTORY ${dir})
 file(WRITE ${dir}/config.json "{\"total_steps\": 200}\n")
-execute_process(COMMAND ${CTAP} train --config ${dir}/config.json --out ${dir}/run
+execute_process(COMMAND ${CTAP} train --config ${dir}/config.json --out ${dir}/run --no-install
+                        --validate 0
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0 OR NOT EXISTS ${dir}/run/policy.ctp)
   message(FATAL_ERROR "ctap train failed (${rc}): ${err}")
@@ -21,4 +22,29 @@ execute_process(COMMAND ${CTAP} train --resume ${dir}/empty --config ${dir}/conf
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR NOT err MATCHES "no checkpoint to resume from")
   message(FATAL_ERROR "resume without a checkpoint: expected exit 2 with the reason, got ${rc}: ${err}")
+endif()
+
+# one command for a team: --robot takes a robot object (or a scenario), MAPPO by --algorithm; the
+# policy is installed where the learned planners look (CTAP_POLICY_DIR here, not the user's
+# home) and judged on the team's validation scenes beside its guide
+file(WRITE ${dir}/robot.json "{\"aerial_cable_lengths\": [1, 1, 1], \"ground_anchors\": []}\n")
+file(REMOVE_RECURSE ${dir}/installed)
+execute_process(COMMAND ${CMAKE_COMMAND} -E env CTAP_POLICY_DIR=${dir}/installed
+                        ${CTAP} train --robot ${dir}/robot.json --algorithm mappo --steps 1000
+                        --validate 2 --out ${dir}/team
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(GLOB installed ${dir}/installed/3uav-1m-*.ctp)
+if(NOT rc EQUAL 0 OR NOT installed OR NOT out MATCHES "installed: .*3uav-1m-"
+   OR NOT out MATCHES "\\| marl, the guide alone, heading for the target \\| [0-2]/2 \\|"
+   OR NOT EXISTS ${dir}/team/validation.md)
+  message(FATAL_ERROR "ctap train --robot failed (${rc}): ${out}\n${err}")
+endif()
+file(READ ${dir}/team/config.json cfg)
+if(NOT cfg MATCHES "\"algorithm\": \"mappo\"" OR NOT cfg MATCHES "\"guided\": true")
+  message(FATAL_ERROR "ctap train --robot: not the recipe with MAPPO:\n${cfg}")
+endif()
+execute_process(COMMAND ${CTAP} train --robot ${dir}/missing.json --out ${dir}/none
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "missing.json")
+  message(FATAL_ERROR "ctap train --robot with a missing file: expected exit 2 naming it, got ${rc}: ${err}")
 endif()

@@ -414,3 +414,13 @@ def test_the_docs_name_every_option():
 def test_the_version_is_the_command_lines():
     out = subprocess.run([CTAP_EXE, "--version"], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "ctap " + ctap.__version__
+
+
+def test_the_guide_alone_drives_any_team_and_a_policy_for_another_team_is_refused():
+    s = ctap.load_scenario(os.path.join(SOURCE, "tests", "data", "team_3_3.json"))
+    r = ctap.solve(s, planner="marl", policy="guide", marl_route="none")
+    assert len(r.trajectory) > 1 and r.planner == "marl"
+    paper = os.path.join(SOURCE, "data", "policy", "policy.ctp")
+    with pytest.raises(ValueError, match="trained for 2 UAVs .* team is 3 UAVs on 1 m cables"):
+        ctap.solve(s, planner="marl", policy=paper)
+    assert ctap.policy_paths()[-len(ctap.shipped_policy_paths()):] == ctap.shipped_policy_paths()

@@ -5,11 +5,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ctap/api/api.hpp"
 #include "ctap/model/random.hpp"
 #include "ctap/model/scenario.hpp"
-#include "ctap/rl/matd3.hpp"
+#include "ctap/rl/guide.hpp"
 #include "ctap/rl/rollout.hpp"
 #include "ctap/rl/team.hpp"
+#include "ctap/rl/trainer.hpp"
 
 namespace ctap::rl {
 namespace {
@@ -164,6 +166,91 @@ TEST(Team, MismatchedPolicyIsBadInput) {
   s.start_aerial = default_aerial_placement(s.robot, s.start);
   EXPECT_THROW(rollout(random_policy(RobotParams{}, {32, 32}, 6), s, EnvConfig{}, false, 1),
                InputError);
+}
+
+// coltrans-planning's four UAVs on 0.5 m cables
+RobotParams coltrans_team() {
+  const std::string path = std::string(CTAP_SOURCE_DIR) + "/data/policy-4uav-coltrans/robot.json";
+  return robot_from_json(parse_json_text(read_text_file(path), path), path, "");
+}
+
+// A policy trained for another team is refused with both teams named, and the way to get one.
+TEST(Team, APolicyForAnotherTeamIsRefusedNamingBothTeams) {
+  const Scenario s = load_scenario(std::string(CTAP_SOURCE_DIR) + "/tests/data/team_3_3.json");
+  PlanOptions o;
+  o.planner = "marl";
+  o.learned.policy = std::string(CTAP_SOURCE_DIR) + "/data/policy/policy.ctp";
+  try {
+    solve(s, o);
+    FAIL() << "the paper team's policy drove a 3 + 3 team";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("trained for 2 UAVs + 2 winches"), std::string::npos) << what;
+    EXPECT_NE(what.find("team is 3 UAVs on 1 m cables + 3 winches"), std::string::npos) << what;
+    EXPECT_NE(what.find("ctap train --robot"), std::string::npos) << what;
+  }
+}
+
+// The guide alone as a policy: every agent's decision is its guide's, for any team.
+TEST(Team, GuidePolicyActsAsItsGuide) {
+  const RobotParams robot = coltrans_team();
+  const Suite cases = generate_validation_suite(3, 2, robot);
+  const GuideConfig guide;
+  const Policy p = guide_policy(robot, guide);
+  EXPECT_EQ(team_fit(p, robot), 2);
+  DecentralizedTeam team(p, false, robot);
+  EnvConfig config;
+  configure_for(p, config);
+  for (const Scenario& s : cases.scenarios) {
+    MultiAgentEnv env(robot, config);
+    const std::vector<Eigen::VectorXf> obs = env.reset(s, 1);
+    const std::vector<Eigen::VectorXf> acts = team.act(obs);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_TRUE(acts[i].isApprox(guide_action(robot, config.observation, guide, obs[i], i)));
+  }
+}
+
+// How well a policy fits: its exact robot, then its cables and anchors, then its agents.
+TEST(Team, FitPrefersThePolicyTrainedForTheRobot) {
+  const RobotParams robot = coltrans_team();
+  const Policy p = guide_policy(robot);
+  EXPECT_EQ(team_fit(p, robot), 2);
+  RobotParams heavier = robot;
+  heavier.platform_mass *= 2;
+  EXPECT_EQ(team_fit(p, heavier), 1);
+  RobotParams longer = robot;
+  longer.aerial_cable_lengths = {1, 1, 1, 1};
+  EXPECT_EQ(team_fit(p, longer), 0);
+  EXPECT_EQ(team_fit(p, RobotParams{}), -1);
+  Policy untold = p;
+  untold.header.erase("robot");
+  EXPECT_EQ(team_fit(untold, robot), 0);
+}
+
+// The learned planners look in the user's policy folder before the shipped ones, and take for
+// each scenario the policy that fits its team best.
+TEST(Team, LearnedPlannersTakeTheUsersPolicyForItsTeam) {
+  const auto dir = std::filesystem::temp_directory_path() / "ctap_user_policies";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const char* before = std::getenv("CTAP_POLICY_DIR");
+  const std::string saved = before ? before : "";
+  setenv("CTAP_POLICY_DIR", dir.c_str(), 1);
+  const RobotParams robot = coltrans_team();
+  save_policy(guide_policy(robot), (dir / "4uav.ctp").string());
+  const std::vector<std::string> paths = policy_paths();
+  ASSERT_GE(paths.size(), 3u);
+  EXPECT_EQ(paths.front(), (dir / "4uav.ctp").string());
+  const Suite cases = generate_validation_suite(1, 2, robot);
+  PlanOptions o;
+  o.planner = "marl";
+  o.marl.route = "none";
+  const PlanResult r = solve(cases.scenarios[0], o);  // (the shipped policies do not fit)
+  EXPECT_GT(r.trajectory.size(), 1);
+  if (before)
+    setenv("CTAP_POLICY_DIR", saved.c_str(), 1);
+  else
+    unsetenv("CTAP_POLICY_DIR");
 }
 
 TEST(Team, RolloutObservesInThePolicysLayout) {

@@ -1,4 +1,4 @@
-#include "ctap/rl/matd3.hpp"
+#include "ctap/rl/trainer.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,10 @@
 #include <fstream>
 
 #include "ctap/model/scenario.hpp"
+#include "ctap/rl/gae.hpp"
 #include "ctap/rl/policy.hpp"
+#include "ctap/rl/rollout.hpp"
+#include "ctap/rl/team.hpp"
 
 namespace ctap::rl {
 namespace {
@@ -73,7 +76,7 @@ TEST(Trainer, CommittedConfigsRead) {
        std::filesystem::recursive_directory_iterator(std::string(CTAP_SOURCE_DIR) + "/data")) {
     const std::string path = e.path().string();
     if (e.path().extension() != ".json" || e.path().filename() == "state.json" ||
-        path.find("/scenarios/") != std::string::npos)
+        e.path().filename() == "robot.json" || path.find("/scenarios/") != std::string::npos)
       continue;
     EXPECT_NO_THROW(TrainConfig::from_json(parse_json_text(read_text_file(path), path), path))
         << path;
@@ -240,6 +243,100 @@ TEST(Trainer, LearnsObstacleFreeReaching) {
   // length-controlled winches); an untrained team reaches none
   EXPECT_GE(trained, 5);
   EXPECT_LE(untrained, 1);
+}
+
+// MAPPO's advantages against a hand computation (gamma 0.9, lambda 0.8) on five steps with an
+// episode ending after the third: nothing crosses the end, the last step bootstraps from V(s_5).
+TEST(Mappo, AdvantageEstimateMatchesAHandComputedGae) {
+  const std::vector<double> r{1.0, 0.0, 2.0, -1.0, 0.5}, v{0.5, 1.0, 1.5, 0.2, 0.4};
+  const std::vector<std::uint8_t> ended{0, 0, 1, 0, 0};
+  const double last = 2.0, g = 0.9, l = 0.8;
+  // deltas: r_t + g V(s_t+1) (1 - ended_t) - V(s_t)
+  const double d4 = 0.5 + 0.9 * 2.0 - 0.4;   // 1.9
+  const double d3 = -1.0 + 0.9 * 0.4 - 0.2;  // -0.84
+  const double d2 = 2.0 - 1.5;               // 0.5 (the episode ended: no bootstrap)
+  const double d1 = 0.0 + 0.9 * 1.5 - 1.0;   // 0.35
+  const double d0 = 1.0 + 0.9 * 1.0 - 0.5;   // 1.4
+  const double a4 = d4, a3 = d3 + 0.72 * a4, a2 = d2, a1 = d1 + 0.72 * a2, a0 = d0 + 0.72 * a1;
+  const std::vector<double> a = gae(r, v, ended, last, g, l);
+  ASSERT_EQ(a.size(), 5u);
+  const std::vector<double> expected{a0, a1, a2, a3, a4};
+  for (int t = 0; t < 5; ++t) EXPECT_NEAR(a[t], expected[t], 1e-12) << t;
+  EXPECT_NEAR(a[0], 1.4 + 0.72 * (0.35 + 0.72 * 0.5), 1e-12);
+  // lambda 0: one-step TD errors; lambda 1, gamma 1: the return minus the value
+  EXPECT_NEAR(gae(r, v, ended, last, g, 0.0)[3], d3, 1e-12);
+  EXPECT_NEAR(gae(r, v, ended, last, 1.0, 1.0)[0], 1.0 + 0.0 + 2.0 - 0.5, 1e-12);
+  EXPECT_THROW(gae(r, {0.0}, ended, last, g, l), std::invalid_argument);
+}
+
+// A few thousand steps for a 3 + 0 team (MATD3) and a 3 + 3 team (MAPPO) run end to end; each
+// writes a policy for its team that loads, fits exactly that robot, and acts.
+TEST(Trainer, TrainsAnyTeamWithEitherAlgorithm) {
+  RobotParams three;
+  three.aerial_cable_lengths = {1.0, 1.0, 1.0};
+  three.ground_anchors = {};
+  RobotParams three_three = three;
+  three_three.ground_anchors = {{1.5, 0.0, 0.0}, {-0.75, 1.3, 0.0}, {-0.75, -1.3, 0.0}};
+  for (const auto& [robot, algorithm] :
+       {std::pair{three, "matd3"}, std::pair{three_three, "mappo"}}) {
+    TrainConfig c = TrainConfig::recipe(robot);
+    c.algorithm = algorithm;
+    c.hidden = {32, 32};
+    c.total_steps = 3000;
+    c.warmup_steps = 500;
+    c.actor_start_steps = 0;
+    c.eval_every = c.checkpoint_every = 1500;
+    c.eval_episodes = 2;
+    c.ppo_rollout = 100;
+    c.ppo_minibatch = 200;
+    c.keep_snapshots = false;
+    const std::string dir = fresh_dir(std::string("team-") + algorithm);
+    train(c, dir, false);
+    const Policy p = load_policy(dir + "/policy.ctp");
+    EXPECT_EQ(team_fit(p, robot), 2) << algorithm;
+    EXPECT_EQ(static_cast<int>(p.actors.size()), robot.n_aerial() + (robot.n_ground() > 0));
+    EXPECT_EQ(p.header["training"]["config"]["algorithm"], algorithm);
+    // trained: some network is no longer the zero residual it started as
+    double size = 0.0;
+    for (const Mlp& m : p.actors) size += m.weights.back().norm();
+    EXPECT_GT(size, 0.0) << algorithm;
+    const Suite cases = generate_validation_suite(1, 2, robot);
+    EnvConfig env;
+    const Rollout ro = rollout(p, cases.scenarios[0], env, false, 1);
+    EXPECT_GT(ro.trajectory.size(), 1u) << algorithm;
+  }
+}
+
+// A MAPPO run stopped at its checkpoint resumes there (its networks, standard deviations and
+// optimizer states), and its log continues without a gap.
+TEST(Mappo, ResumesFromItsCheckpoint) {
+  TrainConfig c = small_run(4000);
+  c.algorithm = "mappo";
+  c.ppo_rollout = 125;  // an update every 1,000 steps (8 environments)
+  c.ppo_minibatch = 250;
+  const std::string dir = fresh_dir("mappo-resume");
+  struct Killed {};
+  EXPECT_THROW(train(c, dir, false,
+                     [](const TrainProgress& p) {
+                       if (p.step >= 4000) throw Killed{};
+                     }),
+               Killed);
+  EXPECT_EQ(nlohmann::json::parse(read_text_file(dir + "/checkpoint/state.json"))["step"], 2000);
+  TrainConfig other = c;
+  other.algorithm = "matd3";
+  EXPECT_THROW(train(other, dir, true), InputError);
+  c.total_steps = 6000;
+  train(c, dir, true);
+  EXPECT_EQ(logged_steps(dir), (std::vector<long>{2000, 4000, 6000}));
+  EXPECT_NO_THROW(load_policy(dir + "/policy.ctp"));
+}
+
+// The built-in recipe is the one the shipped policies' committed configurations hold.
+TEST(Trainer, RecipeIsTheShippedPoliciesConfiguration) {
+  const std::string path = std::string(CTAP_SOURCE_DIR) + "/data/policy/train-config.json";
+  const TrainConfig shipped =
+      TrainConfig::from_json(parse_json_text(read_text_file(path), path), path);
+  EXPECT_EQ(TrainConfig::recipe(RobotParams{}).to_json(), shipped.to_json());
 }
 
 }  // namespace

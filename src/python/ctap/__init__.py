@@ -39,6 +39,8 @@ from ._ctap import (  # (__version__: the build's, as `ctap --version` says)
     planner_names,
     realworld,
     shipped_policy_paths,
+    user_policy_dir,
+    policy_paths,
     solve,
 )
 
@@ -124,6 +126,8 @@ __all__ = [
     "plan",
     "planner_names",
     "shipped_policy_paths",
+    "user_policy_dir",
+    "policy_paths",
     "realworld",
     "solve",
 ]

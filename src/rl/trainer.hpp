@@ -1,4 +1,5 @@
-// MATD3 training of the decentralized planner (libtorch inside matd3.cpp only).
+// Training the decentralized planner, with MATD3 or MAPPO (TrainConfig::algorithm); libtorch
+// stays inside the trainer's sources.
 #pragma once
 
 #include <cstdint>
