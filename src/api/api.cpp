@@ -83,7 +83,11 @@ std::vector<std::string> shipped_policy_paths() {
     const std::filesystem::path p = entry.path() / "policy.ctp";
     if (name.rfind("policy", 0) == 0 && std::filesystem::exists(p, ec)) paths.push_back(p.string());
   }
-  std::sort(paths.begin(), paths.end());  // data/policy (the paper's team) first
+  // by folder name: data/policy (the paper's team) first
+  std::sort(paths.begin(), paths.end(), [](const std::string& a, const std::string& b) {
+    return std::filesystem::path(a).parent_path().filename() <
+           std::filesystem::path(b).parent_path().filename();
+  });
   return paths;
 }
 

@@ -49,8 +49,9 @@ if [ -d "$site/ctap" ]; then
 import ctap, sys
 assert ctap.__file__.startswith('$site'), ctap.__file__
 assert ctap.default_policy_path() == '$tmp/prefix/share/ctap/data/policy/policy.ctp'
-assert ctap.shipped_policy_paths() == ['$tmp/prefix/share/ctap/data/policy/policy.ctp',
-                                       '$tmp/prefix/share/ctap/data/policy-3uav/policy.ctp']
+data = '$tmp/prefix/share/ctap/data/'
+assert ctap.shipped_policy_paths() == [data + t + '/policy.ctp' for t in (
+    'policy', 'policy-3uav', 'policy-3uav-3winch', 'policy-4uav-coltrans')], ctap.shipped_policy_paths()
 r = ctap.solve(ctap.realworld())
 print('python', r.success, r.trajectory.platform.shape)
 sys.exit(0 if r.success else 1)"
