@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
 """Judge every snapshot of a training run in MuJoCo on a validation suite, best first.
 
-    benchmarks/select_policy.py RUN_DIR SUITE [--ctap build/ctap] [--out selection.txt]
+    benchmarks/select_policy.py RUN_DIR SUITE [--seed S] [--ctap build/ctap] [--out selection.txt]
 
 RUN_DIR is a `ctap train` output with snapshots (keep_snapshots); SUITE a suite file or a
 generated suite's name (as `ctap bench --suite`). Each snapshot runs as `ctap bench --planners
 marl` with CTAP_POLICY set to it. One line per snapshot, in step order, is written to --out:
 step, successes, failures by kind (JSON), median path / bound; the best (most successes, then
-the earlier step) is printed last.
+the earlier step) is printed last. --seed: the generated suite's seed (default 1; choose on
+another seed than the one reported).
 """
 import argparse
 import json
@@ -23,6 +24,7 @@ def main():
     ap.add_argument("run_dir")
     ap.add_argument("suite")
     ap.add_argument("--ctap", default="build/ctap")
+    ap.add_argument("--seed", default="1", help="seed of a generated suite (as ctap bench --seed)")
     ap.add_argument("--out", default=None, help="selection file (default RUN_DIR/selection.txt)")
     a = ap.parse_args()
     snap_dir = os.path.join(a.run_dir, "snapshots")
@@ -41,8 +43,8 @@ def main():
         for k, (step, path) in enumerate(snaps):
             out = os.path.join(tmp, str(step))
             env = dict(os.environ, CTAP_POLICY=path)
-            subprocess.run([a.ctap, "bench", "--suite", a.suite, "--planners", "marl",
-                            "--out", out], env=env, check=True, stdout=subprocess.DEVNULL,
+            subprocess.run([a.ctap, "bench", "--suite", a.suite, "--seed", a.seed, "--planners",
+                            "marl", "--out", out], env=env, check=True, stdout=subprocess.DEVNULL,
                            stderr=subprocess.DEVNULL)
             m = json.load(open(os.path.join(out, "summary.json")))["planners"]["marl"]
             failures = {kind: n for kind, n in sorted(m["failures"].items()) if n}

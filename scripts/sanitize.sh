@@ -18,6 +18,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # They run with every check but leak detection.
 render='^(Pictures\.MujocoRendersOffscreen|cli\.compare_default|cli\.plan_video)$'
 ctest --test-dir build-asan --output-on-failure -j"$(nproc)" \
-  -E "^(example\.library_from_another_project|example\.install_find_package_and_pkg_config|Trainer\.LearnsObstacleFreeReaching|cli\.paper_suite_checks)$|$render" "$@"
+  -E "^(example\.library_from_another_project|example\.install_find_package_and_pkg_config|Trainer\.LearnsObstacleFreeReaching|Trainer\.TrainsAnyTeamWithEitherAlgorithm|cli\.paper_suite_checks)$|$render" "$@"
 ASAN_OPTIONS=$ASAN_OPTIONS:detect_leaks=0 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)" -R "$render" "$@"

@@ -149,6 +149,14 @@ class MultiAgentEnv {
   const Scenario& scenario() const { return scenario_; }
   // whether an overload ends the episode from now on (a training schedule's switch)
   void set_end_on_overload(bool on) { config_.end_on_overload = on; }
+  // What the next episodes meet (training's randomization): actuator `failed_actuator` (as
+  // SimOptions numbers them; -1: none) stops responding at `failure_time` [s], and `noise` [m]
+  // of noise on every position the agents observe.
+  void set_conditions(int failed_actuator, double failure_time, double noise) {
+    config_.sim.failed_actuator = failed_actuator;
+    config_.sim.failure_time = failure_time;
+    config_.observation_noise = noise;
+  }
   Configuration configuration() const { return {platform_, aerial_}; }
   const std::vector<double>& winch_lengths() const { return winch_; }  // the cables' lengths
   const std::vector<double>& winch_commands() const { return winch_cmd_; }

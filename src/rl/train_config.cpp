@@ -59,6 +59,9 @@ json TrainConfig::to_json() const {
   j["actor_start_steps"] = actor_start_steps;
   j["residual_penalty"] = residual_penalty;
   j["robot"] = ctap::to_json(robot);
+  j["failure_probability"] = failure_probability;
+  j["failure_time_range"] = failure_time_range;
+  j["observation_noise_max"] = observation_noise_max;
   j["ppo_rollout"] = ppo_rollout;
   j["ppo_epochs"] = ppo_epochs;
   j["ppo_minibatch"] = ppo_minibatch;
@@ -139,6 +142,9 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
     if (!defaults.contains(k)) throw InputError(source + ": " + k + ": unknown key");
   read_key(j, "seed", c.seed, source);
   read_key(j, "algorithm", c.algorithm, source);
+  read_key(j, "failure_probability", c.failure_probability, source);
+  read_key(j, "failure_time_range", c.failure_time_range, source);
+  read_key(j, "observation_noise_max", c.observation_noise_max, source);
   read_key(j, "ppo_rollout", c.ppo_rollout, source);
   read_key(j, "ppo_epochs", c.ppo_epochs, source);
   read_key(j, "ppo_minibatch", c.ppo_minibatch, source);
@@ -220,6 +226,13 @@ TrainConfig TrainConfig::from_json(const json& j, const std::string& source) {
         "hidden", "a non-empty list of positive layer widths");
   check(c.batch > 0, "batch", "a positive batch size");
   check(c.algorithm == "matd3" || c.algorithm == "mappo", "algorithm", "\"matd3\" or \"mappo\"");
+  check(c.failure_probability >= 0 && c.failure_probability <= 1, "failure_probability",
+        "a probability in [0, 1]");
+  check(c.failure_time_range.size() == 2 && c.failure_time_range[0] >= 0 &&
+            c.failure_time_range[1] >= c.failure_time_range[0],
+        "failure_time_range", "[earliest, latest] seconds, 0 <= earliest <= latest");
+  check(c.observation_noise_max >= 0 && c.observation_noise_max <= 1, "observation_noise_max",
+        "a noise in [0, 1] m");
   check(c.ppo_rollout >= 1 && c.ppo_rollout <= 100000, "ppo_rollout",
         "1 to 100,000 transitions per environment");
   check(c.ppo_epochs >= 1 && c.ppo_epochs <= 100, "ppo_epochs", "1 to 100 passes");

@@ -73,6 +73,13 @@ struct TrainConfig {
   // the team trained for, as a scenario's "robot" (default: the paper's two UAVs and two
   // winches); a team without winches has no winch agent
   RobotParams robot;
+  // Randomized conditions of the training episodes (phase 3, the obstacle curriculum): with
+  // this probability one actuator (UAV or winch, uniformly) stops responding at a time drawn
+  // from failure_time_range [s]; the noise on what the agents observe is drawn from
+  // [0, observation_noise_max] [m] per episode. The evaluations stay without either.
+  double failure_probability = 0.0;
+  std::vector<double> failure_time_range{2.0, 10.0};
+  double observation_noise_max = 0.0;
   // MAPPO: each iteration collects ppo_rollout transitions per environment, then runs ppo_epochs
   // passes over them in minibatches of ppo_minibatch; the Gaussian policy's standard deviation
   // starts at exploration_noise and is learned; actor_lr and critic_lr as for MATD3

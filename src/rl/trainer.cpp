@@ -1,6 +1,7 @@
 // The training run both algorithms share: environments stepped together, the curriculum, logs,
 // evaluations on the validation generator, the exported policy, checkpoints and resuming.
 #include <filesystem>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -323,6 +324,17 @@ void TrainerBase::run(bool resume, const std::function<void(const TrainProgress&
     const Stage st = stage_at(c_, static_cast<double>(step_) / c_.total_steps);
     const Scenario s = draw_scenario(rng_, st.ranges);
     envs_[k].set_end_on_overload(c_.end_on_overload && st.phase >= c_.overload_ends_from_phase);
+    // the randomized conditions (drawn only when asked for: other runs keep their random streams)
+    int failed = -1;
+    double failure_time = std::numeric_limits<double>::infinity(), noise = 0.0;
+    if (st.phase == 3 && c_.failure_probability > 0.0 && rng_.uniform() < c_.failure_probability) {
+      const int n = c_.robot.n_cables();
+      failed = static_cast<int>(rng_.uniform() * n) % n;
+      failure_time = rng_.uniform(c_.failure_time_range[0], c_.failure_time_range[1]);
+    }
+    if (st.phase == 3 && c_.observation_noise_max > 0.0)
+      noise = rng_.uniform(0.0, c_.observation_noise_max);
+    envs_[k].set_conditions(failed, failure_time, noise);
     obs_now_[k] = envs_[k].reset(s, rng_.next())[0];
     std::fill(returns_now_[k].begin(), returns_now_[k].end(), 0.0);
   };

@@ -255,6 +255,31 @@ TEST(Env, EachRewardGroupSwitchesOff) {
   }
 }
 
+// Training's randomized conditions: a UAV set to fail stops responding at its time (and only
+// then), in both backends; the next episode's conditions replace the last's.
+TEST(Env, AnActuatorSetToFailStopsRespondingAtItsTime) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  for (EnvBackend b : {EnvBackend::kQuasiStatic, EnvBackend::kMuJoCo}) {
+    EnvConfig c;
+    c.backend = b;
+    MultiAgentEnv env(s.robot, c);
+    env.set_conditions(0, 0.5, 0.0);  // UAV 0 from 0.5 s on
+    env.reset(s, 1);
+    std::vector<Eigen::VectorXf> a = constant_actions(env, 0.0f);
+    a[0] = vecf({0.5f, 0, 0});
+    for (int k = 0; k < 5; ++k) env.step(a);  // up to 0.5 s: it moves
+    const Vec3 at_failure = env.configuration().aerial[0];
+    EXPECT_GT((at_failure - s.start_aerial[0]).norm(), 0.02);
+    for (int k = 0; k < 10; ++k) env.step(a);  // then it holds still
+    EXPECT_LT((env.configuration().aerial[0] - at_failure).norm(), 0.02);
+    env.set_conditions(-1, 0.0, 0.0);  // the next episode: no failure
+    env.reset(s, 1);
+    for (int k = 0; k < 15; ++k) env.step(a);
+    EXPECT_GT((env.configuration().aerial[0] - at_failure).norm(), 0.02);
+  }
+}
+
 TEST(Env, BackendsAgreeOnAShortManoeuvre) {
   // both backends under the same commands: the platform goes to the same place
   Scenario s = realworld_scenario();

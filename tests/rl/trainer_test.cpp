@@ -66,6 +66,20 @@ TEST(Trainer, ConfigIsStrict) {
               std::string::npos)
         << e.what();
   }
+  // the randomized conditions and MAPPO's keys are checked like the rest
+  for (const char* bad :
+       {R"({"failure_probability": 1.5})", R"({"failure_time_range": [5, 2]})",
+        R"({"observation_noise_max": -0.01})", R"({"algorithm": "ppo"})", R"({"ppo_clip": 0})",
+        R"({"gae_lambda": 2})", R"({"ppo_minibatch": 0})"}) {
+    const nlohmann::json j = nlohmann::json::parse(bad);
+    try {
+      TrainConfig::from_json(j, "cfg.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("cfg.json: " + j.begin().key()), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // Every training configuration committed under data/ (the shipped policy's, its fine-tunings,
@@ -329,6 +343,29 @@ TEST(Mappo, ResumesFromItsCheckpoint) {
   train(c, dir, true);
   EXPECT_EQ(logged_steps(dir), (std::vector<long>{2000, 4000, 6000}));
   EXPECT_NO_THROW(load_policy(dir + "/policy.ctp"));
+}
+
+// Randomized conditions reach the training episodes: with every episode's actuator failing early
+// the same run logs other returns than with it failing long after the episode ends (the same
+// random draws either way; and a run is deterministic).
+TEST(Trainer, RandomizedFailuresReachTheTrainingEpisodes) {
+  auto returns = [](double from, double to, const std::string& name) {
+    TrainConfig c = small_run(2000);
+    c.phase1 = c.phase2 = 0.0;  // (randomized in phase 3 alone)
+    c.failure_probability = 1.0;
+    c.failure_time_range = {from, to};
+    const std::string dir = fresh_dir(name);
+    train(c, dir, false);
+    std::ifstream in(dir + "/train_log.csv");
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return row.substr(0, row.rfind(','));  // (without the wall time)
+  };
+  const std::string late = returns(1000.0, 1000.5, "late"),
+                    again = returns(1000.0, 1000.5, "again");
+  EXPECT_EQ(late, again);
+  EXPECT_NE(returns(0.0, 0.5, "early"), late);
 }
 
 // The built-in recipe is the one the shipped policies' committed configurations hold.
