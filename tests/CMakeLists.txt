@@ -58,7 +58,8 @@ add_test(NAME cli.bench_resume_after_kill
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_resume.sh $<TARGET_FILE:ctap>
                  ${CMAKE_CURRENT_BINARY_DIR}/bench-resume)
 add_test(NAME cli.train_module COMMAND ${CMAKE_COMMAND} -DCTAP=$<TARGET_FILE:ctap>
-         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_module.cmake)
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR} -DDATA=${CMAKE_CURRENT_SOURCE_DIR}/data
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_module.cmake)
 
 # ctap used from another CMake project (examples/library), built from scratch and run
 add_test(NAME example.library_from_another_project

@@ -1,4 +1,5 @@
-// ctap train: MATD3 training of the decentralized planner.
+// ctap train: training the decentralized planner (MATD3 or MAPPO) for a team, installing and
+// validating the policy.
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -48,10 +49,11 @@ CtapTrainEntry load_trainer() {
   throw std::runtime_error("cannot load the trainer module (libtorch):" + errors);
 }
 
-// The team of --robot: a robot object, or a scenario (its "robot" key).
+// The team of --robot: a robot object, or a scenario (its "robot" key; none: the paper's team).
 RobotParams read_team(const std::string& path) {
   const nlohmann::json j = parse_json_text(read_text_file(path), path);
-  if (j.is_object() && j.contains("robot") && j.contains("start")) return robot_from_json(j, path);
+  if (j.is_object() && j.contains("start"))
+    return j.contains("robot") ? robot_from_json(j.at("robot"), path) : RobotParams{};
   return robot_from_json(j, path, "");
 }
 

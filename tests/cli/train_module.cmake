@@ -48,3 +48,11 @@ execute_process(COMMAND ${CTAP} train --robot ${dir}/missing.json --out ${dir}/n
 if(NOT rc EQUAL 2 OR NOT err MATCHES "missing.json")
   message(FATAL_ERROR "ctap train --robot with a missing file: expected exit 2 naming it, got ${rc}: ${err}")
 endif()
+# a scenario names the team by its "robot"
+execute_process(COMMAND ${CTAP} train --robot ${DATA}/team_3_3.json --steps 300 --validate 0
+                        --no-install --out ${dir}/from-scenario
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+file(READ ${dir}/from-scenario/config.json cfg)
+if(NOT rc EQUAL 0 OR NOT cfg MATCHES "\\[\n *-0.75,\n *-1.3,")
+  message(FATAL_ERROR "ctap train --robot SCENARIO: not its team (${rc}): ${err}\n${cfg}")
+endif()
