@@ -47,7 +47,7 @@ std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const 
   const int r = static_cast<int>(Eigen::FullPivLU<Matrix3X>(W).setThreshold(1e-10).rank());
   std::vector<Eigen::VectorXd> vertices;
   if (r == 0) return vertices;
-  // choose r free cables (columns of full rank); the others sit at a bound (every buffer made
+  // choose r free cables (columns of full rank); the others sit at a bound (the buffers made
   // once: this runs at every quasi-static step of a team with many cables)
   std::vector<int> pick(m, 0);
   std::fill(pick.end() - r, pick.end(), 1);
@@ -55,14 +55,15 @@ std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const 
   free_idx.reserve(m);
   fixed_idx.reserve(m);
   Eigen::MatrixXd Wf(3, r);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(3, r);
   Eigen::VectorXd t(m), tf(r);
   do {
     free_idx.clear();
     fixed_idx.clear();
     for (int k = 0; k < m; ++k) (pick[k] ? free_idx : fixed_idx).push_back(k);
     for (int c = 0; c < r; ++c) Wf.col(c) = W.col(free_idx[c]);
-    qr.compute(Wf);
+    // (constructed from the matrix, not preallocated: Eigen's (rows, cols) constructor, exported
+    // from this library, would stand in for the one OMPL's JacobiSVD calls)
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Wf);
     if (qr.rank() < r) continue;
     const int nfix = m - r;
     for (long mask = 0; mask < (1L << nfix); ++mask) {
