@@ -19,8 +19,7 @@ namespace {
 
 // the oracle's durations, as multiples of the fastest the actuators allow along the bound
 constexpr double kOracleDurations[] = {1.3, 1.8, 2.5, 3.5};
-constexpr double kOracleInterval = 0.2;  // [s] per interval at most (within 16..60 intervals)
-constexpr int kOracleIterations = 300;   // per solve
+constexpr int kOracleIterations = 300;  // per solve
 
 // A box crossing `point` at time `at`, moving at `speed` in direction `heading`; turning (then
 // it turns by `turn` radians `after` seconds past the point, walks on 3 s and stops).
@@ -83,8 +82,6 @@ std::optional<Trajectory> oracle_plan(const Scenario& scenario) {
     optim::OptimizerOptions o;
     o.transcription.fixed_duration = factor * reach;
     o.max_iterations = kOracleIterations;
-    o.transcription.intervals =
-        std::clamp(static_cast<int>(std::ceil(factor * reach / kOracleInterval)), 16, 60);
     const optim::OptimizerResult r = optim::optimize(scenario, o, guess, "plan around t = 0");
     if (!r.ok()) continue;
     const PlanOutcome out = optim::to_outcome(scenario, r);

@@ -13,6 +13,7 @@
 #include "ctap/api/api.hpp"
 #include "ctap/api/bench.hpp"
 #include "ctap/model/scenario.hpp"
+#include "ctap/rl/policy.hpp"
 #include "ctap/rl/train_module.hpp"
 #include "ctap/rl/trainer.hpp"
 
@@ -67,9 +68,7 @@ std::string team_file_name(const RobotParams& robot) {
                 hi - lo > 1e-9 ? "-mixed" : "");
   std::string s = name;
   if (robot.n_ground() > 0) s += "-" + std::to_string(robot.n_ground()) + "winch";
-  const std::string text = to_json(robot).dump();
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  const std::uint64_t h = rl::policy_checksum(to_json(robot).dump());  // (FNV-1a of any bytes)
   char hash[20];
   std::snprintf(hash, sizeof(hash), "-%08llx", static_cast<unsigned long long>(h & 0xffffffffu));
   return s + hash + ".ctp";
@@ -78,7 +77,7 @@ std::string team_file_name(const RobotParams& robot) {
 // The trained policy judged in MuJoCo on `count` of the team's validation scenes (seed 1: not
 // the trainer's, seed 2, on which it kept its best actors), beside the guide alone; a table on
 // stdout and in DIR/validation.md, the runs in DIR/validation/.
-void validate(const std::string& dir, const RobotParams& robot, int count) {
+void judge_on_validation_scenes(const std::string& dir, const RobotParams& robot, int count) {
   BenchSpec spec;
   spec.scenarios = generate_validation_suite(count, 1, robot);
   spec.suite = "validation (this team, seed 1)";
@@ -196,7 +195,7 @@ void add_train(CLI::App& app) {
       std::cout << "installed: " << target.string() << (replaced ? " (replaced)" : "")
                 << "; marl, hybrid and replan take it for this team\n";
     }
-    if (a->validate > 0) validate(dir, config.robot, a->validate);
+    if (a->validate > 0) judge_on_validation_scenes(dir, config.robot, a->validate);
   });
 }
 

@@ -34,9 +34,10 @@ Obstacle swept_box(const Scenario& s, int o, double t0, double t1) {
 
 int interval_count(const Scenario& scenario, const TranscriptionOptions& options) {
   if (options.intervals > 0) return options.intervals;
-  const double bound = path_length_lower_bound(scenario).length;
-  return std::clamp(static_cast<int>(std::ceil(bound / options.knot_spacing)),
-                    options.min_intervals, options.max_intervals);
+  const double per = options.fixed_duration > 0.0
+                         ? options.fixed_duration / options.fixed_interval
+                         : path_length_lower_bound(scenario).length / options.knot_spacing;
+  return std::clamp(static_cast<int>(std::ceil(per)), options.min_intervals, options.max_intervals);
 }
 
 Transcription::Transcription(const Scenario& scenario, const TranscriptionOptions& options,

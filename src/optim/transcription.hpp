@@ -23,14 +23,16 @@ struct TranscriptionOptions {
   // > 0: T fixed at this [s], and moving obstacles time-indexed: each interval kept clear of the
   // box its obstacle sweeps over that interval (the last one's until settle_time after T)
   double fixed_duration = 0.0;
-  double settle_time = 3.0;  // [s] (as execute_plan settles)
+  double settle_time = 3.0;     // [s] (as execute_plan settles)
+  double fixed_interval = 0.2;  // [s] per interval at a fixed duration (intervals = 0)
   // dual certificates of a guess: the largest-margin plane (true) or the best face's plane
   bool max_margin_certificates = true;
   CostWeights weights;
 };
 
-// N for a scenario: options.intervals, or when that is 0 from the path-length bound
-// (knot_spacing metres per interval, within min_intervals and max_intervals).
+// N for a scenario: options.intervals, or when that is 0 at a fixed duration one interval per
+// fixed_interval seconds, else from the path-length bound (knot_spacing metres per interval);
+// within min_intervals and max_intervals.
 int interval_count(const Scenario& scenario, const TranscriptionOptions& options);
 
 class Transcription {

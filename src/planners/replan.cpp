@@ -68,9 +68,6 @@ Scenario local_problem(const Scenario& scenario, const std::vector<Obstacle>& ob
 
 namespace {
 
-// [s] at most per interval of a time-indexed re-solve
-constexpr double kTimedInterval = 0.2;
-
 // A time-limited solve's iterate is kept as the plan within this constraint violation.
 constexpr double kFeasibleViolation = 1e-6;
 
@@ -184,8 +181,6 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       for (int attempt = 0; attempt < 2; ++attempt, T *= 1.5) {
         optim::OptimizerOptions timed_solver = solver;
         timed_solver.transcription.fixed_duration = T;
-        timed_solver.transcription.intervals =
-            std::clamp(static_cast<int>(std::ceil(T / kTimedInterval)), 16, 60);
         r = optim::optimize(local, timed_solver, g, name);
         attempts_iterations += r.iterations;
         attempts_ipopt += r.ipopt_time_s;

@@ -241,12 +241,19 @@ TEST(Team, LearnedPlannersTakeTheUsersPolicyForItsTeam) {
   const std::vector<std::string> paths = policy_paths();
   ASSERT_GE(paths.size(), 3u);
   EXPECT_EQ(paths.front(), (dir / "4uav.ctp").string());
-  const Suite cases = generate_validation_suite(1, 2, robot);
+  // the user's guide and the shipped policy for this team fit it alike: the user's is taken
+  const Scenario scene = generate_validation_suite(1, 2, robot).scenarios[0];
   PlanOptions o;
   o.planner = "marl";
   o.marl.route = "none";
-  const PlanResult r = solve(cases.scenarios[0], o);  // (the shipped policies do not fit)
-  EXPECT_GT(r.trajectory.size(), 1);
+  const PlanResult chosen = solve(scene, o);
+  o.learned.policy = (dir / "4uav.ctp").string();
+  const PlanResult user = solve(scene, o);
+  o.learned.policy = std::string(CTAP_SOURCE_DIR) + "/data/policy-4uav-coltrans/policy.ctp";
+  const PlanResult shipped = solve(scene, o);
+  ASSERT_GT(chosen.trajectory.size(), 1);
+  EXPECT_EQ(chosen.trajectory.platform, user.trajectory.platform);
+  EXPECT_NE(chosen.trajectory.platform, shipped.trajectory.platform);
   if (before)
     setenv("CTAP_POLICY_DIR", saved.c_str(), 1);
   else
