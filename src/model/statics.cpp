@@ -40,6 +40,73 @@ Eigen::Vector4d null_vector_3x4(const Eigen::Matrix<double, 3, 4>& W) {
 
 }  // namespace
 
+namespace {
+
+// The vertices with three free cables (W of full rank: the cables do not lie in a plane), in
+// fixed-size arithmetic, for five or more cables: this runs at every quasi-static step of such a
+// team, 20 choices of the free cables times 8 bound patterns for six. Each vertex is appended to
+// `flat` (m values) unless one within 1e-9 is there already; returns the number of vertices.
+int rank3_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
+                   const Eigen::VectorXd& hi, std::vector<double>& flat) {
+  const int m = static_cast<int>(W.cols());
+  flat.clear();
+  std::vector<int> pick(m, 0);
+  std::fill(pick.end() - 3, pick.end(), 1);
+  int free_idx[3];
+  std::vector<int> fixed_idx(m);
+  Eigen::VectorXd t(m);
+  Matrix3X G(3, m - 3);
+  auto add = [&] {
+    for (size_t v = 0; v < flat.size(); v += m)
+      if ((Eigen::Map<const Eigen::VectorXd>(&flat[v], m) - t).norm() < 1e-9) return;
+    flat.insert(flat.end(), t.data(), t.data() + m);
+  };
+  do {
+    int nf = 0, nfix = 0;
+    for (int k = 0; k < m; ++k) (pick[k] ? free_idx[nf++] : fixed_idx[nfix++]) = k;
+    Eigen::Matrix3d Wf;
+    for (int c = 0; c < 3; ++c) Wf.col(c) = W.col(free_idx[c]);
+    // unit columns: a determinant this small is three cables in a plane
+    Eigen::Matrix3d inv;
+    bool invertible = false;
+    Wf.computeInverseWithCheck(inv, invertible, 1e-12);
+    if (!invertible) continue;
+    // the free tensions inv (f - the fixed cables' forces), the fixed cables stepped through
+    // their bound patterns in Gray-code order (one cable changes bound per step)
+    Vec3 tf = inv * f;
+    for (int c = 0; c < nfix; ++c) {
+      const int k = fixed_idx[c];
+      G.col(c) = inv * W.col(k);
+      t[k] = lo[k];
+      tf -= G.col(c) * lo[k];
+    }
+    for (long step = 0; step < (1L << nfix); ++step) {
+      if (step > 0) {
+        const int c = __builtin_ctzl(static_cast<unsigned long>(step));
+        const int k = fixed_idx[c];
+        const double to = t[k] == lo[k] ? hi[k] : lo[k];
+        tf -= G.col(c) * (to - t[k]);
+        t[k] = to;
+      }
+      bool inside = true;
+      for (int c = 0; c < 3 && inside; ++c) {
+        const int k = free_idx[c];
+        inside = tf[c] >= lo[k] - kTol && tf[c] <= hi[k] + kTol;
+      }
+      if (!inside) continue;
+      for (int c = 0; c < 3; ++c) t[free_idx[c]] = tf[c];
+      add();
+    }
+  } while (std::next_permutation(pick.begin(), pick.end()));
+  return static_cast<int>(flat.size()) / m;
+}
+
+bool rank3_fast_path(const Matrix3X& W) {
+  return W.cols() >= 5 && Eigen::FullPivLU<Matrix3X>(W).setThreshold(1e-10).rank() == 3;
+}
+
+}  // namespace
+
 std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
                                                        const Eigen::VectorXd& lo,
                                                        const Eigen::VectorXd& hi) {
@@ -47,13 +114,17 @@ std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const 
   const int r = static_cast<int>(Eigen::FullPivLU<Matrix3X>(W).setThreshold(1e-10).rank());
   std::vector<Eigen::VectorXd> vertices;
   if (r == 0) return vertices;
-  // choose r free cables (columns of full rank); the others sit at a bound (the buffers made
-  // once: this runs at every quasi-static step of a team with many cables)
+  if (r == 3 && m >= 5) {  // (rank3_fast_path)
+    std::vector<double> flat;
+    const int count = rank3_vertices(W, f, lo, hi, flat);
+    for (int v = 0; v < count; ++v)
+      vertices.push_back(Eigen::Map<const Eigen::VectorXd>(&flat[size_t(v) * m], m));
+    return vertices;
+  }
+  // choose r free cables (columns of full rank); the others sit at a bound
   std::vector<int> pick(m, 0);
   std::fill(pick.end() - r, pick.end(), 1);
   std::vector<int> free_idx, fixed_idx;
-  free_idx.reserve(m);
-  fixed_idx.reserve(m);
   Eigen::MatrixXd Wf(3, r);
   Eigen::VectorXd t(m), tf(r);
   do {
@@ -146,13 +217,22 @@ TensionSolution solve_tensions(const Matrix3X& W, double weight, const Eigen::Ve
       return s;
     }
   }
-  const auto vertices = tension_polytope_vertices(W, f, lo, hi);
-  if (vertices.empty()) return s;
-  s.feasible = true;
-  // the vertex centroid is feasible (convexity); move it towards mid-range along vertex hull
+  // the vertex centroid is feasible (convexity)
   Eigen::VectorXd c = Eigen::VectorXd::Zero(W.cols());
-  for (const auto& v : vertices) c += v;
-  s.tensions = c / static_cast<double>(vertices.size());
+  int count = 0;
+  if (rank3_fast_path(W)) {
+    thread_local std::vector<double> flat;
+    count = rank3_vertices(W, f, lo, hi, flat);
+    for (int v = 0; v < count; ++v)
+      c += Eigen::Map<const Eigen::VectorXd>(&flat[size_t(v) * W.cols()], W.cols());
+  } else {
+    const auto vertices = tension_polytope_vertices(W, f, lo, hi);
+    count = static_cast<int>(vertices.size());
+    for (const auto& v : vertices) c += v;
+  }
+  if (count == 0) return s;
+  s.feasible = true;
+  s.tensions = c / static_cast<double>(count);
   s.slack = slack_of(s.tensions, lo, hi);
   return s;
 }

@@ -204,14 +204,20 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
     hi[c] = robot.planning_tension_max(c);
   }
   const Matrix3X W = cable_directions(robot, platform, aerial);
-  const TensionSolution ts = solve_tensions(W, robot.weight(), lo, hi);
-  *feasible = ts.feasible;
   const Vec3 f(0.0, 0.0, robot.weight());
   const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
   const Eigen::VectorXd t = mid + d.asDiagonal() * W.transpose() * S.ldlt().solve(f - W * mid);
-  if (!ts.feasible) return t;
-  if ((t.array() < lo.array()).any() || (t.array() > hi.array()).any()) return ts.tensions;
-  return t;
+  const bool within = (t.array() >= lo.array()).all() && (t.array() <= hi.array()).all();
+  // within its bounds the minimiser shows the tensions feasible; only outside them is the
+  // (costlier) general statics asked
+  if (within && (W * t - f).norm() <= 1e-9 * (1.0 + f.norm())) {
+    *feasible = true;
+    return t;
+  }
+  const TensionSolution ts = solve_tensions(W, robot.weight(), lo, hi);
+  *feasible = ts.feasible;
+  if (!ts.feasible || within) return t;
+  return ts.tensions;
 }
 
 namespace {

@@ -1,6 +1,9 @@
 #include "ctap/model/statics.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include "ctap/model/configuration.hpp"
 #include "ctap/model/random.hpp"
@@ -77,6 +80,72 @@ TEST(Statics, GeneralPathForThreePlusThree) {
   const Matrix3X W = cable_directions(robot, q.platform, q.aerial);
   EXPECT_LT((W * s.tensions - Vec3(0, 0, robot.weight())).norm(), 1e-9);
   EXPECT_GT(s.slack, 0.0);
+}
+
+// The tension polytope's vertices by brute force: every choice of three free cables, the others
+// at either bound, solved by a general dense solver and kept when inside the bounds.
+std::vector<Eigen::VectorXd> brute_force_vertices(const Matrix3X& W, const Vec3& f,
+                                                  const Eigen::VectorXd& lo,
+                                                  const Eigen::VectorXd& hi) {
+  const int m = static_cast<int>(W.cols());
+  std::vector<Eigen::VectorXd> out;
+  for (long code = 0; code < std::pow(3, m); ++code) {  // per cable: 0 lo, 1 hi, 2 free
+    std::vector<int> state(m), free;
+    for (long c = code, k = 0; k < m; ++k, c /= 3) state[k] = static_cast<int>(c % 3);
+    Eigen::VectorXd t(m);
+    Vec3 rhs = f;
+    for (int k = 0; k < m; ++k) {
+      if (state[k] == 2) {
+        free.push_back(k);
+        continue;
+      }
+      t[k] = state[k] ? hi[k] : lo[k];
+      rhs -= W.col(k) * t[k];
+    }
+    if (free.size() != 3) continue;
+    Eigen::Matrix3d A;
+    for (int c = 0; c < 3; ++c) A.col(c) = W.col(free[c]);
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu{Eigen::MatrixXd(A)};
+    if (!lu.isInvertible()) continue;
+    const Eigen::VectorXd x = lu.solve(Eigen::VectorXd(rhs));
+    bool inside = true;
+    for (int c = 0; c < 3; ++c) {
+      t[free[c]] = x[c];
+      inside = inside && x[c] >= lo[free[c]] - 1e-9 && x[c] <= hi[free[c]] + 1e-9;
+    }
+    bool seen = false;
+    for (const auto& v : out) seen = seen || (v - t).norm() < 1e-9;
+    if (inside && !seen) out.push_back(t);
+  }
+  return out;
+}
+
+TEST(Statics, SixCableVerticesMatchABruteForceEnumeration) {
+  RobotParams robot;
+  robot.aerial_cable_lengths = {1.0, 1.0, 1.0};
+  robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  const Bounds b = robot_bounds(robot);
+  const Vec3 f(0, 0, robot.weight());
+  Rng rng(5);
+  int with_vertices = 0;
+  for (int n = 0; n < 300; ++n) {
+    const Vec3 p(rng.uniform(-0.8, 0.8), rng.uniform(-0.8, 0.8), rng.uniform(0.2, 1.2));
+    const std::vector<Vec3> a{p + random_unit_upper(rng), p + random_unit_upper(rng),
+                              p + random_unit_upper(rng)};
+    const Matrix3X W = cable_directions(robot, p, a);
+    const auto got = tension_polytope_vertices(W, f, b.lo, b.hi);
+    const auto want = brute_force_vertices(W, f, b.lo, b.hi);
+    ASSERT_EQ(got.size(), want.size()) << "case " << n;
+    for (const auto& v : got) {
+      double nearest = 1e9;
+      for (const auto& w : want) nearest = std::min(nearest, (v - w).norm());
+      EXPECT_LT(nearest, 1e-9) << "case " << n;
+      EXPECT_LT((W * v - f).norm(), 1e-9);
+    }
+    with_vertices += !got.empty();
+  }
+  EXPECT_GT(with_vertices, 50);
+  EXPECT_LT(with_vertices, 300);
 }
 
 TEST(Statics, NoTensionsWhenAllCablesPullDown) {
