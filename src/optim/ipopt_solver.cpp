@@ -45,6 +45,10 @@ const char* to_string(SolveStatus s) {
 
 namespace {
 
+// The barrier a repeated solve of the screening starts at, from the last solution's point and
+// multipliers estimated there.
+constexpr double kRepeatedSolveMu = 1e-3;
+
 using Ipopt::Index;
 using Ipopt::Number;
 
@@ -550,11 +554,21 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
   std::vector<char> certified =
       bodies_near(whole, positions.initial_point(guess ? *guess : positions.straight_line_guess()),
                   opt.certificate_screening);
+  OptimizerOptions repeat = opt;
+  WarmStart& warm = edit_warm_start(repeat);
+  warm.estimate_multipliers = true;
+  warm.estimated_mu = kRepeatedSolveMu;
+  warm.resolve_redundancy = false;
   OptimizerResult sum;
   for (int round = 1;; ++round) {
     const long count = std::count(certified.begin(), certified.end(), 1);
     const bool all = count == static_cast<long>(certified.size());
-    OptimizerResult r = solve_once(scenario, opt, guess, guess_name, nullptr, nullptr, certified);
+    // a repeated solve starts from the last solution, its multipliers estimated near the
+    // barrier's end (docs/tuning.md, "Certificate screening")
+    const bool from_last = round > 1 && sum.ok() && sum.x.size() > 0;
+    OptimizerResult r = solve_once(scenario, from_last ? repeat : opt,
+                                   from_last ? std::optional<Trajectory>(sum.plan) : guess,
+                                   guess_name, nullptr, nullptr, certified);
     r.iterations += sum.iterations;
     r.ipopt_time_s += sum.ipopt_time_s;
     r.ipopt_clock_reads += sum.ipopt_clock_reads;
@@ -568,8 +582,8 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
       r.initial_guess += note.str();
       return r;
     }
-    // a body left out comes too near (or the solve failed): solve again from the guess with the
-    // bodies near this solution certified too, the third time (or after a failure) with all
+    // a body left out comes too near (or the solve failed): solve again with the bodies near
+    // this solution certified too, the third time (or after a failure) with all
     sum = r;
     if (round >= 2 || !r.ok() || r.x.size() == 0) {
       certified.assign(certified.size(), 1);

@@ -141,8 +141,9 @@ TEST(CertificateScreening, BodiesNearIsTheHullDistanceRuleForEveryBody) {
 
 // A guess that detours 0.8 m to the side of a paper case's box certifies few of its bodies: the
 // first solve's optimum cuts through the box, so the bodies near that solution are certified and
-// the guess is solved again, to the unscreened solve's optimum with fewer variables; the plan
-// clears the box.
+// solved again from it, with fewer variables than the unscreened solve and a plan that clears
+// the box and costs no more than the unscreened solve's (from the last solution it may well find
+// a better local optimum than the unscreened solve from the detour).
 TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain) {
   const Scenario s = generate_paper_suite(1, 1).scenarios.front();
   const Vec3 d = s.target - s.start, side = Vec3(-d.y(), d.x(), 0.0).normalized();
@@ -163,7 +164,7 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
   const OptimizerResult whole = optimize(s, o, detour, "detour");
   ASSERT_TRUE(whole.ok());
   EXPECT_LT(r.variables, whole.variables);
-  EXPECT_NEAR(r.objective, whole.objective, 1e-4 * std::abs(whole.objective));
+  EXPECT_LE(r.objective, whole.objective + 1e-4 * std::abs(whole.objective));
 }
 
 // A screened solve that fails (here: out of iterations) is followed by the solve that certifies
