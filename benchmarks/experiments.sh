@@ -8,7 +8,7 @@
 #                                        coltrans forest forest-paper
 set -euo pipefail
 cd "$(dirname "$0")/.."
-ctap=build/ctap
+ctap=${CTAP:-build/ctap}  # CTAP=...: another build or an installed ctap
 only="${1:-all}"
 run() {  # name, then the bench arguments
   local name=$1

@@ -332,7 +332,7 @@ template <class Directions, class Column>
 void RedundancyProblem::direction_columns(const State& s, int k,
                                           const std::vector<std::array<Vec3, 2>>& basis,
                                           const Directions& W, Column&& column) const {
-  Directions dW;
+  Directions dW(3, W.cols());
   if (platform_moves(k))  // the ground cables turn about their anchors; a UAV's is its u
     for (int j = 0; j < 3; ++j) {
       dW.setZero();
@@ -355,6 +355,7 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
                                           const std::vector<std::array<Vec3, 2>>& basis,
                                           Residuals& out) const {
   if (m_ == 3) return analytic_tensions3(s, k, basis, out);
+  if (m_ >= 5) return analytic_tensions_interior(s, k, basis, out);
   if (m_ != 4) return false;
   std::vector<Vec3>& a = aerial_scratch_;
   a.resize(n_aerial_);
@@ -372,6 +373,42 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
     for (int c = 0; c < m_; ++c) J[c] = tension_scale_[c] * dt[c];
   };
   direction_columns(s, k, basis, reg.W, column);
+  return true;
+}
+
+bool RedundancyProblem::analytic_tensions_interior(const State& s, int k,
+                                                   const std::vector<std::array<Vec3, 2>>& basis,
+                                                   Residuals& out) const {
+  // the weighted minimiser t = mid + D W^T nu, nu = K (f - W mid), K = (W D W^T)^-1, where it
+  // lies within the bounds (regular_tensions' tensions there); elsewhere no closed form
+  std::vector<Vec3>& a = aerial_scratch_;
+  a.resize(n_aerial_);
+  for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
+  const Matrix3X W = cable_directions(robot_, s.p[k], a);
+  Eigen::VectorXd d(m_), mid(m_);
+  for (int c = 0; c < m_; ++c) {
+    d[c] = robot_.tension_half_range(c) * robot_.tension_half_range(c);
+    mid[c] = robot_.tension_mid(c);
+  }
+  const Vec3 f(0.0, 0.0, robot_.weight());
+  const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
+  if (!(std::abs(S.determinant()) > 1e-12)) return false;
+  const Eigen::Matrix3d K = S.inverse();
+  const Vec3 nu = K * (f - W * mid);
+  const Eigen::VectorXd t = mid + d.asDiagonal() * (W.transpose() * nu);
+  for (int c = 0; c < m_; ++c)
+    if (t[c] < robot_.tension_min || t[c] > robot_.planning_tension_max(c)) return false;
+  if ((W * t - f).norm() > 1e-9 * (1.0 + f.norm())) return false;
+  double* r = out.begin(m_);
+  for (int c = 0; c < m_; ++c) r[c] = tension_scale_[c] * (t[c] - mid_[c]);
+  // dt = D dW^T nu - D W^T K (dW t + W D dW^T nu), from W t = f and t = mid + D W^T nu
+  auto column = [&](int col, const Matrix3X& dW) {
+    const Eigen::VectorXd dWnu = d.cwiseProduct(dW.transpose() * nu);
+    const Eigen::VectorXd dt = dWnu - d.asDiagonal() * (W.transpose() * (K * (dW * t + W * dWnu)));
+    double* J = out.column(col);
+    for (int c = 0; c < m_; ++c) J[c] = tension_scale_[c] * dt[c];
+  };
+  direction_columns(s, k, basis, W, column);
   return true;
 }
 

@@ -107,15 +107,20 @@ class RedundancyProblem {
   // the 2m tension residuals of a knot's platform p and UAV directions u[0, n_aerial), into r
   void tension_residuals(const Vec3& p, const Vec3* u, double* r) const;
   // knot k's regularity residuals (those of the bounds are zero here) with their Jacobian columns
-  // in closed form, appended to out; false (nothing appended) where there is no closed form: not
-  // four cables, no feasible tensions, or the cables other than one at its bound not spanning space
+  // in closed form, appended to out; false (nothing appended) where there is no closed form: two
+  // cables, no feasible tensions, four cables other than one at its bound not spanning space, or
+  // five or more whose weighted minimiser leaves its bounds
   bool analytic_tensions(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                          Residuals& out) const;
+  // the same for five or more cables, where their weighted minimiser is within its bounds
+  bool analytic_tensions_interior(const State& s, int k,
+                                  const std::vector<std::array<Vec3, 2>>& basis,
+                                  Residuals& out) const;
   // the same for three cables, whose only tensions W^-1 f are feasible (else false)
   bool analytic_tensions3(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                           Residuals& out) const;
   // column(col, dW) for each of knot k's tangent coordinates, dW the change it makes of the unit
-  // cable directions W (3 x m, fixed size): the ground cables' when the platform moves, a UAV's
+  // cable directions W (3 x m): the ground cables' when the platform moves, a UAV's
   // own when its direction does
   template <class Directions, class Column>
   void direction_columns(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,

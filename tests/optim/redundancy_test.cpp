@@ -246,6 +246,18 @@ TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
   }
 }
 
+// Six cables (three UAVs, three winches): the weighted minimiser in closed form where it is within
+// its bounds, central differences where the vertex centroid stands in.
+TEST(Redundancy, TensionGradientOfSixCablesMatchesFiniteDifferences) {
+  Scenario s = generate_paper_suite(3, 1).scenarios[2];
+  s.robot.aerial_cable_lengths.assign(3, 1.0);
+  s.robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
+  s.start_aerial = default_aerial_placement(s.robot, s.start);
+  const KnotCases cases = check_tension_gradient(s);
+  EXPECT_GT(cases.inside, 0);
+  EXPECT_GT(cases.at_end + cases.infeasible, 0);
+}
+
 // A guess whose second UAV flies within a few centimetres of the first at every knot (a learned
 // rollout's UAVs can come that near): the reduced cost's gradient where the separation's penalty
 // acts matches central differences, and resolving puts every pair the transcription's separation
