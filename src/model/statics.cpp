@@ -45,9 +45,11 @@ namespace {
 // The vertices with three free cables (W of full rank: the cables do not lie in a plane), in
 // fixed-size arithmetic, for five or more cables: this runs at every quasi-static step of such a
 // team, 20 choices of the free cables times 8 bound patterns for six. Each vertex is appended to
-// `flat` (m values) unless one within 1e-9 is there already; returns the number of vertices.
+// `flat` (m values) unless one within 1e-9 is there already, with its free cables and their
+// directions' inverse in `bases` (when given); returns the number of vertices.
 int rank3_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
-                   const Eigen::VectorXd& hi, std::vector<double>& flat) {
+                   const Eigen::VectorXd& hi, std::vector<double>& flat,
+                   TensionVertices* bases = nullptr) {
   const int m = static_cast<int>(W.cols());
   flat.clear();
   std::vector<int> pick(m, 0);
@@ -56,10 +58,14 @@ int rank3_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
   std::vector<int> fixed_idx(m);
   Eigen::VectorXd t(m);
   Matrix3X G(3, m - 3);
-  auto add = [&] {
+  auto add = [&](const Eigen::Matrix3d& inv) {
     for (size_t v = 0; v < flat.size(); v += m)
       if ((Eigen::Map<const Eigen::VectorXd>(&flat[v], m) - t).norm() < 1e-9) return;
     flat.insert(flat.end(), t.data(), t.data() + m);
+    if (bases) {
+      bases->free.push_back({free_idx[0], free_idx[1], free_idx[2]});
+      bases->inverse.push_back(inv);
+    }
   };
   do {
     int nf = 0, nfix = 0;
@@ -95,7 +101,7 @@ int rank3_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
       }
       if (!inside) continue;
       for (int c = 0; c < 3; ++c) t[free_idx[c]] = tf[c];
-      add();
+      add(inv);
     }
   } while (std::next_permutation(pick.begin(), pick.end()));
   return static_cast<int>(flat.size()) / m;
@@ -106,6 +112,17 @@ bool rank3_fast_path(const Matrix3X& W) {
 }
 
 }  // namespace
+
+bool tension_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
+                      const Eigen::VectorXd& hi, TensionVertices& out) {
+  out.m = static_cast<int>(W.cols());
+  out.t.clear();
+  out.free.clear();
+  out.inverse.clear();
+  if (!rank3_fast_path(W)) return false;
+  rank3_vertices(W, f, lo, hi, out.t, &out);
+  return true;
+}
 
 std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
                                                        const Eigen::VectorXd& lo,

@@ -1,6 +1,7 @@
 // Quasi-static equilibrium of the platform: tension distribution and forward statics.
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,6 +56,19 @@ TensionSolution solve_tensions_within(const RobotParams& robot, const Vec3& plat
 std::vector<Eigen::VectorXd> tension_polytope_vertices(const Matrix3X& W, const Vec3& f,
                                                        const Eigen::VectorXd& lo,
                                                        const Eigen::VectorXd& hi);
+
+// The same for five or more cables that span space (else false), each vertex with the three
+// cables free at it (the others at a bound) and the inverse of their directions: what the
+// vertices' derivatives need (dt_free = -inverse (dW t) for a change dW of the directions).
+struct TensionVertices {
+  int m = 0;
+  std::vector<double> t;                 // m values per vertex
+  std::vector<std::array<int, 3>> free;  // per vertex
+  std::vector<Eigen::Matrix3d> inverse;  // per vertex
+  int count() const { return m > 0 ? static_cast<int>(t.size()) / m : 0; }
+};
+bool tension_vertices(const Matrix3X& W, const Vec3& f, const Eigen::VectorXd& lo,
+                      const Eigen::VectorXd& hi, TensionVertices& out);
 
 struct ForwardStatics {
   bool feasible = false;  // false when the cables cannot all reach one point

@@ -355,7 +355,7 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
                                           const std::vector<std::array<Vec3, 2>>& basis,
                                           Residuals& out) const {
   if (m_ == 3) return analytic_tensions3(s, k, basis, out);
-  if (m_ >= 5) return analytic_tensions_interior(s, k, basis, out);
+  if (m_ >= 5) return analytic_tensions_many(s, k, basis, out);
   if (m_ != 4) return false;
   std::vector<Vec3>& a = aerial_scratch_;
   a.resize(n_aerial_);
@@ -376,35 +376,56 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
   return true;
 }
 
-bool RedundancyProblem::analytic_tensions_interior(const State& s, int k,
-                                                   const std::vector<std::array<Vec3, 2>>& basis,
-                                                   Residuals& out) const {
-  // the weighted minimiser t = mid + D W^T nu, nu = K (f - W mid), K = (W D W^T)^-1, where it
-  // lies within the bounds (regular_tensions' tensions there); elsewhere no closed form
+bool RedundancyProblem::analytic_tensions_many(const State& s, int k,
+                                               const std::vector<std::array<Vec3, 2>>& basis,
+                                               Residuals& out) const {
+  // regular_tensions' tensions: the weighted minimiser t = mid + D W^T nu, nu = K (f - W mid),
+  // K = (W D W^T)^-1, where it lies within the bounds, else the centroid of the vertices
   std::vector<Vec3>& a = aerial_scratch_;
   a.resize(n_aerial_);
   for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
   const Matrix3X W = cable_directions(robot_, s.p[k], a);
-  Eigen::VectorXd d(m_), mid(m_);
+  Eigen::VectorXd d(m_), mid(m_), lo(m_), hi(m_);
   for (int c = 0; c < m_; ++c) {
     d[c] = robot_.tension_half_range(c) * robot_.tension_half_range(c);
     mid[c] = robot_.tension_mid(c);
+    lo[c] = robot_.tension_min;
+    hi[c] = robot_.planning_tension_max(c);
   }
   const Vec3 f(0.0, 0.0, robot_.weight());
   const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
   if (!(std::abs(S.determinant()) > 1e-12)) return false;
-  const Eigen::Matrix3d K = S.inverse();
-  const Vec3 nu = K * (f - W * mid);
-  const Eigen::VectorXd t = mid + d.asDiagonal() * (W.transpose() * nu);
-  for (int c = 0; c < m_; ++c)
-    if (t[c] < robot_.tension_min || t[c] > robot_.planning_tension_max(c)) return false;
-  if ((W * t - f).norm() > 1e-9 * (1.0 + f.norm())) return false;
+  const Eigen::LDLT<Eigen::Matrix3d> K(S);  // (as regular_tensions solves it)
+  const Vec3 nu = K.solve(f - W * mid);
+  Eigen::VectorXd t = mid + d.asDiagonal() * W.transpose() * nu;
+  const bool interior = (t.array() >= lo.array()).all() && (t.array() <= hi.array()).all() &&
+                        (W * t - f).norm() <= 1e-9 * (1.0 + f.norm());
+  TensionVertices& v = vertices_scratch_;
+  if (!interior) {
+    if (!tension_vertices(W, f, lo, hi, v) || v.count() == 0) return false;
+    t.setZero();
+    for (int j = 0; j < v.count(); ++j) t += Eigen::Map<const Eigen::VectorXd>(&v.t[j * m_], m_);
+    t /= static_cast<double>(v.count());
+  }
   double* r = out.begin(m_);
   for (int c = 0; c < m_; ++c) r[c] = tension_scale_[c] * (t[c] - mid_[c]);
-  // dt = D dW^T nu - D W^T K (dW t + W D dW^T nu), from W t = f and t = mid + D W^T nu
+  Eigen::VectorXd dt(m_);
   auto column = [&](int col, const Matrix3X& dW) {
-    const Eigen::VectorXd dWnu = d.cwiseProduct(dW.transpose() * nu);
-    const Eigen::VectorXd dt = dWnu - d.asDiagonal() * (W.transpose() * (K * (dW * t + W * dWnu)));
+    if (interior) {
+      // dt = D dW^T nu - D W^T K (dW t + W D dW^T nu), from W t = f and t = mid + D W^T nu
+      const Eigen::VectorXd dWnu = d.cwiseProduct(dW.transpose() * nu);
+      dt = dWnu - d.asDiagonal() * (W.transpose() * K.solve(dW * t + W * dWnu));
+    } else {
+      // each vertex keeps its cables at their bounds and the three free ones in equilibrium:
+      // W_free dt_free = -dW t_vertex; the centroid moves by the vertices' mean
+      dt.setZero();
+      for (int j = 0; j < v.count(); ++j) {
+        const Vec3 change =
+            -v.inverse[j] * (dW * Eigen::Map<const Eigen::VectorXd>(&v.t[j * m_], m_));
+        for (int c = 0; c < 3; ++c) dt[v.free[j][c]] += change[c];
+      }
+      dt /= static_cast<double>(v.count());
+    }
     double* J = out.column(col);
     for (int c = 0; c < m_; ++c) J[c] = tension_scale_[c] * dt[c];
   };

@@ -14,6 +14,7 @@
 
 #include "ctap/model/geometry.hpp"
 #include "ctap/model/robot.hpp"
+#include "ctap/model/statics.hpp"
 #include "ctap/optim/knot_banded_matrix.hpp"
 #include "ctap/optim/transcription.hpp"
 
@@ -108,14 +109,13 @@ class RedundancyProblem {
   void tension_residuals(const Vec3& p, const Vec3* u, double* r) const;
   // knot k's regularity residuals (those of the bounds are zero here) with their Jacobian columns
   // in closed form, appended to out; false (nothing appended) where there is no closed form: two
-  // cables, no feasible tensions, four cables other than one at its bound not spanning space, or
-  // five or more whose weighted minimiser leaves its bounds
+  // cables, no feasible tensions, or four cables other than one at its bound not spanning space
   bool analytic_tensions(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                          Residuals& out) const;
-  // the same for five or more cables, where their weighted minimiser is within its bounds
-  bool analytic_tensions_interior(const State& s, int k,
-                                  const std::vector<std::array<Vec3, 2>>& basis,
-                                  Residuals& out) const;
+  // the same for five or more cables: their weighted minimiser within its bounds, else the
+  // centroid of the tension polytope's vertices (each differentiated with its active set)
+  bool analytic_tensions_many(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
+                              Residuals& out) const;
   // the same for three cables, whose only tensions W^-1 f are feasible (else false)
   bool analytic_tensions3(const State& s, int k, const std::vector<std::array<Vec3, 2>>& basis,
                           Residuals& out) const;
@@ -139,6 +139,7 @@ class RedundancyProblem {
   std::vector<Eigen::RowVector3d> plane_normal_;  // per swept body, from x's certificates
   std::vector<double> plane_offset_;
   mutable Residuals scratch_;
+  mutable TensionVertices vertices_scratch_;                // analytic_tensions_many's
   mutable std::vector<Vec3> aerial_scratch_, u_scratch_;    // tension_residuals', evaluate's
   mutable std::vector<std::array<Vec3, 2>> basis_scratch_;  // evaluate's tangent bases
   double path_scale_, motion_scale_;  // sqrt(weight * N) of the path and UAV-motion terms

@@ -175,7 +175,27 @@ TEST(Redundancy, GradientMatchesFiniteDifferences) {
 // central differences along random directions there (only the tension terms weigh).
 struct KnotCases {
   int inside = 0, at_end = 0, infeasible = 0;
+  int centroid = 0;  // five or more cables, feasible, their weighted minimiser out of its bounds
 };
+
+// Whether knot tensions t of five or more cables are the vertex centroid (not the weighted
+// minimiser, which leaves its bounds).
+bool centroid_tensions(const RobotParams& robot, const Vec3& p, const std::vector<Vec3>& a) {
+  const int m = robot.n_cables();
+  if (m < 5) return false;
+  Eigen::VectorXd mid(m), d(m);
+  for (int c = 0; c < m; ++c) {
+    mid[c] = robot.tension_mid(c);
+    d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
+  }
+  const Matrix3X W = cable_directions(robot, p, a);
+  const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
+  const Eigen::VectorXd t =
+      mid + d.asDiagonal() * W.transpose() * S.ldlt().solve(Vec3(0, 0, robot.weight()) - W * mid);
+  for (int c = 0; c < m; ++c)
+    if (t[c] < robot.tension_min || t[c] > robot.planning_tension_max(c)) return true;
+  return false;
+}
 KnotCases check_tension_gradient(const Scenario& s) {
   TranscriptionOptions topt;
   topt.weights.path = topt.weights.aerial = topt.weights.time = 0.0;
@@ -204,6 +224,7 @@ KnotCases check_tension_gradient(const Scenario& s) {
           bound = bound || std::abs(t[c] - s.robot.tension_min) < 1e-9 ||
                   std::abs(t[c] - s.robot.planning_tension_max(c)) < 1e-9;
         (feasible ? (bound ? cases.at_end : cases.inside) : cases.infeasible) += 1;
+        cases.centroid += feasible && centroid_tensions(s.robot, st.p[k], a);
       }
       Eigen::VectorXd g;
       KnotBandedMatrix h = problem.hessian_shape();
@@ -246,16 +267,16 @@ TEST(Redundancy, TensionGradientOfThreeCablesMatchesFiniteDifferences) {
   }
 }
 
-// Six cables (three UAVs, three winches): the weighted minimiser in closed form where it is within
-// its bounds, central differences where the vertex centroid stands in.
+// Six cables (three UAVs, three winches): in closed form both where the weighted minimiser is
+// within its bounds and where the tension polytope's vertex centroid stands in.
 TEST(Redundancy, TensionGradientOfSixCablesMatchesFiniteDifferences) {
   Scenario s = generate_paper_suite(3, 1).scenarios[2];
   s.robot.aerial_cable_lengths.assign(3, 1.0);
   s.robot.ground_anchors = {{1.5, 0, 0}, {-0.75, 1.3, 0}, {-0.75, -1.3, 0}};
   s.start_aerial = default_aerial_placement(s.robot, s.start);
   const KnotCases cases = check_tension_gradient(s);
-  EXPECT_GT(cases.inside, 0);
-  EXPECT_GT(cases.at_end + cases.infeasible, 0);
+  EXPECT_GT(cases.inside - cases.centroid, 0);  // the minimiser
+  EXPECT_GT(cases.centroid, 0);
 }
 
 // A guess whose second UAV flies within a few centimetres of the first at every knot (a learned
