@@ -564,8 +564,9 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     const long count = std::count(certified.begin(), certified.end(), 1);
     const bool all = count == static_cast<long>(certified.size());
     // a repeated solve starts from the last solution, its multipliers estimated near the
-    // barrier's end (docs/tuning.md, "Certificate screening")
-    const bool from_last = round > 1 && sum.ok() && sum.x.size() > 0;
+    // barrier's end (docs/tuning.md, "Certificate screening"), unless told to start again
+    const bool from_last =
+        round > 1 && sum.ok() && sum.x.size() > 0 && warm_start_of(opt).repeat_from_solution;
     OptimizerResult r = solve_once(scenario, from_last ? repeat : opt,
                                    from_last ? std::optional<Trajectory>(sum.plan) : guess,
                                    guess_name, nullptr, nullptr, certified);

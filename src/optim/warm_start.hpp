@@ -30,6 +30,10 @@ struct WarmStart {
   // cost first (optim/redundancy.hpp); not applied to a whole initial point x0.
   bool resolve_redundancy = false;
   RedundancyOptions redundancy;
+  // A screened solve repeated (a body left out came too near) starts from the last solution,
+  // multipliers estimated at barrier 1e-3 (true), or from the guess again (false: better from a
+  // sampled path or a learned rollout, docs/tuning.md)
+  bool repeat_from_solution = true;
 };
 
 // The start `options` give (the defaults above when unset).
@@ -45,6 +49,12 @@ inline WarmStart& edit_warm_start(OptimizerOptions& options) {
   WarmStart& edited = *own;
   options.warm_start = std::move(own);
   return edited;
+}
+
+// `options` with a screened solve repeated from the guess again (a sampled path, a rollout).
+inline OptimizerOptions repeating_from_guess(OptimizerOptions options) {
+  edit_warm_start(options).repeat_from_solution = false;
+  return options;
 }
 
 }  // namespace ctap::optim

@@ -1,5 +1,7 @@
 #include "ctap/planners/auto.hpp"
 
+#include "ctap/optim/warm_start.hpp"
+
 #include "ctap/optim/outcome.hpp"
 #include "ctap/planners/opt_route.hpp"
 
@@ -54,7 +56,9 @@ PlanOutcome AutoPlanner::plan(const Scenario& scenario) {
     tried.pop_back();  // (o's own guess: it stays o.guess)
     return after(o, note + "; the sampling planner found no path", tried);
   }
-  return after(optim::plan_from(scenario, options, sr.trajectory, Guess::kSampling), note, tried);
+  return after(optim::plan_from(scenario, optim::repeating_from_guess(options), sr.trajectory,
+                                Guess::kSampling),
+               note, tried);
 }
 
 }  // namespace ctap

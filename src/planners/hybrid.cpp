@@ -17,8 +17,8 @@ HybridPlanner::HybridPlanner(rl::Policy policy, LearnedOptions learned, HybridOp
     : policy_(std::move(policy)),
       learned_(std::move(learned)),
       hybrid_(std::move(hybrid)),
-      warm_(optimizer),
-      cold_(std::move(optimizer)),
+      warm_(optim::repeating_from_guess(optimizer)),
+      cold_(optim::repeating_from_guess(std::move(optimizer))),
       sampler_(std::move(sampler)),
       time_limit_s_(time_limit_s) {
   // (estimated multipliers do not pay from the sampling planner's paths: the cold start stays)

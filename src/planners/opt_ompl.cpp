@@ -1,5 +1,7 @@
 #include "ctap/planners/opt_ompl.hpp"
 
+#include "ctap/optim/warm_start.hpp"
+
 namespace ctap {
 
 namespace {
@@ -17,7 +19,8 @@ GuessProvider sampling_guess(sampling::SamplerOptions sampler) {
 
 OptOmplPlanner::OptOmplPlanner(optim::OptimizerOptions options, sampling::SamplerOptions sampler,
                                double time_limit_s)
-    : OptimizationPlanner(std::move(options), sampling_guess(std::move(sampler)), Guess::kSampling,
-                          "opt-ompl", time_limit_s) {}
+    : OptimizationPlanner(optim::repeating_from_guess(std::move(options)),
+                          sampling_guess(std::move(sampler)), Guess::kSampling, "opt-ompl",
+                          time_limit_s) {}
 
 }  // namespace ctap
