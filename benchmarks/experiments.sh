@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every experiment of benchmarks/README.md into out/ (about 20 minutes on 2 cores) and prints
+# Runs every experiment of benchmarks/README.md into out/ (over an hour on 2 cores) and prints
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
 #   benchmarks/experiments.sh paper      one of: paper realworld dynamic realtime failure noise validation
