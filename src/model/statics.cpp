@@ -38,10 +38,6 @@ Eigen::Vector4d null_vector_3x4(const Eigen::Matrix<double, 3, 4>& W) {
   return n;
 }
 
-}  // namespace
-
-namespace {
-
 // The vertices with three free cables (W of full rank: the cables do not lie in a plane), in
 // fixed-size arithmetic, for five or more cables: this runs at every quasi-static step of such a
 // team, 20 choices of the free cables times 8 bound patterns for six. Each vertex is appended to

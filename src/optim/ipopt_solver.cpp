@@ -578,8 +578,9 @@ OptimizerResult optimize(const Scenario& scenario, const OptimizerOptions& optio
     if ((violations == 0 && r.ok()) || all || r.deadline_passed ||
         r.status == SolveStatus::kStopped) {
       std::ostringstream note;
-      note << " (certified " << count << " of " << certified.size() << " swept bodies"
-           << (round > 1 ? ", " + std::to_string(round) + " solves)" : ")");
+      note << " (certified " << count << " of " << certified.size() << " swept bodies";
+      if (round > 1) note << ", " << round << " solves";
+      note << (from_last ? ", the last from the one before)" : ")");
       r.initial_guess += note.str();
       return r;
     }

@@ -1,6 +1,7 @@
 // Obstacle screening (optim/screening.hpp): the NLP holds the obstacles near the path, the plan
 // clears them all.
 #include "ctap/optim/screening.hpp"
+#include "ctap/optim/warm_start.hpp"
 
 #include <gtest/gtest.h>
 
@@ -143,7 +144,8 @@ TEST(CertificateScreening, BodiesNearIsTheHullDistanceRuleForEveryBody) {
 // first solve's optimum cuts through the box, so the bodies near that solution are certified and
 // solved again from it, with fewer variables than the unscreened solve and a plan that clears
 // the box and costs no more than the unscreened solve's (from the last solution it may well find
-// a better local optimum than the unscreened solve from the detour).
+// a better local optimum than the unscreened solve from the detour); solved again from the
+// detour instead, it reaches the unscreened solve's optimum.
 TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain) {
   const Scenario s = generate_paper_suite(1, 1).scenarios.front();
   const Vec3 d = s.target - s.start, side = Vec3(-d.y(), d.x(), 0.0).normalized();
@@ -158,13 +160,21 @@ TEST(CertificateScreening, ALeftOutBodyThatComesTooNearIsCertifiedAndSolvedAgain
   o.certificate_screening = 0.15;
   const OptimizerResult r = optimize(s, o, detour, "detour");
   ASSERT_TRUE(r.ok()) << r.ipopt_status;
-  EXPECT_NE(r.initial_guess.find("2 solves)"), std::string::npos) << r.initial_guess;
+  EXPECT_NE(r.initial_guess.find("2 solves, the last from the one before)"), std::string::npos)
+      << r.initial_guess;
   expect_clear_at_knots(s, r.plan);
+  // told to start the repeat from the guess again (as from a sampled path): the unscreened
+  // solve's optimum, from the same guess
+  const OptimizerResult again = optimize(s, repeating_from_guess(o), detour, "detour");
+  ASSERT_TRUE(again.ok()) << again.ipopt_status;
+  EXPECT_NE(again.initial_guess.find("2 solves)"), std::string::npos) << again.initial_guess;
+  expect_clear_at_knots(s, again.plan);
   o.certificate_screening = 0.0;
   const OptimizerResult whole = optimize(s, o, detour, "detour");
   ASSERT_TRUE(whole.ok());
   EXPECT_LT(r.variables, whole.variables);
   EXPECT_LE(r.objective, whole.objective + 1e-4 * std::abs(whole.objective));
+  EXPECT_NEAR(again.objective, whole.objective, 1e-4 * std::abs(whole.objective));
 }
 
 // A screened solve that fails (here: out of iterations) is followed by the solve that certifies
