@@ -186,6 +186,37 @@ bool tensions3(const RobotParams& robot, const Vec3& platform, const Vec3* aeria
   return true;
 }
 
+// The tensions of m cables (W their unit directions) nearest mid-range in the weighted sense:
+// t = mid + D W^T nu, nu = K (f - W mid), K = (W D W^T)^-1, D = diag(half-range^2), and whether
+// they lie within the planning bounds (and balance the weight: interior).
+struct WeightedMinimiser {
+  WeightedMinimiser(const RobotParams& robot, const Matrix3X& W) {
+    const int m = static_cast<int>(W.cols());
+    d.resize(m);
+    mid.resize(m);
+    lo.resize(m);
+    hi.resize(m);
+    for (int c = 0; c < m; ++c) {
+      mid[c] = robot.tension_mid(c);
+      d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
+      lo[c] = robot.tension_min;
+      hi[c] = robot.planning_tension_max(c);
+    }
+    const Vec3 f(0.0, 0.0, robot.weight());
+    const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
+    regular = std::abs(S.determinant()) > 1e-12;
+    K.compute(S);
+    nu = K.solve(f - W * mid);
+    t = mid + d.asDiagonal() * W.transpose() * nu;
+    within = (t.array() >= lo.array()).all() && (t.array() <= hi.array()).all();
+    interior = within && (W * t - f).norm() <= 1e-9 * (1.0 + f.norm());
+  }
+  Eigen::VectorXd d, mid, lo, hi, t;
+  Eigen::LDLT<Eigen::Matrix3d> K;
+  Vec3 nu;
+  bool regular = false, within = false, interior = false;
+};
+
 }  // namespace
 
 Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
@@ -195,28 +226,17 @@ Eigen::VectorXd regular_tensions(const RobotParams& robot, const Vec3& platform,
     Eigen::Vector4d t;
     if (regular_tensions4(robot, platform, aerial.data(), t, feasible)) return t;
   }
-  // the unconstrained minimiser t = mid + D W^T (W D W^T)^-1 (f - W mid), D = diag(half^2)
-  Eigen::VectorXd mid(m), d(m), lo(m), hi(m);
-  for (int c = 0; c < m; ++c) {
-    mid[c] = robot.tension_mid(c);
-    d[c] = robot.tension_half_range(c) * robot.tension_half_range(c);
-    lo[c] = robot.tension_min;
-    hi[c] = robot.planning_tension_max(c);
-  }
   const Matrix3X W = cable_directions(robot, platform, aerial);
-  const Vec3 f(0.0, 0.0, robot.weight());
-  const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
-  const Eigen::VectorXd t = mid + d.asDiagonal() * W.transpose() * S.ldlt().solve(f - W * mid);
-  const bool within = (t.array() >= lo.array()).all() && (t.array() <= hi.array()).all();
+  const WeightedMinimiser w(robot, W);
   // within its bounds the minimiser shows the tensions feasible; only outside them is the
   // (costlier) general statics asked
-  if (within && (W * t - f).norm() <= 1e-9 * (1.0 + f.norm())) {
+  if (w.interior) {
     *feasible = true;
-    return t;
+    return w.t;
   }
-  const TensionSolution ts = solve_tensions(W, robot.weight(), lo, hi);
+  const TensionSolution ts = solve_tensions(W, robot.weight(), w.lo, w.hi);
   *feasible = ts.feasible;
-  if (!ts.feasible || within) return t;
+  if (!ts.feasible || w.within) return w.t;
   return ts.tensions;
 }
 
@@ -379,30 +399,22 @@ bool RedundancyProblem::analytic_tensions(const State& s, int k,
 bool RedundancyProblem::analytic_tensions_many(const State& s, int k,
                                                const std::vector<std::array<Vec3, 2>>& basis,
                                                Residuals& out) const {
-  // regular_tensions' tensions: the weighted minimiser t = mid + D W^T nu, nu = K (f - W mid),
-  // K = (W D W^T)^-1, where it lies within the bounds, else the centroid of the vertices
+  // regular_tensions' tensions: the weighted minimiser where it lies within the bounds, else
+  // the centroid of the vertices
   std::vector<Vec3>& a = aerial_scratch_;
   a.resize(n_aerial_);
   for (int i = 0; i < n_aerial_; ++i) a[i] = aerial(s, k, i);
   const Matrix3X W = cable_directions(robot_, s.p[k], a);
-  Eigen::VectorXd d(m_), mid(m_), lo(m_), hi(m_);
-  for (int c = 0; c < m_; ++c) {
-    d[c] = robot_.tension_half_range(c) * robot_.tension_half_range(c);
-    mid[c] = robot_.tension_mid(c);
-    lo[c] = robot_.tension_min;
-    hi[c] = robot_.planning_tension_max(c);
-  }
-  const Vec3 f(0.0, 0.0, robot_.weight());
-  const Eigen::Matrix3d S = W * d.asDiagonal() * W.transpose();
-  if (!(std::abs(S.determinant()) > 1e-12)) return false;
-  const Eigen::LDLT<Eigen::Matrix3d> K(S);  // (as regular_tensions solves it)
-  const Vec3 nu = K.solve(f - W * mid);
-  Eigen::VectorXd t = mid + d.asDiagonal() * W.transpose() * nu;
-  const bool interior = (t.array() >= lo.array()).all() && (t.array() <= hi.array()).all() &&
-                        (W * t - f).norm() <= 1e-9 * (1.0 + f.norm());
+  const WeightedMinimiser w(robot_, W);
+  if (!w.regular) return false;
+  const bool interior = w.interior;
+  const Eigen::VectorXd& d = w.d;
+  const Vec3& nu = w.nu;
+  Eigen::VectorXd t = w.t;
   TensionVertices& v = vertices_scratch_;
   if (!interior) {
-    if (!tension_vertices(W, f, lo, hi, v) || v.count() == 0) return false;
+    if (!tension_vertices(W, Vec3(0.0, 0.0, robot_.weight()), w.lo, w.hi, v) || v.count() == 0)
+      return false;
     t.setZero();
     for (int j = 0; j < v.count(); ++j) t += Eigen::Map<const Eigen::VectorXd>(&v.t[j * m_], m_);
     t /= static_cast<double>(v.count());
@@ -414,7 +426,7 @@ bool RedundancyProblem::analytic_tensions_many(const State& s, int k,
     if (interior) {
       // dt = D dW^T nu - D W^T K (dW t + W D dW^T nu), from W t = f and t = mid + D W^T nu
       const Eigen::VectorXd dWnu = d.cwiseProduct(dW.transpose() * nu);
-      dt = dWnu - d.asDiagonal() * (W.transpose() * K.solve(dW * t + W * dWnu));
+      dt = dWnu - d.asDiagonal() * (W.transpose() * w.K.solve(dW * t + W * dWnu));
     } else {
       // each vertex keeps its cables at their bounds and the three free ones in equilibrium:
       // W_free dt_free = -dW t_vertex; the centroid moves by the vertices' mean
