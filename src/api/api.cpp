@@ -51,8 +51,9 @@ std::unique_ptr<Planner> learned_planner(const PlanOptions& options,
   sampler.seed = options.seed;
   const double limit = options.time_limit_s;
   if (options.planner == "replan")  // the learned rollout is its second warm start, if any
-    return std::make_unique<ReplanningPlanner>(options.optimizer, std::move(policy), options.replan,
-                                               options.learned, limit, options.seed);
+    return std::make_unique<ReplanningPlanner>(
+        options.optimizer, std::move(policy), options.replan, options.learned, limit, options.seed,
+        std::make_unique<AutoPlanner>(options.optimizer, options.route, sampler, limit));
   if (options.planner == "marl" || options.planner == "guide") {
     MarlPlanner::RouteMaker route;
     if (options.marl.route == "ompl")

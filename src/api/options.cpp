@@ -81,6 +81,9 @@ void PlanOptions::validate() const {
   check_choice("replan.obstacles", replan.obstacles, replan_obstacle_names());
   check_range("replan.cycle_budget", replan.cycle_budget, 0.0, false, kTimeLimit, true,
               "seconds in (0, 60]");
+  if (replan.iterations < 1)
+    throw OptionError("replan.iterations",
+                      "expected at least 1, got " + std::to_string(replan.iterations));
   check_range("sim.sensor_noise", sim.sensor_noise, 0.0, true, 1.0, true, "a noise in [0, 1] m");
   if (sim.failed_actuator < -1)
     throw OptionError("sim.failed_actuator", "expected -1 (none) or an actuator index >= 0, got " +
@@ -176,11 +179,16 @@ std::vector<Option> options_of(PlanOptions& o) {
       entry("replan.obstacles", "replan_obstacles", "--replan-obstacles",
             "replan: how a re-solve sees a moving obstacle: swept (the box it sweeps over the "
             "horizon, static) or timed (moving on at the velocity seen; the re-solve's duration "
-            "fixed and each interval kept clear of where the obstacle is then)",
+            "fixed and each interval within the horizon kept clear of where the obstacle is "
+            "then)",
             &o.replan.obstacles, false, replan_obstacle_names()),
       entry("replan.cycle_budget", "cycle_budget", "--cycle-budget",
             "replan: seconds of compute per re-solve (the latency of fixed and wall timing)",
             &o.replan.cycle_budget),
+      entry("replan.iterations", "replan_iterations", "--replan-iterations",
+            "replan: Ipopt's iteration limit per re-solve (one that needs more keeps the previous "
+            "plan; the first plan has --max-iterations)",
+            &o.replan.iterations),
       entry("sim.sensor_noise", "sensor_noise", "--sensor-noise",
             "[m] Noise (standard deviation) on the positions the learned agents observe",
             &o.sim.sensor_noise),

@@ -323,6 +323,7 @@ OptimizerResult solve_once(const Scenario& scenario, const OptimizerOptions& opt
   result.initial_guess = guess ? guess_name : "straight line";
   result.intervals = tr.layout().intervals;
   result.time_indexed = options.transcription.fixed_duration > 0.0 && scenario.obstacles_move();
+  result.obstacle_horizon = options.transcription.obstacle_horizon;
   const bool whole_point = x_start && x_start->size() == tr.nlp().n;
   if (x_start && !whole_point)  // said, not silent: the plan then starts from the guess
     result.initial_guess += " (start point of " + std::to_string(x_start->size()) +

@@ -1,6 +1,7 @@
 // The centralized optimizer: direct transcription solved with Ipopt (no Ipopt types here).
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -90,8 +91,9 @@ struct OptimizerResult {
   Trajectory plan;  // the knots as a trajectory
   Eigen::VectorXd x;
   Multipliers multipliers;
-  bool deadline_passed = false;  // kTimeLimit came from OptimizerOptions::deadline
-  bool time_indexed = false;     // the moving obstacles were time-indexed (fixed_duration)
+  bool deadline_passed = false;        // kTimeLimit came from OptimizerOptions::deadline
+  bool time_indexed = false;           // the moving obstacles were time-indexed (fixed_duration)
+  double obstacle_horizon = INFINITY;  // [s] time-indexed, moving ones kept clear of until then
   bool ok() const { return status == SolveStatus::kSolved || status == SolveStatus::kAcceptable; }
 };
 

@@ -24,6 +24,15 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
   // platform where the cables put it (the winch law, the plan's tensions as feed-forward)
   const RobotParams& robot = scenario.robot;
   const bool timed = r.time_indexed;
+  auto obstacles_then = [&](double t) {
+    std::vector<Obstacle> then = obstacles_at(scenario.obstacles, scenario.obstacle_velocity, t);
+    if (t < r.obstacle_horizon) return then;
+    std::vector<Obstacle> still;
+    for (size_t i = 0; i < then.size(); ++i)
+      if (!scenario.obstacles[i].motion().moves() && scenario.obstacle_velocity.isZero())
+        still.push_back(then[i]);
+    return still;
+  };
   Clearance worst;
   const int sub = 8;
   // each equilibrium started from the previous one moved as the plan moves (near the answer:
@@ -43,11 +52,10 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
                        .platform;
       planned_before = planned;
       settled_before = q.platform;
-      // (where the obstacles are then, when the transcription knows how they move)
-      const Clearance c =
-          timed ? clearance(robot, obstacles_at(scenario.obstacles, scenario.obstacle_velocity, t),
-                            q, robot.physical)
-                : clearance(robot, scenario.obstacles, q, robot.physical);
+      // (where the obstacles are then, when the transcription knows how they move; the moving
+      // ones within its horizon)
+      const Clearance c = timed ? clearance(robot, obstacles_then(t), q, robot.physical)
+                                : clearance(robot, scenario.obstacles, q, robot.physical);
       if (c.value < worst.value) worst = c;
     }
   if (worst.value < 0.0) {

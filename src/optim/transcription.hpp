@@ -1,6 +1,7 @@
 // Building the NLP of docs/model.md section 3 from a scenario, warm starts, and reading plans back.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct TranscriptionOptions {
   // > 0: T fixed at this [s], and moving obstacles time-indexed: each interval kept clear of the
   // box its obstacle sweeps over that interval (the last one's until settle_time after T)
   double fixed_duration = 0.0;
+  // [s] time-indexed, a moving obstacle is kept clear of over the intervals that begin before
+  // this time only (a prediction's horizon: where it will be later is not known); static
+  // obstacles over all
+  double obstacle_horizon = INFINITY;
   double settle_time = 3.0;     // [s] (as execute_plan settles)
   double fixed_interval = 0.2;  // [s] per interval at a fixed duration (intervals = 0)
   // dual certificates of a guess: the largest-margin plane (true) or the best face's plane

@@ -84,6 +84,16 @@ Trajectory remainder(const RobotParams& robot, const Trajectory& plan, double fr
   return out;
 }
 
+// Standing at q (the robot at rest there).
+Trajectory held(const RobotParams& robot, const Configuration& q) {
+  std::vector<double> winch;
+  for (const Vec3& g : robot.ground_anchors) winch.push_back((g - q.platform).norm());
+  Trajectory out = Trajectory::for_robot(robot);
+  out.push_back(0.0, q, winch);
+  out.push_back(1.0, q, winch);
+  return out;
+}
+
 }  // namespace
 
 PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
@@ -93,16 +103,22 @@ PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
   const Scenario now = local_problem(scenario, scenario.obstacles,
                                      std::vector<Vec3>(scenario.obstacles.size(), Vec3::Zero()),
                                      options_.horizon, start);
-  PlanOutcome o =
-      optim::to_outcome(now, optim::optimize_screened(now, first, std::nullopt, "straight line"));
-  o.guess = Guess::kStraightLine;
+  PlanOutcome o;
+  if (first_) {
+    o = first_->plan(now);
+  } else {
+    o = optim::to_outcome(now, optim::optimize_screened(now, first, std::nullopt, "straight line"));
+    o.guess = Guess::kStraightLine;
+  }
   if (o.ok || !policy_ || o.failure == PlanStatus::kTimeLimit) return o;
   const rl::Rollout ro = rl::planning_rollout(*policy_, now, seed_, learned_.inflation,
                                               learned_.inflation_top, first.deadline);
   if (!ro.last.reached) return o;
+  std::vector<Guess> tried = o.fell_back_from;
+  tried.push_back(o.guess);
   o = optim::to_outcome(now, optim::optimize_screened(now, first, ro.trajectory, "marl rollout"));
   o.guess = Guess::kRollout;
-  o.fell_back_from = {Guess::kStraightLine};
+  o.fell_back_from = tried;
   return o;
 }
 
@@ -139,6 +155,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   optim::OptimizerOptions first = optimizer_;
   first.deadline = deadline;
   optim::OptimizerOptions resolve = first;
+  resolve.max_iterations = options_.iterations;
   if (options_.mu_based_resolves) {
     optim::WarmStart& start = optim::edit_warm_start(resolve);
     start.mu_based_bound_multipliers = true;
@@ -181,6 +198,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       for (int attempt = 0; attempt < 2; ++attempt, T *= 1.5) {
         optim::OptimizerOptions timed_solver = solver;
         timed_solver.transcription.fixed_duration = T;
+        timed_solver.transcription.obstacle_horizon = options_.horizon;
         r = optim::optimize(local, timed_solver, g, name);
         attempts_iterations += r.iterations;
         attempts_ipopt += r.ipopt_time_s;
@@ -211,12 +229,38 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // the first plan: from the start, obstacles where they are (their motion not yet seen); the
   // robot waits for it at rest
   const Configuration start{scenario.start, scenario.start_aerial};
-  std::optional<Trajectory> plan =
-      plan_from(first, start, 0.0, true, std::nullopt, "straight line");
+  std::optional<Trajectory> plan;
   Guess first_guess = Guess::kStraightLine;
+  std::vector<Guess> first_fell_back;
+  if (first_) {
+    const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, start);
+    const auto t0 = std::chrono::steady_clock::now();
+    const PlanOutcome o = first_->plan(local);
+    const double s = seconds_since(t0);
+    solve_total += s;
+    ipopt_total += std::max(0.0, o.solver_time_s);
+    solve_max = s;
+    ++solves;
+    iterations += std::max(0, o.iterations);
+    last_status = o.solver_status;
+    out_of_time = o.failure == PlanStatus::kTimeLimit;
+    if (o.ok) plan = o.plan;
+    first_guess = o.guess;
+    first_fell_back = o.fell_back_from;
+  } else {
+    plan = plan_from(first, start, 0.0, true, std::nullopt, "straight line");
+  }
   if (!plan && policy_ && !out_of_time) {
+    first_fell_back.push_back(first_guess);
     plan = plan_from(first, start, 0.0, true, std::nullopt, "marl rollout");
     first_guess = Guess::kRollout;
+  }
+  // no plan around the obstacles where they stand: the robot holds its start and looks again,
+  // once it has seen them move (a box standing on the way may walk off it)
+  bool holding = false;
+  if (!plan && !out_of_time && !deadline.passed()) {
+    plan = held(robot, start);
+    holding = true;
   }
   PlanResult r;
   if (!plan) {
@@ -239,6 +283,9 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
         velocity[o] = (now[o].bounds().lo - seen[o].bounds().lo) / (t_c - seen_at);
       seen = now;
       seen_at = t_c;
+      if (holding &&
+          std::all_of(velocity.begin(), velocity.end(), [](const Vec3& v) { return v.isZero(); }))
+        break;  // nothing moves: the scene that had no plan will have none
       // re-solve from where the robot is commanded to be when the new plan takes effect, on the
       // plan it keeps executing meanwhile (consistent with the cables)
       const double t_plan = t_c + latency - plan_t0;
@@ -249,7 +296,9 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       if (wall) cycle.deadline = deadline.min(Deadline::after(options_.cycle_budget));
       const double before = solve_total;
       std::optional<Trajectory> next =
-          plan_from(cycle, q, latency, false, remainder(robot, *plan, t_plan), "previous plan");
+          holding ? plan_from(cycle, q, latency, true, std::nullopt, "straight line")
+                  : plan_from(cycle, q, latency, false, remainder(robot, *plan, t_plan),
+                              "previous plan");
       if (!next && policy_ && !out_of_time && !cycle.deadline.passed())
         next = plan_from(cycle, q, latency, false, std::nullopt, "marl rollout");
       const double compute = solve_total - before;
@@ -266,6 +315,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
           (!ex.track(*plan, plan_t0, switch_at, true) || ex.reached() || switch_at >= kTimeLimit))
         break;
       plan = next;
+      holding = false;
       plan_t0 = ex.time();
       stats.switch_times_s.push_back(plan_t0);
       stats.stale_s += plan_t0 - stale_since;
@@ -278,6 +328,9 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     r = ex.result(ex.commanded());
     r.solver_status = last_status;
     if (out_of_time && r.status == PlanStatus::kTimeout) r.status = PlanStatus::kTimeLimit;
+    // (no plan was ever found: a failure of the planner, not of a plan)
+    if (holding && !ex.collided())
+      r.status = out_of_time ? PlanStatus::kTimeLimit : PlanStatus::kSolverFailed;
   }
   r.planner = name();
   r.planning_time_s = solve_total;
@@ -285,7 +338,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   r.iterations = iterations;
   r.initial_guess = "previous plan";
   r.guess = first_guess;  // (of the first plan; each re-solve starts from the previous plan)
-  if (first_guess == Guess::kRollout) r.fell_back_from = {Guess::kStraightLine};
+  r.fell_back_from = first_fell_back;
   char note[240];
   std::snprintf(note, sizeof note,
                 "%d re-solves every %.2f s of motion (%s timing, %d kept the previous plan, %d "

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,7 +17,7 @@ namespace ctap {
 
 struct ReplanOptions {
   double period = 0.5;   // [s] of simulated time between re-solves
-  double horizon = 3.0;  // [s] an obstacle is planned around where it will be over this time
+  double horizon = 3.0;  // [s] a moving obstacle is planned around where it will be this long
   // re-solves with mu-based bound multipliers and mu0 1e-4 (faster on these small changes); the
   // first solve uses the given options
   bool mu_based_resolves = true;
@@ -29,30 +30,37 @@ struct ReplanOptions {
   std::string timing = "fixed";
   // How a re-solve sees a moving obstacle (replan_obstacle_names()): "timed", moving on at the
   // velocity seen, the re-solve's duration fixed (the previous plan's rest, else half as long
-  // again) and each interval kept clear of where the obstacle is then (time-indexed); "swept",
-  // the box it sweeps over the horizon, static.
+  // again) and each interval that begins within the horizon kept clear of where the obstacle is
+  // then (time-indexed; beyond the horizon, later re-solves will see it); "swept", the box it
+  // sweeps over the horizon, static.
   std::string obstacles = "timed";
   double cycle_budget = 0.1;  // [s] of compute per re-solve
+  int iterations = 100;       // Ipopt's iteration limit per re-solve (not the first plan)
 };
 
 std::vector<std::string> replan_timing_names();
 std::vector<std::string> replan_obstacle_names();
 
 // The receding-horizon planner ("replan"). At t = 0 it knows the obstacles but not how they
-// move; each period it estimates their velocities from what it has seen, replaces each by the box
-// it sweeps over the horizon, and re-solves from the commanded configuration, warm-started from
-// the rest of the previous plan (the learned rollout when that fails, if a policy is given). A
-// failed re-solve keeps the previous plan. Unless paused, the robot moves on while a re-solve
-// runs (ReplanOptions::timing). The solves' wall times are the planning time; the result's
-// `replanning` has each re-solve's compute time, when its plan took effect and the time spent
-// on stale plans.
+// move: its first plan is the default planner's around them where they stand. Each period it
+// estimates their velocities from what it has seen and re-solves from the commanded
+// configuration, warm-started from the rest of the previous plan (the learned rollout when that
+// fails, if a policy is given), each moving obstacle kept clear of where it will be over the
+// horizon (ReplanOptions::obstacles). A failed re-solve keeps the previous plan. Unless paused,
+// the robot moves on while a re-solve runs (ReplanOptions::timing). The solves' wall times are the
+// planning time; the result's `replanning` has each re-solve's compute time, when its plan took
+// effect and the time spent on stale plans.
 class ReplanningPlanner : public Planner {
  public:
-  // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none)
+  // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none);
+  // `first`: makes the first plan, the obstacles where they stand at t = 0 (nullptr: the
+  // optimizer from the straight line)
   ReplanningPlanner(optim::OptimizerOptions optimizer, std::optional<rl::Policy> policy,
                     ReplanOptions options = {}, LearnedOptions learned = {},
-                    double time_limit_s = 0.0, std::uint64_t seed = 1)
+                    double time_limit_s = 0.0, std::uint64_t seed = 1,
+                    std::unique_ptr<Planner> first = nullptr)
       : optimizer_(std::move(optimizer)),
+        first_(std::move(first)),
         policy_(std::move(policy)),
         options_(options),
         learned_(std::move(learned)),
@@ -66,6 +74,7 @@ class ReplanningPlanner : public Planner {
 
  private:
   optim::OptimizerOptions optimizer_;
+  std::unique_ptr<Planner> first_;
   std::optional<rl::Policy> policy_;
   ReplanOptions options_;
   LearnedOptions learned_;

@@ -3,6 +3,7 @@
 
 #include "ctap/api/api.hpp"
 #include "ctap/api/dynamic_suite.hpp"
+#include "ctap/optim/outcome.hpp"
 #include "ctap/optim/transcription.hpp"
 
 namespace ctap {
@@ -48,6 +49,53 @@ TEST(Oracle, TimeIndexedObstaclesAreTheBoxesSweptOverEachInterval) {
   const int T = tr.layout().time();
   EXPECT_EQ(tr.nlp().x_lo[T], 10.0);
   EXPECT_EQ(tr.nlp().x_hi[T], 10.0);
+}
+
+// A prediction's horizon: a moving obstacle meets only the intervals that begin before it (here
+// 2.2 s: intervals 0-4 of 0.5 s), a static one every interval.
+TEST(Oracle, AHorizonKeepsMovingObstaclesOnlyOverTheIntervalsBeforeIt) {
+  Scenario s = realworld_scenario();
+  ObstacleMotion walk;
+  walk.velocity = Vec3(0.1, 0.0, 0.0);
+  s.obstacles = {Obstacle::cuboid({0.0, 1.0, 0.0}, {0.2, 0.2, 0.5}).moving(walk),
+                 Obstacle::cuboid({0.0, -1.0, 0.0}, {0.2, 0.2, 0.5})};
+  optim::TranscriptionOptions o;
+  o.fixed_duration = 10.0;
+  o.intervals = 20;
+  const int all = static_cast<int>(optim::Transcription(s, o).swept_bodies().size());
+  o.obstacle_horizon = 2.2;
+  const optim::Transcription tr(s, o);
+  int moving = 0, still = 0;
+  for (const optim::SweptBody& body : tr.swept_bodies()) {
+    (body.obstacle == 0 ? moving : still) += 1;
+    if (body.obstacle == 0) {
+      EXPECT_LT(body.interval, 5);
+    }
+  }
+  EXPECT_EQ(moving * 4, still);  // 5 of 20 intervals
+  EXPECT_EQ(moving + still, all * 5 / 8);
+}
+
+// The exact check of a time-indexed plan meets a moving obstacle only within the horizon: a robot
+// standing where a box arrives after 3 s is accepted at a 1.5 s horizon and rejected without one.
+TEST(Oracle, TheExactCheckKeepsToTheHorizon) {
+  Scenario s = realworld_scenario();
+  ObstacleMotion walk;
+  walk.velocity = Vec3(0.0, 0.5, 0.0);
+  s.obstacles = {
+      Obstacle::cuboid({s.start.x(), s.start.y() - 2.5, 0.0}, {0.3, 0.3, 2.0}).moving(walk)};
+  const Configuration q = s.start_configuration();
+  std::vector<double> winch;
+  for (const Vec3& g : s.robot.ground_anchors) winch.push_back((g - q.platform).norm());
+  optim::OptimizerResult r;
+  r.status = optim::SolveStatus::kSolved;
+  r.time_indexed = true;
+  r.plan = Trajectory::for_robot(s.robot);
+  for (double t : {0.0, 1.0, 2.0, 3.0, 4.0}) r.plan.push_back(t, q, winch);
+  r.obstacle_horizon = 1.5;
+  EXPECT_TRUE(optim::to_outcome(s, r).ok);
+  r.obstacle_horizon = INFINITY;
+  EXPECT_FALSE(optim::to_outcome(s, r).ok);
 }
 
 }  // namespace

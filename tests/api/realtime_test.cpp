@@ -115,5 +115,27 @@ TEST(Realtime, ATargetBlockedOnlyAtTheStartIsNotInfeasible) {
   EXPECT_FALSE(infeasible_endpoints(s, "x").has_value());
 }
 
+// The same box walking off the target: no plan exists around it where it stands, so replan holds
+// the start until it has seen the box move, then plans around where it is going and arrives.
+TEST(Realtime, ReplanWaitsForABoxStandingOnTheTargetToWalkOff) {
+  Scenario s = realworld_scenario();
+  ObstacleMotion away;
+  away.velocity = Vec3(0.0, -0.4, 0.0);
+  s.obstacles.push_back(Obstacle::cuboid({0.9, -1.096, 0.0}, {0.3, 0.3, 1.5}).moving(away));
+  const PlanResult r = solve(s, replan("fixed", 0.1));
+  ASSERT_TRUE(r.replanning.has_value());
+  ASSERT_FALSE(r.replanning->switch_times_s.empty());
+  // held at the start until the first plan takes effect
+  for (int k = 0; k < r.trajectory.size() && r.trajectory.t[k] < 0.5; ++k)
+    EXPECT_LT((r.trajectory.platform[k] - s.start).norm(), 2e-3) << "at " << r.trajectory.t[k];
+  EXPECT_GT((r.trajectory.configuration_at(2.0).platform - s.start).norm(), 0.02);
+  EXPECT_TRUE(r.success) << to_string(r.status) << " " << r.note;
+  // a box that stays there leaves the robot where it started, the planner failed
+  s.obstacles.back() = Obstacle::cuboid({0.9, -1.096, 0.0}, {0.3, 0.3, 1.5});
+  const PlanResult stays = solve(s, replan("fixed", 0.1));
+  EXPECT_FALSE(stays.success);
+  EXPECT_NE(stays.status, PlanStatus::kCollision);
+}
+
 }  // namespace
 }  // namespace ctap

@@ -35,6 +35,7 @@ class Options(TypedDict, total=False):
     replan_timing: str
     replan_obstacles: str
     cycle_budget: float
+    replan_iterations: int
     sensor_noise: float
     failed_actuator: int
     failure_time: float
