@@ -39,6 +39,9 @@ for suite in dynamic dynamic-fast; do
   done
 done
 run realtime/clutter64 --suite clutter64 --count 10 --seed 1 --planners opt,replan
+# ... and on the static paper suite, with the clock running and paused
+run realtime/paper --count 100 --seed 1 --planners replan
+run realtime/paper-paused --count 100 --seed 1 --planners replan --replan-timing paused
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl
 run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl

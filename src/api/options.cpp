@@ -166,7 +166,8 @@ std::vector<Option> options_of(PlanOptions& o) {
       entry("replan.period", "replan_period", "--replan-period",
             "replan: simulated seconds between re-solves", &o.replan.period),
       entry("replan.horizon", "replan_horizon", "--replan-horizon",
-            "replan: a moving obstacle is planned around where it will be over this many seconds",
+            "replan: seconds ahead a moving obstacle is swept over (swept), or planned around "
+            "where predicting it all the way leaves no plan (timed)",
             &o.replan.horizon),
       entry("replan.timing", "replan_timing", "--replan-timing",
             "replan: how re-solves meet the clock: fixed (the robot keeps to its plan while a "
@@ -179,8 +180,8 @@ std::vector<Option> options_of(PlanOptions& o) {
       entry("replan.obstacles", "replan_obstacles", "--replan-obstacles",
             "replan: how a re-solve sees a moving obstacle: swept (the box it sweeps over the "
             "horizon, static) or timed (moving on at the velocity seen; the re-solve's duration "
-            "fixed and each interval within the horizon kept clear of where the obstacle is "
-            "then)",
+            "fixed and each interval kept clear of where the obstacle is then, where that fails "
+            "within the horizon only)",
             &o.replan.obstacles, false, replan_obstacle_names()),
       entry("replan.cycle_budget", "cycle_budget", "--cycle-budget",
             "replan: seconds of compute per re-solve (the latency of fixed and wall timing)",

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "ctap/model/lower_bound.hpp"
 #include "ctap/model/stopwatch.hpp"
@@ -191,14 +192,18 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
       r = optim::optimize_screened(local, solver, g, name);
     } else {
       // the duration fixed (the guess's, at least the fastest the actuators allow), once more
-      // half as long again where that fails
-      double T = std::max(g ? g->duration() : 0.0, shortest_duration(local));
+      // half as long again where that fails, each moving obstacle predicted all the way; where
+      // both fail, predicted over the horizon only (far ahead, a box walking on at the velocity
+      // seen may cross a winch's anchor, and no plan would then exist)
+      const double T0 = std::max(g ? g->duration() : 0.0, shortest_duration(local));
+      const std::pair<double, double> attempts[] = {
+          {T0, INFINITY}, {1.5 * T0, INFINITY}, {T0, options_.horizon}};
       int attempts_iterations = 0;
       double attempts_ipopt = 0.0;
-      for (int attempt = 0; attempt < 2; ++attempt, T *= 1.5) {
+      for (const auto& [T, horizon] : attempts) {
         optim::OptimizerOptions timed_solver = solver;
         timed_solver.transcription.fixed_duration = T;
-        timed_solver.transcription.obstacle_horizon = options_.horizon;
+        timed_solver.transcription.obstacle_horizon = horizon;
         r = optim::optimize(local, timed_solver, g, name);
         attempts_iterations += r.iterations;
         attempts_ipopt += r.ipopt_time_s;

@@ -16,8 +16,10 @@
 namespace ctap {
 
 struct ReplanOptions {
-  double period = 0.5;   // [s] of simulated time between re-solves
-  double horizon = 3.0;  // [s] a moving obstacle is planned around where it will be this long
+  double period = 0.5;  // [s] of simulated time between re-solves
+  // [s] how far ahead a moving obstacle is swept over ("swept"), or planned around where
+  // predicting it all the way leaves no plan ("timed")
+  double horizon = 3.0;
   // re-solves with mu-based bound multipliers and mu0 1e-4 (faster on these small changes); the
   // first solve uses the given options
   bool mu_based_resolves = true;
@@ -30,9 +32,9 @@ struct ReplanOptions {
   std::string timing = "fixed";
   // How a re-solve sees a moving obstacle (replan_obstacle_names()): "timed", moving on at the
   // velocity seen, the re-solve's duration fixed (the previous plan's rest, else half as long
-  // again) and each interval that begins within the horizon kept clear of where the obstacle is
-  // then (time-indexed; beyond the horizon, later re-solves will see it); "swept", the box it
-  // sweeps over the horizon, static.
+  // again) and each interval kept clear of where the obstacle is then (time-indexed), where that
+  // fails over the horizon only (later re-solves will see it); "swept", the box it sweeps over
+  // the horizon, static.
   std::string obstacles = "timed";
   double cycle_budget = 0.1;  // [s] of compute per re-solve
   int iterations = 100;       // Ipopt's iteration limit per re-solve (not the first plan)
@@ -45,8 +47,8 @@ std::vector<std::string> replan_obstacle_names();
 // move: its first plan is the default planner's around them where they stand. Each period it
 // estimates their velocities from what it has seen and re-solves from the commanded
 // configuration, warm-started from the rest of the previous plan (the learned rollout when that
-// fails, if a policy is given), each moving obstacle kept clear of where it will be over the
-// horizon (ReplanOptions::obstacles). A failed re-solve keeps the previous plan. Unless paused,
+// fails, if a policy is given), each moving obstacle kept clear of where it is predicted to be
+// (ReplanOptions::obstacles). A failed re-solve keeps the previous plan. Unless paused,
 // the robot moves on while a re-solve runs (ReplanOptions::timing). The solves' wall times are the
 // planning time; the result's `replanning` has each re-solve's compute time, when its plan took
 // effect and the time spent on stale plans.
