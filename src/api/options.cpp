@@ -187,8 +187,8 @@ std::vector<Option> options_of(PlanOptions& o) {
             "replan: seconds of compute per re-solve (the latency of fixed and wall timing)",
             &o.replan.cycle_budget),
       entry("replan.iterations", "replan_iterations", "--replan-iterations",
-            "replan: Ipopt's iteration limit per re-solve (one that needs more keeps the previous "
-            "plan; the first plan has --max-iterations)",
+            "replan: Ipopt's iteration limit per re-solve attempt (a re-solve with no plan keeps "
+            "the previous one; the first plan has --max-iterations)",
             &o.replan.iterations),
       entry("sim.sensor_noise", "sensor_noise", "--sensor-noise",
             "[m] Noise (standard deviation) on the positions the learned agents observe",

@@ -37,7 +37,7 @@ struct ReplanOptions {
   // the horizon, static.
   std::string obstacles = "timed";
   double cycle_budget = 0.1;  // [s] of compute per re-solve
-  int iterations = 100;       // Ipopt's iteration limit per re-solve (not the first plan)
+  int iterations = 100;       // Ipopt's iteration limit per re-solve attempt (not the first plan)
 };
 
 std::vector<std::string> replan_timing_names();
