@@ -299,6 +299,10 @@ bool Scenario::obstacles_move() const {
                      [](const Obstacle& o) { return o.motion().moves(); });
 }
 
+bool Scenario::obstacle_moves(size_t o) const {
+  return !obstacle_velocity.isZero() || obstacles.at(o).motion().moves();
+}
+
 Vec3 Scenario::obstacle_velocity_at(size_t o, double t) const {
   return obstacle_velocity + obstacles.at(o).motion().velocity_at(t);
 }

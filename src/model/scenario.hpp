@@ -34,6 +34,8 @@ struct Scenario {
 
   Configuration start_configuration() const { return {start, start_aerial}; }
   bool obstacles_move() const;
+  // Whether obstacle o moves (its own motion or obstacle_velocity).
+  bool obstacle_moves(size_t o) const;
   // Obstacle o's velocity at time t (its motion's and obstacle_velocity).
   Vec3 obstacle_velocity_at(size_t o, double t) const;
 };

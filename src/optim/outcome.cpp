@@ -29,8 +29,7 @@ PlanOutcome to_outcome(const Scenario& scenario, const OptimizerResult& r) {
     if (t < r.obstacle_horizon) return then;
     std::vector<Obstacle> still;
     for (size_t i = 0; i < then.size(); ++i)
-      if (!scenario.obstacles[i].motion().moves() && scenario.obstacle_velocity.isZero())
-        still.push_back(then[i]);
+      if (!scenario.obstacle_moves(i)) still.push_back(then[i]);
     return still;
   };
   Clearance worst;

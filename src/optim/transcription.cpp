@@ -68,8 +68,7 @@ Transcription::Transcription(const Scenario& scenario, const TranscriptionOption
   int dual = L.duals_begin();
   size_t whole = 0;  // index among all
   for (int o = 0; o < n_obstacles; ++o) {
-    const bool moves =
-        scenario.obstacles[o].motion().moves() || !scenario.obstacle_velocity.isZero();
+    const bool moves = scenario.obstacle_moves(o);
     for (int k = 0; k < N; ++k) {
       if (timed && moves && k * options.fixed_duration / N >= options.obstacle_horizon) break;
       const int geometry = timed ? o * N + k : o;

@@ -11,6 +11,7 @@
 #include "ctap/optim/outcome.hpp"
 #include "ctap/optim/screening.hpp"
 #include "ctap/optim/warm_start.hpp"
+#include "ctap/planners/auto.hpp"
 #include "ctap/rl/rollout.hpp"
 
 namespace ctap {
@@ -97,6 +98,20 @@ Trajectory held(const RobotParams& robot, const Configuration& q) {
 
 }  // namespace
 
+ReplanningPlanner::ReplanningPlanner(optim::OptimizerOptions optimizer,
+                                     std::optional<rl::Policy> policy, ReplanOptions options,
+                                     LearnedOptions learned, double time_limit_s,
+                                     std::uint64_t seed, std::unique_ptr<Planner> first)
+    : optimizer_(std::move(optimizer)),
+      first_(first ? std::move(first)
+                   : std::make_unique<AutoPlanner>(optimizer_, sampling::CorridorOptions{},
+                                                   sampling::SamplerOptions{}, time_limit_s)),
+      policy_(std::move(policy)),
+      options_(options),
+      learned_(std::move(learned)),
+      time_limit_s_(time_limit_s),
+      seed_(seed) {}
+
 PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
   optim::OptimizerOptions first = optimizer_;
   first.deadline = Deadline::after(time_limit_s_);
@@ -104,13 +119,7 @@ PlanOutcome ReplanningPlanner::plan(const Scenario& scenario) {
   const Scenario now = local_problem(scenario, scenario.obstacles,
                                      std::vector<Vec3>(scenario.obstacles.size(), Vec3::Zero()),
                                      options_.horizon, start);
-  PlanOutcome o;
-  if (first_) {
-    o = first_->plan(now);
-  } else {
-    o = optim::to_outcome(now, optim::optimize_screened(now, first, std::nullopt, "straight line"));
-    o.guess = Guess::kStraightLine;
-  }
+  PlanOutcome o = first_->plan(now);
   if (o.ok || !policy_ || o.failure == PlanStatus::kTimeLimit) return o;
   const rl::Rollout ro = rl::planning_rollout(*policy_, now, seed_, learned_.inflation,
                                               learned_.inflation_top, first.deadline);
@@ -167,6 +176,15 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // rollout" rolls the policy out from q (the straight line when there is no policy or the
   // rollout fails). A solve stopped by a cycle's budget (not the episode's deadline) keeps its
   // iterate where that is feasible.
+  auto tally = [&](double seconds, double ipopt_s, int solve_iterations,
+                   const std::string& status) {
+    solve_total += seconds;
+    ipopt_total += std::max(0.0, ipopt_s);
+    solve_max = std::max(solve_max, seconds);
+    ++solves;
+    iterations += std::max(0, solve_iterations);
+    last_status = status;
+  };
   auto plan_from = [&](const optim::OptimizerOptions& solver, const Configuration& q, double lead,
                        bool from_rest, const std::optional<Trajectory>& guess,
                        const std::string& guess_name) -> std::optional<Trajectory> {
@@ -217,13 +235,7 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
     if (budget_ran_out && r.x.size() > 0 && r.constraint_violation <= kFeasibleViolation)
       r.status = optim::SolveStatus::kAcceptable;  // the best feasible iterate (re-checked below)
     const PlanOutcome o = optim::to_outcome(local, r);
-    const double s = seconds_since(t0);
-    solve_total += s;
-    ipopt_total += r.ipopt_time_s;
-    solve_max = std::max(solve_max, s);
-    ++solves;
-    iterations += r.iterations;
-    last_status = r.ipopt_status;
+    tally(seconds_since(t0), r.ipopt_time_s, r.iterations, r.ipopt_status);
     if (!o.ok) return std::nullopt;
     // the knots fix the path and its speeds, not how velocities change at them: no faster than
     // the actuators can, to rest at the end (and from rest at the start, the robot's first plan)
@@ -235,26 +247,14 @@ PlanResult ReplanningPlanner::solve(const Scenario& scenario, const SimOptions& 
   // robot waits for it at rest
   const Configuration start{scenario.start, scenario.start_aerial};
   std::optional<Trajectory> plan;
-  Guess first_guess = Guess::kStraightLine;
-  std::vector<Guess> first_fell_back;
-  if (first_) {
-    const Scenario local = local_problem(scenario, seen, velocity, options_.horizon, start);
-    const auto t0 = std::chrono::steady_clock::now();
-    const PlanOutcome o = first_->plan(local);
-    const double s = seconds_since(t0);
-    solve_total += s;
-    ipopt_total += std::max(0.0, o.solver_time_s);
-    solve_max = s;
-    ++solves;
-    iterations += std::max(0, o.iterations);
-    last_status = o.solver_status;
-    out_of_time = o.failure == PlanStatus::kTimeLimit;
-    if (o.ok) plan = o.plan;
-    first_guess = o.guess;
-    first_fell_back = o.fell_back_from;
-  } else {
-    plan = plan_from(first, start, 0.0, true, std::nullopt, "straight line");
-  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanOutcome planned =
+      first_->plan(local_problem(scenario, seen, velocity, options_.horizon, start));
+  tally(seconds_since(t0), planned.solver_time_s, planned.iterations, planned.solver_status);
+  out_of_time = planned.failure == PlanStatus::kTimeLimit;
+  if (planned.ok) plan = planned.plan;
+  Guess first_guess = planned.guess;
+  std::vector<Guess> first_fell_back = planned.fell_back_from;
   if (!plan && policy_ && !out_of_time) {
     first_fell_back.push_back(first_guess);
     plan = plan_from(first, start, 0.0, true, std::nullopt, "marl rollout");

@@ -55,19 +55,12 @@ std::vector<std::string> replan_obstacle_names();
 class ReplanningPlanner : public Planner {
  public:
   // `time_limit_s`: of wall time for each episode, simulation included (<= 0 or infinite: none);
-  // `first`: makes the first plan, the obstacles where they stand at t = 0 (nullptr: the
-  // optimizer from the straight line)
+  // `first`: makes the first plan, the obstacles where they stand at t = 0 (nullptr: the default
+  // planner, `auto`, at its default settings)
   ReplanningPlanner(optim::OptimizerOptions optimizer, std::optional<rl::Policy> policy,
                     ReplanOptions options = {}, LearnedOptions learned = {},
                     double time_limit_s = 0.0, std::uint64_t seed = 1,
-                    std::unique_ptr<Planner> first = nullptr)
-      : optimizer_(std::move(optimizer)),
-        first_(std::move(first)),
-        policy_(std::move(policy)),
-        options_(options),
-        learned_(std::move(learned)),
-        time_limit_s_(time_limit_s),
-        seed_(seed) {}
+                    std::unique_ptr<Planner> first = nullptr);
   std::string name() const override { return "replan"; }
   // The first solve: from the start, every obstacle where it is at time 0 (`seed`: of the
   // learned rollout's, where that is the guess).

@@ -218,8 +218,7 @@ std::optional<PlanResult> infeasible_endpoints(const Scenario& scenario,
           << " m)";
     } else {
       for (size_t o = 0; o < scenario.obstacles.size(); ++o) {
-        if (!scenario.obstacle_velocity.isZero() || scenario.obstacles[o].motion().moves())
-          continue;
+        if (scenario.obstacle_moves(o)) continue;
         const double c = scenario.obstacles[o].distance(p) - robot.planning.platform;
         if (c < 0.0) {
           why << "the target is within the platform's planning radius of obstacle " << o
