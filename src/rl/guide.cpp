@@ -18,6 +18,7 @@ nlohmann::json GuideConfig::to_json() const {
   return {{"speed", speed},
           {"slow_radius", slow_radius},
           {"influence", influence},
+          {"least_influence", least_influence},
           {"push", push},
           {"taut_gain", taut_gain},
           {"aerial_tension", aerial_tension},
@@ -49,6 +50,7 @@ GuideConfig GuideConfig::from_json(const nlohmann::json& j, const std::string& s
   number("speed", g.speed, 0.0, 10.0);
   number("slow_radius", g.slow_radius, 1e-3, 10.0);
   number("influence", g.influence, 1e-3, 10.0);
+  number("least_influence", g.least_influence, 1e-3, 10.0);
   number("push", g.push, 0.0, 10.0);
   number("taut_gain", g.taut_gain, 0.0, 100.0);
   number("aerial_tension", g.aerial_tension, 0.0, 2.0);
@@ -111,12 +113,16 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
   const Vec3& p = s.platform;
   const Vec3 up = Vec3::UnitZ();
 
-  // the push away from a box on a body's point x of radius `radius`
-  auto push = [&](const Vec3& x, const Aabb& box, double radius) -> Vec3 {
+  // the push away from a box on a body's point x of radius `radius`, starting at the influence's
+  // clearance, or nearer where the body is nearer the box at the target (`at_target`: its
+  // clearance there), so that no push holds the platform off a target that leaves it less room
+  auto push = [&](const Vec3& x, const Aabb& box, double radius,
+                  double at_target = kNoClearance) -> Vec3 {
     const Vec3 d = x - x.cwiseMax(box.lo).cwiseMin(box.hi);
     const double n = d.norm(), clear = n - radius;
-    if (clear >= g.influence) return Vec3::Zero();
-    const double w = std::min(2.0, (g.influence - clear) / g.influence);
+    const double start = std::min(g.influence, std::max(at_target, g.least_influence));
+    if (clear >= start) return Vec3::Zero();
+    const double w = std::min(2.0, (start - clear) / start);
     return g.push * w * w * (n > 1e-9 ? Vec3(d / n) : up);
   };
   Vec3 push_platform = Vec3::Zero();
@@ -124,7 +130,8 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
   const Aabb* blocking = nullptr;  // the box pushing the platform hardest
   double strongest = 0.0;
   for (const Aabb& box : s.boxes) {
-    Vec3 on_platform = push(p, box, r.planning.platform);
+    const Vec3 off_target = s.target - s.target.cwiseMax(box.lo).cwiseMin(box.hi);
+    Vec3 on_platform = push(p, box, r.planning.platform, off_target.norm() - r.planning.platform);
     for (int i = 0; i < na; ++i) {
       if (i == agent) push_aerial[i] += push(s.aerial[i], box, r.planning.uav);  // its own only
       double t = 0.0;
@@ -138,7 +145,9 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
       const Vec3& anchor = r.ground_anchors[j];
       double t = 0.0;
       segment_box_distance(anchor, p, box, &t);
-      on_platform += push(anchor + t * (p - anchor), box, r.planning.cable) / std::max(t, 0.33);
+      const double at_target = segment_box_distance(anchor, s.target, box) - r.planning.cable;
+      on_platform +=
+          push(anchor + t * (p - anchor), box, r.planning.cable, at_target) / std::max(t, 0.33);
     }
     push_platform += on_platform;
     if (on_platform.norm() > strongest) {

@@ -4,12 +4,15 @@
 //
 // Every agent works out the same team intent from what it observes: a platform velocity toward
 // the target that a box near any body or cable stops from moving into it (and pushes away from
-// it by the `repel` share) and that slides along a box that blocks the way; each UAV keeps its
-// cable taut in its current direction and eases off when its cable's tension nears its rating; each
-// winch reels at the rate that the platform's motion asks of its cable and pays out or reels in
-// toward a moderate tension. The agent then takes its own part of that intent. With the same
-// observation every agent derives the same intent, so the team coordinates without messages; with
-// noisy sensors their intents differ as their observations do.
+// it by the `repel` share) and that slides along a box that blocks the way; a box's push on the
+// platform or a winch cable starts nearer than `influence` where the target (the route's point
+// ahead, when following a route) leaves that body less room, so the push never holds the
+// platform off its target; each UAV keeps its cable taut in its current direction and eases off
+// when its cable's tension nears its rating; each winch reels at the rate that the platform's
+// motion asks of its cable and pays out or reels in toward a moderate tension. The agent then
+// takes its own part of that intent. With the same observation every agent derives the same
+// intent, so the team coordinates without messages; with noisy sensors their intents differ as
+// their observations do.
 #pragma once
 
 #include <string>
@@ -37,12 +40,13 @@ struct GuideConfig {
   double aerial_repel = 0.5;  // the same for each UAV's own push
   // [m] a box blocking the platform with its top at most this above it: over it, else around
   double over_height = 0.6;
-  double influence = 0.2;        // [m] clearance (over the planning radius) where pushing starts
-  double push = 0.3;             // [m/s] the push at zero clearance
-  double taut_gain = 1.0;        // [1/s] UAV correction toward its cable's length
-  double aerial_tension = 0.6;   // fraction of the rating above which a UAV eases off
-  double ground_tension = 0.15;  // fraction of the rating each winch regulates toward
-  double tension_gain = 0.2;     // [m/s] per unit of tension fraction off the above
+  double influence = 0.2;         // [m] clearance (over the planning radius) where pushing starts,
+  double least_influence = 0.08;  // [m] or nearer, down to this, where the target leaves less room
+  double push = 0.3;              // [m/s] the push at zero clearance
+  double taut_gain = 1.0;         // [1/s] UAV correction toward its cable's length
+  double aerial_tension = 0.6;    // fraction of the rating above which a UAV eases off
+  double ground_tension = 0.15;   // fraction of the rating each winch regulates toward
+  double tension_gain = 0.2;      // [m/s] per unit of tension fraction off the above
   // the residual's share: the action is guide + residual_scale * network, clamped to [-1, 1]
   double residual_scale = 0.5;
   nlohmann::json to_json() const;

@@ -284,7 +284,7 @@ TEST(Planners, HybridPullsARolloutsLongDetourStraight) {
   opt.planner = "hybrid";
   const PlanResult r = solve(s, opt);
   expect_judged_success(r, s);
-  EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 17.2 s, string-pulled (", 0), 0u)
+  EXPECT_EQ(r.initial_guess.rfind("marl rollout, straight on from 16.4 s, string-pulled (", 0), 0u)
       << r.initial_guess;
   // a short detour is the resolve's to straighten: the validation case above keeps its rollout
   const PlanResult kept = solve(generate_validation_suite(8, 1).scenarios[5], opt);

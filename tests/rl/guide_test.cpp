@@ -53,6 +53,22 @@ TEST(Guide, GoesAroundTheRealWorldBox) {
   EXPECT_GT(clearance, 0.0);
 }
 
+// Three UAVs and three winches (the 3 + 3 team): at the target, winch 0's cable passes 5 cm
+// beside a tall box standing by its anchor, nearer than the push's influence. The push starts
+// no farther out than the target itself leaves the cable, so the guide reaches the target
+// (with the push starting at the influence it stalled 0.7 m off it), clear of every box.
+TEST(Guide, ReachesATargetWhoseWinchCableRunsCloseBesideABox) {
+  const Scenario s = load_scenario(std::string(CTAP_SOURCE_DIR) +
+                                   "/tests/data/winch_cable_beside_box_at_target.json");
+  ASSERT_EQ(s.robot.n_ground(), 3);
+  double clearance = 0.0;
+  const EnvStep st = run_guide(s, EnvBackend::kQuasiStatic, &clearance);
+  EXPECT_TRUE(st.info.reached) << "distance " << st.info.distance;
+  EXPECT_FALSE(st.info.collided);
+  EXPECT_FALSE(st.info.overloaded);
+  EXPECT_GT(clearance, 0.0);
+}
+
 // An agent's guide reads nothing but the observation handed to it: the environment's guided
 // step is the unguided step with guide + scale x residual, clamped.
 TEST(Guide, AResidualPolicysStepIsItsGuidePlusTheScaledResidual) {
