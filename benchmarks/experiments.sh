@@ -43,8 +43,9 @@ run realtime/clutter64 --suite clutter64 --count 10 --seed 1 --planners opt,repl
 run realtime/paper --count 100 --seed 1 --planners replan
 run realtime/paper-paused --count 100 --seed 1 --planners replan --replan-timing paused
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
-run noise --suite noise --count 100 --seed 1 --planners marl
-run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl
+run noise --suite noise --count 100 --seed 1 --planners marl,guide
+run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl,guide
+run validation/none --suite validation --count 100 --seed 1 --planners marl,guide --marl-route none
 # the validation scenes of three UAVs without winches, planned with that team's shipped policy
 if [ "$only" = all ] || [ "$only" = validation3uav ]; then
   mkdir -p out

@@ -73,7 +73,8 @@ struct Seen {
   Vec3 platform, target;
   std::vector<Vec3> aerial;
   std::vector<Aabb> boxes;
-  std::vector<double> tension;  // fraction of each cable's rating
+  std::vector<bool> box_moving;  // seen with a velocity
+  std::vector<double> tension;   // fraction of each cable's rating
 };
 
 Seen parse(const RobotParams& r, const ObservationLayout& layout, const Eigen::VectorXf& o) {
@@ -97,6 +98,7 @@ Seen parse(const RobotParams& r, const ObservationLayout& layout, const Eigen::V
     const Vec3 bottom = s.platform + vec(k + 1, 2.5), size = vec(k + 4, 1.0);
     const Vec3 half(0.5 * size.x(), 0.5 * size.y(), 0.0);
     s.boxes.push_back({bottom - half, bottom + half + Vec3(0, 0, size.z())});
+    s.box_moving.push_back(vec(k + 7, r.max_speed_aerial).squaredNorm() > 0.0);
   }
   s.target = vec(k, 2.5);
   k += 6 + 3 * na + ng;
@@ -115,7 +117,8 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
 
   // the push away from a box on a body's point x of radius `radius`, starting at the influence's
   // clearance, or nearer where the body is nearer the box at the target (`at_target`: its
-  // clearance there), so that no push holds the platform off a target that leaves it less room
+  // clearance there; a winch cable's), so that no push holds the platform off a target that
+  // leaves the cable less room
   auto push = [&](const Vec3& x, const Aabb& box, double radius,
                   double at_target = kNoClearance) -> Vec3 {
     const Vec3 d = x - x.cwiseMax(box.lo).cwiseMin(box.hi);
@@ -129,9 +132,10 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
   std::vector<Vec3> push_aerial(na, Vec3::Zero());
   const Aabb* blocking = nullptr;  // the box pushing the platform hardest
   double strongest = 0.0;
-  for (const Aabb& box : s.boxes) {
-    const Vec3 off_target = s.target - s.target.cwiseMax(box.lo).cwiseMin(box.hi);
-    Vec3 on_platform = push(p, box, r.planning.platform, off_target.norm() - r.planning.platform);
+  for (size_t b = 0; b < s.boxes.size(); ++b) {
+    const Aabb& box = s.boxes[b];
+    const bool moving = s.box_moving[b];
+    Vec3 on_platform = push(p, box, r.planning.platform);
     for (int i = 0; i < na; ++i) {
       if (i == agent) push_aerial[i] += push(s.aerial[i], box, r.planning.uav);  // its own only
       double t = 0.0;
@@ -145,7 +149,9 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
       const Vec3& anchor = r.ground_anchors[j];
       double t = 0.0;
       segment_box_distance(anchor, p, box, &t);
-      const double at_target = segment_box_distance(anchor, s.target, box) - r.planning.cable;
+      // (a moving box may yet come nearer the target: its push starts at the influence)
+      const double at_target =
+          moving ? kNoClearance : segment_box_distance(anchor, s.target, box) - r.planning.cable;
       on_platform +=
           push(anchor + t * (p - anchor), box, r.planning.cable, at_target) / std::max(t, 0.33);
     }
