@@ -4,15 +4,15 @@
 //
 // Every agent works out the same team intent from what it observes: a platform velocity toward
 // the target that a box near any body or cable stops from moving into it (and pushes away from
-// it by the `repel` share) and that slides along a box that blocks the way; a box's push on the
-// platform or a winch cable starts nearer than `influence` where the target (the route's point
-// ahead, when following a route) leaves that body less room, so the push never holds the
-// platform off its target; each UAV keeps its cable taut in its current direction and eases off
-// when its cable's tension nears its rating; each winch reels at the rate that the platform's
-// motion asks of its cable and pays out or reels in toward a moderate tension. The agent then
-// takes its own part of that intent. With the same observation every agent derives the same
-// intent, so the team coordinates without messages; with noisy sensors their intents differ as
-// their observations do.
+// it by the `repel` share) and that slides along a box that blocks the way; a standing box's
+// push on a winch cable starts nearer than `influence` where the cable passes it closer with the
+// platform at the target (the route's point ahead, when following a route), so the push does not
+// hold the platform off its target; each UAV keeps its cable taut in its current direction and
+// eases off when its cable's tension nears its rating; each winch reels at the rate that the
+// platform's motion asks of its cable and pays out or reels in toward a moderate tension. The
+// agent then takes its own part of that intent. With the same observation every agent derives
+// the same intent, so the team coordinates without messages; with noisy sensors their intents
+// differ as their observations do.
 #pragma once
 
 #include <string>
