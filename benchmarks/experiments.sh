@@ -2,7 +2,7 @@
 # Runs every experiment of benchmarks/README.md into out/ (over an hour on 2 cores) and prints
 # each table (benchmarks/table.py). Needs a build: scripts/setup.sh.
 #   benchmarks/experiments.sh            all experiments
-#   benchmarks/experiments.sh paper      one of: paper realworld dynamic realtime failure noise validation
+#   benchmarks/experiments.sh paper      one of: paper realworld dynamic realtime failure noise uncertainty validation
 #                                        validation3uav teams mappo oracle ablation kkt jobs
 #                                        timelimit clutter
 #                                        coltrans forest forest-paper
@@ -44,6 +44,7 @@ run realtime/paper --count 100 --seed 1 --planners replan
 run realtime/paper-paused --count 100 --seed 1 --planners replan --replan-timing paused
 run failure --suite failure --count 20 --seed 1 --planners marl,opt,replan
 run noise --suite noise --count 100 --seed 1 --planners marl,guide
+run uncertainty --suite uncertainty --count 100 --seed 1 --planners marl,guide,opt,hybrid,replan
 run validation --suite validation --count 100 --seed 1 --planners auto,opt,hybrid,marl,guide
 run validation/none --suite validation --count 100 --seed 1 --planners marl,guide --marl-route none
 # the validation scenes of three UAVs without winches, planned with that team's shipped policy

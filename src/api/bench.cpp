@@ -36,7 +36,8 @@ std::optional<int> clutter_boxes(const std::string& suite) {
 
 Suite bench_suite(const BenchSpec& spec) {
   if (spec.scenarios) return *spec.scenarios;
-  if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise") {
+  if (spec.suite == "paper" || spec.suite == "failure" || spec.suite == "noise" ||
+      spec.suite == "uncertainty") {
     Suite s = generate_paper_suite(spec.count, spec.options.seed);
     s.name = spec.suite;
     return s;
@@ -65,7 +66,8 @@ Suite bench_suite(const BenchSpec& spec) {
   std::error_code ec;
   if (!std::filesystem::exists(spec.suite, ec))
     throw InputError(
-        "suite: expected paper, realworld, dynamic, dynamic-fast, failure, noise, clutterN (N "
+        "suite: expected paper, realworld, dynamic, dynamic-fast, failure, noise, uncertainty, "
+        "clutterN (N "
         "boxes), validation, forest, forest-paper or a suite file, got '" +
         spec.suite + "' (no such file)");
   return load_scenarios(spec.suite);
@@ -79,6 +81,15 @@ SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams
     sim.failure_time = 5.0;
   }
   if (spec.suite == "noise") sim.sensor_noise = 0.01;  // [m], on what the agents observe
+  if (spec.suite == "uncertainty") {
+    // the robot off its model, seeded per case: the payload's mass within +-25 %, each UAV
+    // cable's length within +-10 % (the planners and agents are told the nominal values)
+    Rng rng(Rng::derive(spec.options.seed, 7000 + index));
+    sim.payload_mass_scale = rng.uniform(0.75, 1.25);
+    sim.aerial_length_scale.clear();
+    for (int i = 0; i < robot.n_aerial(); ++i)
+      sim.aerial_length_scale.push_back(rng.uniform(0.9, 1.1));
+  }
   return sim;
 }
 

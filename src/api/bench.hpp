@@ -25,8 +25,9 @@ inline PlanOptions bench_options() {
 
 struct BenchSpec {
   // "paper", "realworld", "dynamic" (moving obstacles), "failure" (an actuator stops at 5 s),
-  // "noise" (1 cm noise on what learned agents observe), "clutterN" (N small boxes,
-  // generate_clutter_suite), "forest" / "forest-paper" (pole forests,
+  // "noise" (1 cm noise on what learned agents observe), "uncertainty" (the payload's mass
+  // within +-25 % and each UAV cable's length within +-10 % of the model), "clutterN" (N small
+  // boxes, generate_clutter_suite), "forest" / "forest-paper" (pole forests,
   // sampling::generate_forest_suite), or a suite file
   std::string suite = "paper";
   int count = 100;  // paper suite size
@@ -54,8 +55,8 @@ void validate(const BenchSpec& spec);
 std::optional<int> clutter_boxes(const std::string& suite);
 // The suite's scenarios (every one, before sharding).
 Suite bench_suite(const BenchSpec& spec);
-// The simulation settings of case `index` of the suite: the options' own, with the failure or
-// sensor noise of the "failure" and "noise" suites.
+// The simulation settings of case `index` of the suite: the options' own, with the failure,
+// sensor noise or model mismatch of the "failure", "noise" and "uncertainty" suites.
 SimOptions bench_sim_options(const BenchSpec& spec, int index, const RobotParams& robot);
 
 // One run as a JSON record: the result without trajectories, plus "index" (case number in the

@@ -93,7 +93,8 @@ void add_bench(CLI::App& app) {
   auto a = std::make_shared<Args>();
   cmd->add_option(
       "--suite", a->spec.suite,
-      "paper | realworld | dynamic | failure | noise | clutterN (N small boxes) | "
+      "paper | realworld | dynamic | dynamic-fast | failure | noise | uncertainty (the robot "
+      "simulated off its model) | clutterN (N small boxes) | "
       "validation (1-4 boxes, one in the way) | forest (pole forests, 2-6 UAVs alone) | "
       "forest-paper (the paper's team in pole forests) | FILE.json (default paper)");
   cmd->add_option("--count", a->spec.count, "Cases of a generated suite (default 100)")

@@ -97,7 +97,8 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
     << "      <joint name=\"platform\" type=\"free\" damping=\"" << options.platform_damping
     << "\"/>\n"
     << "      <geom type=\"sphere\" size=\"" << r.physical.platform << "\" mass=\""
-    << r.platform_mass << "\" rgba=\".9 .7 .1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
+    << r.platform_mass * options.payload_mass_scale
+    << "\" rgba=\".9 .7 .1 1\" contype=\"0\" conaffinity=\"0\"/>\n"
     << "      <site name=\"platform\" size=\"0.01\"/>\n    </body>\n";
   // UAVs: heavy bodies on three slide joints whose positions and velocities are set every step
   // (driven kinematically). Unlike mocap bodies their velocity enters the cable's constraint, so
@@ -123,8 +124,11 @@ std::string build_mjcf(const Scenario& s, const SimOptions& options) {
   for (int i = 0; i < r.n_aerial(); ++i) {
     std::ostringstream limit;
     limit.precision(17);
-    limit << "limited=\"true\" range=\"0 " << r.aerial_cable_lengths[i] << "\" solreflimit=\""
-          << options.cable_timeconst << " 1\" solimplimit=\"0.95 0.99 0.001\"";
+    const double scale =
+        options.aerial_length_scale.empty() ? 1.0 : options.aerial_length_scale.at(i);
+    limit << "limited=\"true\" range=\"0 " << r.aerial_cable_lengths[i] * scale
+          << "\" solreflimit=\"" << options.cable_timeconst
+          << " 1\" solimplimit=\"0.95 0.99 0.001\"";
     tendon("aerial" + std::to_string(i), "uav" + std::to_string(i), limit.str().c_str());
   }
   for (int j = 0; j < r.n_ground(); ++j)
@@ -174,6 +178,12 @@ struct Simulator::Impl {
 
 Simulator::Simulator(const Scenario& scenario, const SimOptions& options)
     : scenario_(scenario), options_(options), impl_(std::make_unique<Impl>()) {
+  if (!(options.payload_mass_scale > 0.0) ||
+      (!options.aerial_length_scale.empty() &&
+       static_cast<int>(options.aerial_length_scale.size()) != scenario.robot.n_aerial()))
+    throw std::invalid_argument("Simulator: a payload mass scale > 0 and one length scale per UAV");
+  for (double k : options.aerial_length_scale)
+    if (!(k > 0.0)) throw std::invalid_argument("Simulator: cable length scales must be > 0");
   install_handlers();
   mjcf_ = build_mjcf(scenario, options);
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB: on the heap

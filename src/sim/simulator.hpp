@@ -26,6 +26,11 @@ struct SimOptions {
   double sensor_noise = 0.0;  // std of noise on observed positions [m] (agents only)
   int failed_actuator = -1;   // aerial i (0..n_a-1) or ground n_a+j; -1: none
   double failure_time = std::numeric_limits<double>::infinity();  // when it stops responding [s]
+  // The simulated robot off its model (what the planners are told): the platform's (payload's)
+  // true mass over `platform_mass`, and each UAV cable's true length over its
+  // `aerial_cable_lengths` entry (empty: every one as modelled)
+  double payload_mass_scale = 1.0;
+  std::vector<double> aerial_length_scale;
   std::uint64_t seed = 1;
 };
 

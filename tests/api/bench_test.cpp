@@ -177,6 +177,21 @@ TEST(Bench, RobustnessSuitesVaryWhatTheyShould) {
   EXPECT_EQ(failed.size(), 4u);  // every actuator takes a turn
   spec.suite = "noise";
   EXPECT_GT(bench_sim_options(spec, 0, robot).sensor_noise, 0.0);
+  // the robot off its model, seeded per case: the same case draws the same, another case not
+  spec.suite = "uncertainty";
+  EXPECT_EQ(bench_suite(spec).scenarios[3].target, paper.scenarios[3].target);
+  const SimOptions u0 = bench_sim_options(spec, 0, robot), u1 = bench_sim_options(spec, 1, robot);
+  EXPECT_EQ(u0.aerial_length_scale, bench_sim_options(spec, 0, robot).aerial_length_scale);
+  EXPECT_NE(u0.payload_mass_scale, u1.payload_mass_scale);
+  for (const SimOptions& u : {u0, u1}) {
+    EXPECT_GE(u.payload_mass_scale, 0.75);
+    EXPECT_LE(u.payload_mass_scale, 1.25);
+    ASSERT_EQ(static_cast<int>(u.aerial_length_scale.size()), robot.n_aerial());
+    for (double k : u.aerial_length_scale) {
+      EXPECT_GE(k, 0.9);
+      EXPECT_LE(k, 1.1);
+    }
+  }
   spec.suite = "paper";
   EXPECT_EQ(bench_sim_options(spec, 0, robot).failed_actuator, -1);
 }

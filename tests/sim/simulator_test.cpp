@@ -27,6 +27,40 @@ TEST(Simulator, BuildsAnyRobotAndStartsAtRest) {
   EXPECT_EQ(sim.warnings(), 0);
 }
 
+// The simulated robot off its model (the "uncertainty" suite): three UAVs alone hold the
+// platform; with every cable 10 % longer it hangs from them at the longer length, and a payload
+// 25 % heavier loads the cables 25 % more, while the planners' model is unchanged.
+TEST(Simulator, SimulatesThePayloadAndCablesOffTheirModel) {
+  Scenario s = realworld_scenario();
+  s.obstacles.clear();
+  s.robot.aerial_cable_lengths = {1.0, 1.0, 1.0};
+  s.robot.ground_anchors.clear();
+  s.start_aerial = default_aerial_placement(s.robot, s.start);
+  auto at_rest = [&](const SimOptions& o) {
+    Simulator sim(s, o);
+    sim.settle(3.0);
+    EXPECT_LT(sim.state().platform_velocity.norm(), 1e-3);
+    EXPECT_EQ(sim.warnings(), 0);
+    return sim.state();
+  };
+  const SimState nominal = at_rest({});
+  SimOptions off;
+  off.aerial_length_scale = {1.1, 1.1, 1.1};
+  off.payload_mass_scale = 1.25;
+  const SimState st = at_rest(off);
+  double load = 0.0, nominal_load = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR((st.aerial[i] - st.platform).norm(), 1.1, 0.01) << i;
+    EXPECT_NEAR((nominal.aerial[i] - nominal.platform).norm(), 1.0, 0.01) << i;
+    load += st.tensions[i];
+    nominal_load += nominal.tensions[i];
+  }
+  EXPECT_LT(st.platform.z(), nominal.platform.z() - 0.05);
+  EXPECT_NEAR(load / nominal_load, 1.25, 0.05);
+  off.aerial_length_scale = {1.1};  // one per UAV
+  EXPECT_THROW(Simulator(s, off), std::invalid_argument);
+}
+
 // The quasi-static model (winch statics) and the simulation at rest: where the platform settles
 // and what the cables carry, on random actuator states with all four cables taut.
 TEST(Simulator, AgreesWithWinchStaticsAtRest) {
