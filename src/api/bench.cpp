@@ -67,8 +67,7 @@ Suite bench_suite(const BenchSpec& spec) {
   if (!std::filesystem::exists(spec.suite, ec))
     throw InputError(
         "suite: expected paper, realworld, dynamic, dynamic-fast, failure, noise, uncertainty, "
-        "clutterN (N "
-        "boxes), validation, forest, forest-paper or a suite file, got '" +
+        "clutterN (N boxes), validation, forest, forest-paper or a suite file, got '" +
         spec.suite + "' (no such file)");
   return load_scenarios(spec.suite);
 }
