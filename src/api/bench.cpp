@@ -161,6 +161,18 @@ std::vector<json> open_journal(const BenchJournal& journal, const BenchSpec& spe
   return found;
 }
 
+// What a suite of simulated conditions set for a run (null for the others): the failed actuator
+// and when, the sensor noise, or the robot's mismatch to its model.
+json run_conditions(const BenchSpec& spec, const SimOptions& sim) {
+  if (spec.suite == "failure")
+    return {{"failed_actuator", sim.failed_actuator}, {"failure_time_s", sim.failure_time}};
+  if (spec.suite == "noise") return {{"sensor_noise_m", sim.sensor_noise}};
+  if (spec.suite == "uncertainty")
+    return {{"payload_mass_scale", sim.payload_mass_scale},
+            {"aerial_length_scale", sim.aerial_length_scale}};
+  return nullptr;
+}
+
 // The settings of one run: planner p on case i (scenario s) of the spec's suite.
 PlanOptions run_options(const BenchSpec& spec, const std::string& p, int i, const Scenario& s) {
   PlanOptions opt = spec.options;
@@ -233,8 +245,11 @@ nlohmann::json run_bench(const BenchSpec& spec,
       const std::string& p = spec.planners[t % planners];
       const Scenario& s = suite.scenarios[i];
       try {
-        const PlanResult r = solve(s, run_options(spec, p, i, s));
+        const PlanOptions options = run_options(spec, p, i, s);
+        const PlanResult r = solve(s, options);
         records[t] = run_record(i, s, r);
+        if (const json c = run_conditions(spec, options.sim); !c.is_null())
+          records[t]["conditions"] = c;
         if (spec.on_result) spec.on_result(i, s, r);
         if (!journal.dir.empty())
           write_text_file_atomic(journal_file(journal, i, p), records[t].dump() + "\n");

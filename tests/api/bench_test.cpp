@@ -95,6 +95,22 @@ TEST(Bench, SummaryHasTheInterfaceFields) {
   EXPECT_TRUE(s.contains("marl_inflation"));
 }
 
+// A run under simulated conditions records them: here the robot's mismatch to its model, as
+// the suite drew it for the case; a run without any records none.
+TEST(Bench, ARunRecordsTheConditionsItWasSimulatedUnder) {
+  BenchSpec spec;
+  spec.suite = "uncertainty";
+  spec.count = 1;
+  spec.planners = {"guide"};
+  const nlohmann::json s = run_bench(spec);
+  const nlohmann::json& c = s["runs"][0]["conditions"];
+  const SimOptions drawn = bench_sim_options(spec, 0, RobotParams{});
+  EXPECT_EQ(c["payload_mass_scale"].get<double>(), drawn.payload_mass_scale);
+  EXPECT_EQ(c["aerial_length_scale"].get<std::vector<double>>(), drawn.aerial_length_scale);
+  spec.suite = "paper";
+  EXPECT_FALSE(run_bench(spec)["runs"][0].contains("conditions"));
+}
+
 TEST(Bench, MergeRejectsShardsOfDifferentSuites) {
   BenchSpec a, b;
   a.planners = b.planners = {"ompl"};
