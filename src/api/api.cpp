@@ -166,6 +166,11 @@ SimOptions sim_options(const Scenario& scenario, const PlanOptions& options) {
                                                  std::to_string(scenario.robot.n_cables() - 1) +
                                                  " of this team, got " +
                                                  std::to_string(sim.failed_actuator));
+  const size_t uavs = static_cast<size_t>(scenario.robot.n_aerial());
+  if (!sim.aerial_length_scale.empty() && sim.aerial_length_scale.size() != uavs)
+    throw OptionError("sim.aerial_length_scale",
+                      "expected one factor per UAV of this team (" + std::to_string(uavs) +
+                          "), got " + std::to_string(sim.aerial_length_scale.size()));
   return sim;
 }
 

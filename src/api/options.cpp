@@ -1,5 +1,7 @@
 #include "ctap/api/options.hpp"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -91,6 +93,10 @@ void PlanOptions::validate() const {
   if (!(sim.failure_time >= 0.0))
     throw OptionError("sim.failure_time", "expected seconds >= 0 of simulated time, got " +
                                               number_text(sim.failure_time));
+  check_range("sim.payload_mass_scale", sim.payload_mass_scale, 0.0, false, 10.0, true,
+              "a factor in (0, 10]");
+  for (double k : sim.aerial_length_scale)
+    check_range("sim.aerial_length_scale", k, 0.0, false, 10.0, true, "factors in (0, 10]");
 }
 
 std::vector<Option> options_of(PlanOptions& o) {
@@ -200,6 +206,14 @@ std::vector<Option> options_of(PlanOptions& o) {
             &o.sim.failed_actuator),
       entry("sim.failure_time", "failure_time", "--failure-time",
             "Simulated seconds at which --failed-actuator stops responding", &o.sim.failure_time),
+      entry("sim.payload_mass_scale", "payload_mass_scale", "--payload-mass-scale",
+            "The simulated payload's (platform's) mass over the robot's platform_mass: the "
+            "robot off the model the planners are told",
+            &o.sim.payload_mass_scale),
+      entry("sim.aerial_length_scale", "aerial_length_scale", "--aerial-length-scale",
+            "Each simulated UAV cable's length over the robot's, one factor per UAV (e.g. "
+            "1.05,0.95; empty: as modelled)",
+            &o.sim.aerial_length_scale),
   };
 }
 
@@ -213,6 +227,11 @@ std::string option_text(const Option& option) {
     std::string operator()(IpoptSettings* v) const {
       std::string out;
       for (const auto& [k, val] : *v) out += (out.empty() ? "" : ",") + k + "=" + val;
+      return out;
+    }
+    std::string operator()(std::vector<double>* v) const {
+      std::string out;
+      for (double x : *v) out += (out.empty() ? "" : ",") + number_text(x);
       return out;
     }
   };
@@ -266,6 +285,22 @@ void set_option(const Option& option, const std::string& text) {
         throw bad("an integer in [0, 18446744073709551615]");
       *v = x;
     }
+    void operator()(std::vector<double>* v) const {
+      std::vector<double> out;
+      size_t at = 0;
+      while (at <= text.size() && !text.empty()) {
+        const size_t comma = std::min(text.find(',', at), text.size());
+        const std::string item = text.substr(at, comma - at);
+        char* end = nullptr;
+        errno = 0;
+        const double x = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != '\0' || errno == ERANGE)
+          throw bad("numbers separated by commas");
+        out.push_back(x);
+        at = comma + 1;
+      }
+      *v = std::move(out);
+    }
     void operator()(IpoptSettings* v) const {
       const size_t eq = text.find('=');
       if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
@@ -305,6 +340,10 @@ void apply_options_json(PlanOptions& options, const nlohmann::json& j) {
     if (auto* ipopt = std::get_if<IpoptSettings*>(&o.value)) {
       (*ipopt)->clear();
       for (const auto& [k, val] : v.items()) (*ipopt)->emplace_back(k, val.get<std::string>());
+    } else if (auto* list = std::get_if<std::vector<double>*>(&o.value); list && v.is_array()) {
+      std::string text;
+      for (const nlohmann::json& x : v) text += (text.empty() ? "" : ",") + x.dump();
+      set_option(o, text);
     } else {
       set_option(o, v.is_string() ? v.get<std::string>() : v.dump());
     }

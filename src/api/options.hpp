@@ -63,14 +63,16 @@ struct Option {
   const char* key;    // the Python keyword and the key in results, e.g. "certificate_screening"
   const char* flag;   // the command line's, e.g. "--certificate-screening"
   const char* help;
-  std::variant<double*, int*, bool*, std::string*, std::uint64_t*, IpoptSettings*> value;
+  std::variant<double*, int*, bool*, std::string*, std::uint64_t*, IpoptSettings*,
+               std::vector<double>*>
+      value;                         // (a list of numbers: comma-separated on the command line)
   bool negated = false;              // a flag that sets the bool false (--lbfgs: exact_hessian)
   std::vector<std::string> choices;  // the values a string may take (empty: any)
 };
 
 // Every option a user sets, pointing into `options` (planner aside: one per plan() call).
 std::vector<Option> options_of(PlanOptions& options);
-// The option's value as text ("0.15", "true", "ldl", "mu_init=0.01,tol=1e-8").
+// The option's value as text ("0.15", "true", "ldl", "mu_init=0.01,tol=1e-8", "1.05,0.95").
 std::string option_text(const Option& option);
 // Sets the option from text as the command line gives it; OptionError when it does not parse.
 void set_option(const Option& option, const std::string& text);

@@ -52,11 +52,12 @@ OptionFlags::OptionFlags(CLI::App* cmd, PlanOptions* options, const std::vector<
     if (!now.empty()) help += " (default " + now + ")";
     // (texts, not numbers: the library parses and checks them, its messages name the flag)
     g->option = cmd->add_option(o.flag, g->texts, help);
-    const char* type = std::holds_alternative<double*>(o.value)          ? "FLOAT"
-                       : std::holds_alternative<int*>(o.value)           ? "INT"
-                       : std::holds_alternative<std::uint64_t*>(o.value) ? "UINT"
-                       : std::holds_alternative<IpoptSettings*>(o.value) ? "NAME=VALUE"
-                                                                         : "TEXT";
+    const char* type = std::holds_alternative<double*>(o.value)                ? "FLOAT"
+                       : std::holds_alternative<int*>(o.value)                 ? "INT"
+                       : std::holds_alternative<std::uint64_t*>(o.value)       ? "UINT"
+                       : std::holds_alternative<IpoptSettings*>(o.value)       ? "NAME=VALUE"
+                       : std::holds_alternative<std::vector<double>*>(o.value) ? "FLOAT,..."
+                                                                               : "TEXT";
     g->option->type_name(type);
     if (!std::holds_alternative<IpoptSettings*>(o.value)) g->option->expected(1);
   }

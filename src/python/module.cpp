@@ -185,6 +185,16 @@ void set_from_python(const Option& o, const py::handle& v) {
   } else if (std::holds_alternative<std::string*>(o.value)) {
     if (!py::isinstance<py::str>(v) && !py::hasattr(v, "__fspath__")) throw bad("a string");
     set_option(o, path_of(v, key));
+  } else if (std::holds_alternative<std::vector<double>*>(o.value)) {
+    if (!py::isinstance<py::list>(v) && !py::isinstance<py::tuple>(v))
+      throw bad("a list of numbers, e.g. [1.05, 0.95]");
+    std::vector<double> values;
+    for (const py::handle x : v) {
+      if (py::isinstance<py::bool_>(x) || py::isinstance<py::str>(x) || !PyNumber_Check(x.ptr()))
+        throw bad("a list of numbers, e.g. [1.05, 0.95]");
+      values.push_back(py::float_(py::reinterpret_borrow<py::object>(x)).cast<double>());
+    }
+    *std::get<std::vector<double>*>(o.value) = std::move(values);  // (ranges: validate)
   } else if (auto* ipopt = std::get_if<IpoptSettings*>(&o.value)) {
     if (!py::isinstance<py::dict>(v))
       throw bad("a dict of Ipopt options, e.g. {\"mu_init\": 0.01}");
@@ -238,6 +248,11 @@ py::object python_value(const Option& o) {
       py::dict d;
       for (const auto& [k, val] : *v) d[py::str(k)] = val;
       return d;
+    }
+    py::object operator()(std::vector<double>* v) const {
+      py::list l;
+      for (double x : *v) l.append(x);
+      return l;
     }
   };
   return std::visit(Value{}, o.value);

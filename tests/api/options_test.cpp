@@ -23,6 +23,7 @@ std::string other_value(const Option& o) {
   if (std::holds_alternative<bool*>(o.value)) return option_text(o) == "true" ? "false" : "true";
   if (std::holds_alternative<std::uint64_t*>(o.value)) return "12345";
   if (std::holds_alternative<IpoptSettings*>(o.value)) return "mu_init=0.01";
+  if (std::holds_alternative<std::vector<double>*>(o.value)) return "1.05,0.95";
   return "some-file.ctp";
 }
 
@@ -160,6 +161,29 @@ TEST(Options, AFailedActuatorTheTeamDoesNotHaveIsAnOptionError) {
     FAIL() << "accepted";
   } catch (const OptionError& e) {
     EXPECT_EQ(e.field(), "sim.failed_actuator");
+  }
+}
+
+// The robot simulated off its model: the same plan, executed with a payload 10 % heavier,
+// loads the UAVs' cables more (the winches hold their tension law); length factors must be one
+// per UAV of the team.
+TEST(Options, TheRobotOffItsModelIsWhatTheSimulationExecutes) {
+  const Scenario s = realworld_scenario();
+  PlanOptions o;
+  o.planner = "opt";
+  const PlanResult nominal = solve(s, o);
+  o.sim.payload_mass_scale = 1.1;
+  const PlanResult heavier = solve(s, o);
+  EXPECT_EQ(heavier.iterations, nominal.iterations);  // planned alike
+  ASSERT_EQ(heavier.cables.size(), nominal.cables.size());
+  for (int c = 0; c < s.robot.n_aerial(); ++c)
+    EXPECT_GT(heavier.cables[c].mean_n, 1.02 * nominal.cables[c].mean_n) << nominal.cables[c].name;
+  o.sim.aerial_length_scale = {1.05};
+  try {
+    solve(s, o);
+    FAIL() << "accepted";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), "sim.aerial_length_scale");
   }
 }
 

@@ -33,6 +33,11 @@ expect_bad("--linear-solver: expected one of ldl, mumps, got 'ma27'" plan --line
 expect_bad("--ipopt: expected NAME=VALUE" plan --ipopt mu_init)
 expect_bad("--failed-actuator: expected -1 (none) or an actuator 0..3 of this team, got 9"
            plan --failed-actuator 9)
+expect_bad("--aerial-length-scale: expected one factor per UAV of this team (2), got 1"
+           plan --aerial-length-scale 1.1)
+expect_bad("--aerial-length-scale: expected numbers separated by commas, got '1.1,x'"
+           plan --aerial-length-scale 1.1,x)
+expect_bad("--payload-mass-scale: expected a factor in (0, 10], got 0" plan --payload-mass-scale 0)
 expect_bad("--replan-period: expected seconds in (0, 60]" bench --replan-period 0
            --out ${OUT}/bad-flags)
 expect_bad("--replan-timing: expected one of fixed, wall, paused, got 'live'" plan

@@ -285,7 +285,7 @@ def test_every_option_is_a_flag_of_each_command_with_the_same_default():
                 entries[flag] += " " + line.strip()
         for o in options:
             assert o["flag"] in entries, (command, o["flag"])
-            if isinstance(o["default"], (dict, bool)) or o["default"] == "":
+            if isinstance(o["default"], (dict, bool)) or o["default"] in ("", []):
                 continue
             default = o["default"]
             if command == "bench" and o["key"] == "time_limit":
@@ -314,6 +314,14 @@ def test_options_are_checked_and_reach_the_run():
         ctap.solve(s, planner="opt", failed_actuator=9)
     with pytest.raises(ValueError, match="^replan_period: expected seconds in"):
         ctap.bench([s], planners=["opt"], replan_period=-1)
+    # the robot off its model: a list of one factor per UAV
+    off = ctap.solve(s, planner="opt", payload_mass_scale=1.05, aerial_length_scale=[1.0, 1.0])
+    assert off.to_dict(with_trajectory=False)["cables"][0]["mean_n"] > \
+        r.to_dict(with_trajectory=False)["cables"][0]["mean_n"]
+    with pytest.raises(ValueError, match="^aerial_length_scale: expected a list of numbers"):
+        ctap.solve(s, planner="opt", aerial_length_scale=1.05)
+    with pytest.raises(ValueError, match="^aerial_length_scale: expected one factor per UAV"):
+        ctap.solve(s, planner="opt", aerial_length_scale=[1.05])
 
 
 def test_scenarios_come_as_numpy_dicts_paths_or_json_text(tmp_path):

@@ -39,6 +39,8 @@ class Options(TypedDict, total=False):
     sensor_noise: float
     failed_actuator: int
     failure_time: float
+    payload_mass_scale: float
+    aerial_length_scale: List[float]
 
 __version__: str
 
