@@ -1,7 +1,6 @@
 #include "ctap/api/options.hpp"
 
 #include <algorithm>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -286,9 +285,8 @@ void set_option(const Option& option, const std::string& text) {
       *v = x;
     }
     void operator()(std::vector<double>* v) const {
-      std::vector<double> out;
-      size_t at = 0;
-      while (at <= text.size() && !text.empty()) {
+      std::vector<double> out;  // (empty text: the empty list)
+      for (size_t at = 0; !text.empty() && at <= text.size();) {
         const size_t comma = std::min(text.find(',', at), text.size());
         const std::string item = text.substr(at, comma - at);
         char* end = nullptr;

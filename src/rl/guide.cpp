@@ -148,7 +148,8 @@ Eigen::VectorXf guide_action(const RobotParams& r, const ObservationLayout& layo
       // a ground cable's point at t (0 at the anchor) moves by t times the platform's motion
       const Vec3& anchor = r.ground_anchors[j];
       double t = 0.0;
-      segment_box_distance(anchor, p, box, &t);
+      const double clear = segment_box_distance(anchor, p, box, &t) - r.planning.cable;
+      if (clear >= g.influence) continue;  // no push, however near the target leaves it
       // (a moving box may yet come nearer the target: its push starts at the influence)
       const double at_target =
           moving ? kNoClearance : segment_box_distance(anchor, s.target, box) - r.planning.cable;
