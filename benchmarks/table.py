@@ -28,11 +28,13 @@ def table(path):
         w = e.get("worst_tension")
         worst = f"{w['ratio']:.2f} ({w['cable']}, {w['scenario']})" if w else "–"
         it = e.get("iterations", {}).get("median")
+        full = e.get("iterations", {}).get("full_knots_median", it)
         solver = e.get("solver_time_s", {}).get("median")
         print(f"| `{name}` | {e['successes']}/{e['runs']} | {fails} | {e.get('overloads', 0)} | "
               f"{worst} | {seconds(e['planning_time_s']['median'])} | {seconds(e['planning_time_s']['p95'])} | "
               f"{seconds(solver)} | "
-              f"{'–' if it is None else f'{it:g}'} | {fmt(e['path_length_m']['median'])} | "
+              f"{'–' if it is None else f'{it:g}' if full == it else f'{it:g} ({full:g} on full knots)'} | "
+              f"{fmt(e['path_length_m']['median'])} | "
               f"{fmt(e['path_length_ratio']['median'])} |")
     print()
     online = [n for n in s["planner_order"] if "replanning" in s["planners"][n]]

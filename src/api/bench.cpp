@@ -325,8 +325,8 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
   s["wall_time_s"] = wall_time_s;
   s["planners"] = json::object();
   for (const std::string& p : spec.planners) {
-    std::vector<double> time, solver_time, length, ratio, iters, dec_mean, dec_max, track_rms,
-        track_max, resolve_time, stale;
+    std::vector<double> time, solver_time, length, ratio, iters, full_iters, dec_mean, dec_max,
+        track_rms, track_max, resolve_time, stale;
     int resolves = 0, late = 0, kept = 0;
     int n = 0, ok = 0, overloads = 0;
     json worst_tension;
@@ -337,8 +337,11 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
       if (r["planner"] != p) continue;
       ++n;
       time.push_back(r["planning_time_s"]);
-      if (r.contains("solver") && r["solver"]["iterations"].get<int>() >= 0)
-        iters.push_back(r["solver"]["iterations"]);
+      if (r.contains("solver") && r["solver"]["iterations"].get<int>() >= 0) {
+        const int all = r["solver"]["iterations"];
+        iters.push_back(all);
+        full_iters.push_back(all - r["solver"].value("coarse_iterations", 0));
+      }
       if (r.contains("solver") && r["solver"].contains("time_s"))
         solver_time.push_back(r["solver"]["time_s"]);
       if (r.contains("decision_time_s")) {
@@ -390,7 +393,10 @@ json summarize(const BenchSpec& spec, json runs, double wall_time_s) {
                           {"mean", number_or_null(mean(length))}};
     e["path_length_ratio"] = {{"median", number_or_null(quantile(ratio, 0.5))},
                               {"mean", number_or_null(mean(ratio))}};
-    if (!iters.empty()) e["iterations"] = {{"median", quantile(iters, 0.5)}, {"mean", mean(iters)}};
+    if (!iters.empty())
+      e["iterations"] = {{"median", quantile(iters, 0.5)},
+                         {"mean", mean(iters)},
+                         {"full_knots_median", quantile(full_iters, 0.5)}};
     if (!track_rms.empty())  // offline planners: executed against commanded platform position
       e["tracking_platform_m"] = {{"rms_median", quantile(track_rms, 0.5)},
                                   {"max", quantile(track_max, 1.0)}};
@@ -537,7 +543,7 @@ void write_bench_outputs(const std::string& dir, const json& s) {
     for (size_t c = 0; c < cols.size(); ++c) f << (c ? "," : "") << cols[c];
     // columns are only ever added at the end
     f << ",iterations,solver_status,decision_time_mean_s,decision_time_max_s,note,solver_time_s"
-      << ",resolves,resolve_median_s,resolve_p95_s,resolve_max_s,stale_time_s\n";
+      << ",resolves,resolve_median_s,resolve_p95_s,resolve_max_s,stale_time_s,coarse_iterations\n";
     for (const json& r : s["runs"]) {
       for (size_t c = 0; c < cols.size(); ++c)
         f << (c ? "," : "") << (r.contains(cols[c]) ? csv_field(r[cols[c]]) : "");
@@ -556,6 +562,10 @@ void write_bench_outputs(const std::string& dir, const json& s) {
       } else {
         f << ",,,,,";
       }
+      f << ","
+        << (solver && r["solver"].contains("coarse_iterations")
+                ? csv_field(r["solver"]["coarse_iterations"])
+                : "");
       f << "\n";
     }
   }

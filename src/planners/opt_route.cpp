@@ -5,9 +5,13 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "ctap/optim/outcome.hpp"
+#include "ctap/optim/screening.hpp"
+#include "ctap/optim/warm_start.hpp"
 
 namespace ctap {
 
@@ -22,6 +26,45 @@ constexpr double kRouteCertificateScreening = 0.3;
 // Ipopt iterations a way runs alone before the next way through joins it (and that way's
 // handicap): most ways are solved within it, and only the hard ones pay for a second
 constexpr int kRouteWayStagger = 40;
+
+// The route seed is first solved on coarse knots (kCoarseKnotSpacing metres of platform motion
+// per interval), every planning radius kCoarseCushion larger and to a looser tolerance; the full
+// solve starts from that plan, multipliers estimated at barrier kFromCoarseMu. The coarse solve
+// finds the way's shape and duration at a fraction of the cost per iteration, and its cushion
+// leaves the full solve's bodies off their margins (docs/tuning.md, "Coarse knots first"). A
+// coarse solve that runs past kCoarseMaxIterations (rare: most that do end infeasible) is given
+// up for the full solve from the seed itself.
+constexpr double kCoarseKnotSpacing = 0.25;  // [m]
+constexpr int kCoarseMinIntervals = 8;
+constexpr int kCoarseMaxIterations = 150;
+constexpr double kCoarseCushion = 0.01;  // [m]
+constexpr double kCoarseTolerance = 1e-3, kCoarseAcceptableTolerance = 1e-2;
+constexpr double kFromCoarseMu = 1e-3;
+
+// The coarse solve of a route seed, or nullopt where it gives no plan or would not be coarser
+// than half the full solve's knots; its iterations and time go to `spent`.
+std::optional<Trajectory> coarse_plan(const Scenario& scenario,
+                                      const optim::OptimizerOptions& options,
+                                      const Trajectory& seed, optim::OptimizerResult* spent) {
+  optim::OptimizerOptions coarse = options;
+  coarse.transcription.knot_spacing = kCoarseKnotSpacing;
+  coarse.transcription.min_intervals = kCoarseMinIntervals;
+  coarse.tolerance = kCoarseTolerance;
+  coarse.acceptable_tolerance = kCoarseAcceptableTolerance;
+  coarse.max_iterations = std::min(coarse.max_iterations, kCoarseMaxIterations);
+  if (options.transcription.intervals > 0 ||
+      2 * optim::interval_count(scenario, coarse.transcription) >
+          optim::interval_count(scenario, options.transcription))
+    return std::nullopt;
+  Scenario cushioned = scenario;
+  BodyRadii& r = cushioned.robot.planning;
+  r.platform += kCoarseCushion;
+  r.uav += kCoarseCushion;
+  r.cable += kCoarseCushion;
+  *spent = optim::optimize_screened(cushioned, coarse, seed, "route (coarse knots)");
+  if (!spent->ok()) return std::nullopt;
+  return spent->plan;
+}
 
 }  // namespace
 
@@ -77,7 +120,33 @@ PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions option
     o.note = seed.reason;
     return o;
   }
-  PlanOutcome o = optim::plan_from(scenario, options, seed.guess, Guess::kRoute);
+  optim::OptimizerResult coarse;
+  const std::optional<Trajectory> refined = coarse_plan(scenario, options, seed.guess, &coarse);
+  optim::OptimizerOptions full = options;
+  if (refined) {
+    optim::WarmStart& start = optim::edit_warm_start(full);
+    start.estimate_multipliers = true;
+    start.estimated_mu = kFromCoarseMu;
+  }
+  PlanOutcome o = optim::plan_from(scenario, full, refined ? *refined : seed.guess, Guess::kRoute);
+  if (refined && !o.ok && o.failure != PlanStatus::kTimeLimit) {  // (a lost race stops at once)
+    // from the coarse plan no plan: from the seed itself, as without the coarse solve
+    PlanOutcome again = optim::plan_from(scenario, options, seed.guess, Guess::kRoute);
+    again.iterations += o.iterations;
+    again.solver_time_s += o.solver_time_s;
+    again.note = again.note.empty() ? "no plan from the coarse one; from the seed"
+                                    : "no plan from the coarse one; from the seed; " + again.note;
+    o = std::move(again);
+  }
+  if (coarse.iterations > 0) {
+    o.coarse_iterations = coarse.iterations;
+    o.iterations += coarse.iterations;
+    o.solver_time_s += coarse.ipopt_time_s;
+    std::ostringstream why;
+    why << "coarse knots first (" << coarse.intervals << " intervals, " << coarse.iterations
+        << " iterations, " << optim::to_string(coarse.status) << ")";
+    o.note = o.note.empty() ? why.str() : why.str() + "; " + o.note;
+  }
   if (seed.placements_invalid > 0) {
     const std::string why = "the route seed has " + std::to_string(seed.placements_invalid) +
                             " waypoints without a valid formation";

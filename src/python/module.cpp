@@ -508,6 +508,9 @@ PYBIND11_MODULE(_ctap, m) {
           "[m] The least clearance over the run (None: no obstacles)")
       .def_property_readonly("iterations", [](const Result& r) { return r.r.iterations; })
       .def_property_readonly(
+          "coarse_iterations", [](const Result& r) { return r.r.coarse_iterations; },
+          "Of the iterations, those of a coarse solve that seeded the full one (-1: none)")
+      .def_property_readonly(
           "solver_time_s", [](const Result& r) { return r.r.solver_time_s; },
           "[s] Of the planning time, inside the NLP solver (< 0: none)")
       .def_property_readonly("seed", [](const Result& r) { return r.r.seed; })
@@ -573,6 +576,9 @@ PYBIND11_MODULE(_ctap, m) {
           "\"planned\", or why there is no plan (a status of Result)")
       .def_property_readonly("planning_time_s", [](const Plan& p) { return p.o.planning_time_s; })
       .def_property_readonly("iterations", [](const Plan& p) { return p.o.iterations; })
+      .def_property_readonly(
+          "coarse_iterations", [](const Plan& p) { return p.o.coarse_iterations; },
+          "Of the iterations, those of a coarse solve that seeded the full one (-1: none)")
       .def_property_readonly("solver_time_s", [](const Plan& p) { return p.o.solver_time_s; })
       .def_property_readonly("initial_guess", [](const Plan& p) { return p.o.initial_guess; })
       .def_property_readonly("guess",

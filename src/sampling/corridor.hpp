@@ -20,7 +20,7 @@ struct CorridorOptions {
   bool place_formation = true;     // false: the route alone (no guess)
   // Ways solved at once by opt-route and auto: the shortest, then each next one searched with the
   // routes before it made costly (`avoid`), kept where it takes another way.
-  int ways = 2;
+  int ways = 1;
   // Another way: steps within `avoid_radius` of these routes' segments (a route per list, from
   // earlier searches) cost `avoid_factor` times their length, so the search takes a different
   // way where one exists.

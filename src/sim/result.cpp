@@ -259,6 +259,7 @@ PlanResult judge(const Scenario& scenario, const PlanOutcome& outcome, const std
   r.planner = planner;
   r.planning_time_s = outcome.planning_time_s;
   r.iterations = outcome.iterations;
+  r.coarse_iterations = outcome.coarse_iterations;
   r.solver_time_s = outcome.solver_time_s;
   r.solver_status = outcome.solver_status;
   r.guess = outcome.guess;
@@ -309,6 +310,7 @@ nlohmann::json to_json(const PlanResult& r, const Scenario& s, bool with_traject
   if (r.iterations >= 0 || !r.solver_status.empty()) {
     j["solver"] = {{"iterations", r.iterations}, {"status", r.solver_status}};
     if (r.solver_time_s >= 0.0) j["solver"]["time_s"] = r.solver_time_s;
+    if (r.coarse_iterations >= 0) j["solver"]["coarse_iterations"] = r.coarse_iterations;
   }
   if (r.replanning) {
     const Replanning& p = *r.replanning;

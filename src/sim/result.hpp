@@ -49,6 +49,7 @@ struct PlanOutcome {
   double planning_time_s =
       0.0;  // set by OfflinePlanner::solve (planners/planner.hpp): the wall time of plan()
   int iterations = -1;          // optimizer iterations (-1: not an optimizer)
+  int coarse_iterations = -1;   // of them, a coarse solve's that seeded the full one (-1: none)
   double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   Guess guess = Guess::kNone;         // how the plan's initial guess was made
@@ -127,6 +128,7 @@ struct PlanResult {
   std::string min_clearance_body;
   double reach_time_s = -1.0;  // simulated time of first reaching the target
   int iterations = -1;
+  int coarse_iterations = -1;   // of them, on coarse knots (PlanOutcome::coarse_iterations)
   double solver_time_s = -1.0;  // of planning_time_s, inside the NLP solver (< 0: none)
   std::string solver_status;
   Guess guess = Guess::kNone;  // as PlanOutcome has them

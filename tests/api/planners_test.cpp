@@ -6,6 +6,7 @@
 #include "ctap/api/api.hpp"
 #include "ctap/model/coltrans.hpp"
 #include "ctap/model/lower_bound.hpp"
+#include "ctap/optim/outcome.hpp"
 #include "ctap/planners/detail/hybrid_start.hpp"
 #include "ctap/planners/opt_route.hpp"
 #include "ctap/rl/policy.hpp"
@@ -512,12 +513,36 @@ TEST(Planners, TheDefaultPlannerTakesTheStraightLineWhereItIsClear) {
   EXPECT_EQ(r.trajectory.platform.back(), o.trajectory.platform.back());
 }
 
+// A route seed is solved on coarse knots first, and the full solve starts from that plan: in a
+// forest of six UAVs, the full solve then takes fewer iterations than from the seed itself, and
+// the plan is judged a success in simulation.
+TEST(Planners, ARouteSeedIsSolvedOnCoarseKnotsFirst) {
+  const Scenario s = load_coltrans(kColtransDir + "forest_6robots.yaml");
+  const std::vector<sampling::CorridorResult> seeds =
+      route_candidates(s, sampling::CorridorOptions{});
+  ASSERT_EQ(seeds.size(), 1u);
+  const PlanOutcome o = solve_route(s, optim::OptimizerOptions{}, seeds[0]);
+  ASSERT_TRUE(o.ok) << o.note;
+  ASSERT_GT(o.coarse_iterations, 0) << o.note;
+  EXPECT_NE(o.note.find("coarse knots first"), std::string::npos) << o.note;
+  optim::OptimizerOptions alone;
+  alone.certificate_screening = 0.3;  // as solve_route widens it among poles
+  const PlanOutcome direct = optim::plan_from(s, alone, seeds[0].guess, Guess::kRoute);
+  ASSERT_TRUE(direct.ok);
+  EXPECT_LT(o.iterations - o.coarse_iterations, direct.iterations);
+  const PlanResult r = solve(s);
+  EXPECT_EQ(r.coarse_iterations, o.coarse_iterations);
+  EXPECT_EQ(r.iterations, o.iterations);
+  expect_judged_success(r, s);
+}
+
 // Ways through raced on threads give the plan of the way with the fewest raced iterations,
 // exactly as when each way is solved alone: the stopped ones could not have won. (The 6-robot
-// forest: its first way takes over 40 iterations, so the second joins and wins.)
+// forest: its first way takes over 40 iterations, so the second joins.)
 TEST(Planners, WaysRacedGiveTheBestWayAsSolvedAlone) {
   const Scenario s = load_coltrans(kColtransDir + "forest_6robots.yaml");
-  const sampling::CorridorOptions corridor;
+  sampling::CorridorOptions corridor;
+  corridor.ways = 2;
   const std::vector<sampling::CorridorResult> seeds = route_candidates(s, corridor);
   ASSERT_EQ(seeds.size(), 2u);
   const optim::OptimizerOptions options;
