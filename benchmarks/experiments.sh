@@ -16,7 +16,7 @@ run() {  # name, then the bench arguments
   if [ "$only" = all ] || [ "$only" = "${name%%/*}" ]; then
     echo "== $name: ctap bench $*" >&2
     "$ctap" bench "$@" --out "out/$name" >/dev/null
-    python3 benchmarks/table.py ${CASES:+--cases} "out/$name"
+    python3 benchmarks/table.py ${CASES:+--cases} ${UAVS:+--by-uavs} "out/$name"
   fi
 }
 run paper --count 100 --seed 1 --planners auto,marl,opt,opt-ompl,ompl,hybrid
@@ -120,7 +120,7 @@ fi
 CASES=1 run coltrans --suite out/coltrans.json --planners auto,opt,opt-route,opt-ompl,ompl,hybrid
 # pole forests (ctap suite --forest): 100 of 2-6 UAVs alone, 20 of the paper's team; seed 1 is
 # reported, seed 2 is where the route seed's settings were chosen (docs/tuning.md)
-run forest --suite forest --count 100 --seed 1 --planners auto,opt,opt-route,opt-ompl,ompl
+UAVS=1 run forest --suite forest --count 100 --seed 1 --planners auto,opt,opt-route,opt-ompl,ompl
 run forest-paper --suite forest-paper --count 20 --seed 1 \
   --planners auto,opt,opt-route,opt-ompl,ompl
 # time limits: `ctap plan --time-limit 0.5`, the whole command timed, on three 64-box scenes and

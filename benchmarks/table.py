@@ -1,8 +1,13 @@
 #!/usr/bin/env python3
 """Prints a suite run's summary (DIR/summary.json of `ctap bench`) as a Markdown table; with
---cases, one row per case from DIR/runs.csv (success or status, planning time, executed path)."""
+--cases, one row per case from DIR/runs.csv (success or status, planning time, executed path);
+with --by-uavs, one row per team size (the runs' UAV cables, DIR/cases/) and a column per planner:
+success, median planning time and the successes' median Ipopt iterations (on full knots, where a
+coarse solve came first)."""
 import csv
+import glob
 import json
+import statistics
 import sys
 
 
@@ -54,15 +59,19 @@ def table(path):
         print()
 
 
+def planner_columns(first, planners):  # a table's header: a first column, one per planner
+    print()
+    print(f"| {first} | " + " | ".join(f"`{p}`" for p in planners) + " |")
+    print("|---|" + "---|" * len(planners))
+
+
 def cases(path):
     rows = list(csv.DictReader(open(path.rstrip("/") + "/runs.csv")))
     planners = list(dict.fromkeys(r["planner"] for r in rows))
     scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
     cell = {(r["scenario"], r["planner"]): r for r in rows}
     print(f"{path}: per case (success: planning time, executed path length / lower bound)")
-    print()
-    print("| case | " + " | ".join(f"`{p}`" for p in planners) + " |")
-    print("|---|" + "---|" * len(planners))
+    planner_columns("case", planners)
     for sc in scenarios:
         out = []
         for p in planners:
@@ -78,9 +87,44 @@ def cases(path):
     print()
 
 
-per_case = "--cases" in sys.argv[1:]
+def by_uavs(path):
+    runs = [json.load(open(f)) for f in glob.glob(path.rstrip("/") + "/cases/*.json")]
+    runs = [r for r in runs if "planner" in r]
+    planners = json.load(open(path.rstrip("/") + "/summary.json"))["planner_order"]
+    # a case's team from any run that executed a plan (a run without one lists no cables)
+    uavs = {r["scenario"]: sum(c["name"].startswith("aerial") for c in r["cables"])
+            for r in runs if r.get("cables")}
+    sizes = sorted(set(uavs.values()))
+    print(f"{path}: by team size (success, median planning time [s], the successes' median "
+          "Ipopt iterations: all, and on full knots where a coarse solve came first)")
+    planner_columns("UAVs", planners)
+    for n in sizes:
+        out = []
+        for p in planners:
+            mine = [r for r in runs if r["planner"] == p and uavs.get(r["scenario"]) == n]
+            if not mine:
+                out.append("–")
+                continue
+            ok = [r for r in mine if r["success"]]
+            cell = (f"{len(ok)}/{len(mine)}, "
+                    f"{statistics.median(r['planning_time_s'] for r in mine):.2g} s")
+            solved = [r["solver"] for r in ok if r.get("solver", {}).get("iterations", -1) >= 0]
+            its = [x["iterations"] for x in solved]
+            full = [x["iterations"] - x.get("coarse_iterations", 0) for x in solved]
+            if its:
+                cell += f", {statistics.median(its):g}"
+                if full != its:
+                    cell += f" ({statistics.median(full):g} on full knots)"
+            out.append(cell)
+        print(f"| {n} | " + " | ".join(out) + " |")
+    print()
+
+
+flags = {"--cases", "--by-uavs"}
 for d in sys.argv[1:]:
-    if d != "--cases":
+    if d not in flags:
         table(d)
-        if per_case:
+        if "--cases" in sys.argv[1:]:
             cases(d)
+        if "--by-uavs" in sys.argv[1:]:
+            by_uavs(d)

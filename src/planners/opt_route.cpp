@@ -27,13 +27,14 @@ constexpr double kRouteCertificateScreening = 0.3;
 // handicap): most ways are solved within it, and only the hard ones pay for a second
 constexpr int kRouteWayStagger = 40;
 
-// The route seed is first solved on coarse knots (kCoarseKnotSpacing metres of platform motion
-// per interval), every planning radius kCoarseCushion larger and to a looser tolerance; the full
+// Among poles or walls, the route seed is first solved on coarse knots (kCoarseKnotSpacing metres
+// of platform motion per interval), every planning radius kCoarseCushion larger and to a looser
+// tolerance (among boxes the UAVs fly over it costs more than it saves); the full
 // solve starts from that plan, multipliers estimated at barrier kFromCoarseMu. The coarse solve
 // finds the way's shape and duration at a fraction of the cost per iteration, and its cushion
 // leaves the full solve's bodies off their margins (docs/tuning.md, "Coarse knots first"). A
-// coarse solve that runs past kCoarseMaxIterations (rare: most that do end infeasible) is given
-// up for the full solve from the seed itself.
+// coarse solve that runs past kCoarseMaxIterations in a solve (rare: most that do end
+// infeasible) is given up for the full solve from the seed itself.
 constexpr double kCoarseKnotSpacing = 0.25;  // [m]
 constexpr int kCoarseMinIntervals = 8;
 constexpr int kCoarseMaxIterations = 150;
@@ -121,7 +122,8 @@ PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions option
     return o;
   }
   optim::OptimizerResult coarse;
-  const std::optional<Trajectory> refined = coarse_plan(scenario, options, seed.guess, &coarse);
+  const std::optional<Trajectory> refined =
+      walls ? coarse_plan(scenario, options, seed.guess, &coarse) : std::nullopt;
   optim::OptimizerOptions full = options;
   if (refined) {
     optim::WarmStart& start = optim::edit_warm_start(full);
