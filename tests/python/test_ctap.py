@@ -201,6 +201,15 @@ def test_coltrans_files_and_generators():
     assert "hybrid" in ctap.planner_names()
 
 
+def test_a_forest_route_seed_is_solved_on_coarse_knots_first():
+    s = ctap.load_scenario(os.path.join(SOURCE, "benchmarks", "coltrans", "forest_2robots.yaml"))
+    p = ctap.plan(s, planner="opt-route")
+    assert p.ok and p.guess == "route"
+    assert 0 < p.coarse_iterations < p.iterations
+    r = ctap.judge(s, p)
+    assert r.success and r.coarse_iterations == p.coarse_iterations
+
+
 def test_pettingzoo_loop_ends_when_the_agents_are_done():
     env = ctap.MultiAgentEnv(ctap.realworld(), time_limit=1.0)
     assert env.agents == []  # before reset
@@ -350,8 +359,9 @@ def test_plan_apart_from_judge():
     fallback = ctap.plan(s, planner="opt-ompl", ompl_time=1e-6)
     assert fallback.guess == "straight line" and fallback.fell_back_from == ["ompl"]
     assert p.iterations > 0 and p.planning_time_s > 0 and len(p.trajectory) > 1
+    assert p.coarse_iterations == -1  # from the straight line: no coarse solve first
     r = ctap.judge(s, p)
-    assert r.success and r.planner == "opt"
+    assert r.success and r.planner == "opt" and r.coarse_iterations == -1
     assert r.solver_time_s > 0 and r.overload is None
     names = [c["name"] for c in r.cables]
     assert names == ["aerial0", "aerial1", "ground0", "ground1"]
