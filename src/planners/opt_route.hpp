@@ -1,5 +1,6 @@
 // `opt-route`: the optimizer from the route seed (sampling/corridor.hpp): the way through found
-// first, the team's formation placed along it, then solved. Where no way exists it ends
+// first, the team's formation placed along it, then solved (among poles and walls on coarse knots
+// first, the full solve starting from that plan). Where no way exists it ends
 // `infeasible` at once, its note naming the passage that is too narrow; where the search is
 // inconclusive (a passage narrower than its grid can tell), from the straight line instead.
 #pragma once
@@ -23,7 +24,8 @@ std::vector<sampling::CorridorResult> route_candidates(const Scenario& scenario,
 // runs alone before the next joins it.
 int raced_iterations(int way, int iterations);
 
-// One route seed solved by the optimizer (its certificate screening widened for a route seed).
+// One route seed solved by the optimizer (its certificate screening widened for a route seed;
+// among poles and walls on coarse knots first, PlanOutcome::coarse_iterations saying how long).
 PlanOutcome solve_route(const Scenario& scenario, optim::OptimizerOptions options,
                         const sampling::CorridorResult& seed);
 
